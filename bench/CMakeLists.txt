@@ -1,0 +1,10 @@
+# Benchmarks against OpenSubdiv / OpenMesh / Embree in the same process. Not run by CTest.
+find_package(benchmark REQUIRED)
+file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+foreach(src ${BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+  target_link_libraries(${name} PRIVATE mesh subdiv opensubdiv_cpu benchmark::benchmark)
+  target_compile_definitions(${name} PRIVATE SUBDIV_SHARED_DIR="${SUBDIV_SHARED_DIR}" SUBDIV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endforeach()

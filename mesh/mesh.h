@@ -1,0 +1,75 @@
+// mesh: the control mesh of the workbench.
+//
+// An OpenMesh PolyMesh with double-precision points plus the subdivision tags that
+// OpenSubdiv's OBJ dialect carries (creases, corners, holes, boundary interpolation,
+// crease method). Vertex and face handles keep the order of the input file, so index i
+// in the file is handle i here. Tag arrays are indexed by OpenMesh handle index.
+#pragma once
+
+#include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
+
+#include <array>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace subdiv {
+
+struct MeshTraits : public OpenMesh::DefaultTraits {
+  using Point = OpenMesh::Vec3d;
+  using Normal = OpenMesh::Vec3d;
+};
+using PolyMesh = OpenMesh::PolyMesh_ArrayKernelT<MeshTraits>;
+using Vec3 = OpenMesh::Vec3d;
+
+// OpenSubdiv's Sdc::Crease::SHARPNESS_INFINITE: sharpness >= 10 is infinitely sharp.
+inline constexpr double kInfiniteSharpness = 10.0;
+
+// Values match OpenSubdiv's OBJ tag `t interpolateboundary` and Sdc::Options.
+enum class BoundaryInterpolation { None = 0, EdgeAndCorner = 1, EdgeOnly = 2 };
+enum class CreaseMethod { Uniform, Chaikin };          // `t creasemethod normal|chaikin`
+enum class TriangleSubdivision { Catmark, Smooth };    // `t smoothtriangles catmark|smooth`
+
+struct Mesh {
+  PolyMesh poly;
+  std::vector<double> edge_sharpness;    // by edge index; 0 = smooth
+  std::vector<double> vertex_sharpness;  // by vertex index; corners (0 = none)
+  std::vector<char> face_hole;           // by face index; 1 = hole (not rendered, not output)
+  BoundaryInterpolation boundary = BoundaryInterpolation::EdgeOnly;
+  CreaseMethod crease_method = CreaseMethod::Uniform;
+  TriangleSubdivision triangle_subdivision = TriangleSubdivision::Catmark;
+  std::string source;                    // file the mesh came from (for messages)
+
+  // Resize the tag arrays to the current element counts (new entries are 0).
+  void sync_tags();
+  size_t n_vertices() const { return poly.n_vertices(); }
+  size_t n_edges() const { return poly.n_edges(); }
+  size_t n_faces() const { return poly.n_faces(); }
+  bool has_tags() const;
+};
+
+// A plain indexed polygon list: what files hold, before (or instead of) building the
+// half-edge structure. Refinement writes its large outputs in this form; readers parse
+// into it and build_mesh() validates it into a Mesh.
+struct Polygons {
+  std::vector<std::array<double, 3>> points;
+  std::vector<int> face_offsets{0};  // face f uses face_vertices[face_offsets[f] .. face_offsets[f+1])
+  std::vector<int> face_vertices;
+  std::vector<std::pair<std::array<int, 2>, double>> creases;  // vertex pair, sharpness
+  std::vector<std::pair<int, double>> corners;                 // vertex, sharpness
+  std::vector<int> holes;                                      // face indices
+  BoundaryInterpolation boundary = BoundaryInterpolation::EdgeOnly;
+  CreaseMethod crease_method = CreaseMethod::Uniform;
+  TriangleSubdivision triangle_subdivision = TriangleSubdivision::Catmark;
+  bool boundary_tag_given = false;  // write `t interpolateboundary` only when set or non-default
+
+  size_t n_faces() const { return face_offsets.size() - 1; }
+  int face_size(size_t f) const { return face_offsets[f + 1] - face_offsets[f]; }
+  void add_face(std::initializer_list<int> vs);
+  void add_face(const int* vs, int n);
+};
+
+// Flatten a Mesh (with its tags) into Polygons; hole faces are kept and listed in `holes`.
+Polygons to_polygons(const Mesh& mesh);
+
+}  // namespace subdiv

@@ -1,0 +1,62 @@
+// mesh_io: reading and writing control meshes.
+//
+// Readers: OBJ (with OpenSubdiv's `t` tag lines) and OFF (OFF/COFF/NOFF). Writers: OBJ
+// (with tags), OFF, PLY (ASCII or binary, optional per-vertex scalars and colours).
+// Bad input throws MeshError whose what() is one line "FILE:LINE: what is wrong"
+// (LINE omitted when it does not apply). Writers write to a temporary file in the same
+// directory and rename it, so a failure never leaves a partial output file.
+#pragma once
+
+#include "mesh/mesh.h"
+
+#include <cstdint>
+#include <functional>
+#include <iosfwd>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace subdiv {
+
+class MeshError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct ReadOptions {
+  // Non-manifold edges/vertices and faces repeating a vertex are errors by default.
+  // With split_nonmanifold they are made manifold by duplicating vertices; each change
+  // is reported through `warn`.
+  bool split_nonmanifold = false;
+  // Receives warnings (unknown tags, ignored elements, repairs). Default: stderr.
+  std::function<void(const std::string&)> warn;
+};
+
+// Parse only (no topology validation beyond indices, counts and finite numbers).
+Polygons read_polygons(const std::string& path, const ReadOptions& opts = {});
+Polygons read_obj_polygons(std::istream& in, const std::string& name, const ReadOptions& opts = {});
+Polygons read_off_polygons(std::istream& in, const std::string& name, const ReadOptions& opts = {});
+
+// Validate and build the half-edge mesh (manifoldness, repeated vertices, crease edges exist).
+Mesh build_mesh(const Polygons& polys, const std::string& name, const ReadOptions& opts = {});
+
+// read_polygons + build_mesh; format by extension (.obj, .off), case-insensitive.
+Mesh read_mesh(const std::string& path, const ReadOptions& opts = {});
+
+struct PlyScalar {
+  std::string name;            // e.g. "K", "H", "nx"
+  std::vector<double> values;  // one per vertex
+  bool as_float = true;        // float32 in the file (else double)
+};
+struct WriteOptions {
+  bool binary = false;  // PLY only
+  std::vector<PlyScalar> vertex_scalars;                   // PLY only
+  std::vector<std::array<std::uint8_t, 3>> vertex_colors;  // PLY (red green blue), OFF ignores
+  bool skip_holes = true;  // hole faces are not written
+};
+
+// Format by extension: .obj, .off, .ply. Atomic (temp file + rename).
+void write_polygons(const Polygons& polys, const std::string& path, const WriteOptions& opts = {});
+void write_mesh(const Mesh& mesh, const std::string& path, const WriteOptions& opts = {});
+
+}  // namespace subdiv

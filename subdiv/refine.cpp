@@ -1,0 +1,1 @@
+// placeholder: refinement lands in refine.cpp
