@@ -1,0 +1,30 @@
+// limit_point: one evaluated point of the Catmull-Clark limit surface.
+//
+// Near an extraordinary vertex the derivatives with respect to the base face's (u,v) grow
+// without bound (like (2 lambda)^n at subdivision depth n). The evaluator therefore also
+// returns the derivatives in the parameterization of the sub-tile it evaluated (d*), which
+// are always representable; differential geometry (normal, curvature) is computed from
+// those, since it does not depend on the parameterization. D* = d* scaled by 2^depth
+// (first derivatives) or 4^depth (second): they saturate to +-inf when the true value
+// exceeds the double range, and `overflow` says so.
+#pragma once
+
+#include "mesh/mesh.h"
+
+namespace subdiv {
+
+struct LimitPoint {
+  Vec3 P{0, 0, 0};
+  // With respect to the base face's (u, v) (Bfr's parameterization of the face).
+  Vec3 Du{0, 0, 0}, Dv{0, 0, 0}, Duu{0, 0, 0}, Duv{0, 0, 0}, Dvv{0, 0, 0};
+  // With respect to the evaluated sub-tile's own parameterization; always finite.
+  Vec3 du{0, 0, 0}, dv{0, 0, 0}, duu{0, 0, 0}, duv{0, 0, 0}, dvv{0, 0, 0};
+  int depth = 0;              // D = d * 2^depth (first), d * 4^depth (second)
+  bool exact = true;          // false: approximated by local refinement, see error_bound
+  double error_bound = 0.0;   // bound on the position error when !exact (absolute)
+  bool at_ev = false;         // (u,v) is an extraordinary vertex: Du/Dv/curvature undefined there
+  bool overflow = false;      // some D* saturated to +-inf because the true value exceeds 1e308
+  Vec3 normal_at_ev{0, 0, 0}; // when at_ev: unit normal from the limit tangent masks/eigenvectors
+};
+
+}  // namespace subdiv
