@@ -9,6 +9,7 @@
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
 
 #include <array>
+#include <initializer_list>
 #include <string>
 #include <utility>
 #include <vector>
@@ -62,6 +63,13 @@ struct Polygons {
   CreaseMethod crease_method = CreaseMethod::Uniform;
   TriangleSubdivision triangle_subdivision = TriangleSubdivision::Catmark;
   bool boundary_tag_given = false;  // write `t interpolateboundary` only when set or non-default
+
+  // 1-based lines of the file each element came from, for error messages. Empty (or
+  // shorter than the element list) for polygons not read from a file.
+  struct SourceLines {
+    std::vector<int> faces, creases, corners, holes;
+  } lines;
+  int face_line(size_t f) const { return f < lines.faces.size() ? lines.faces[f] : 0; }
 
   size_t n_faces() const { return face_offsets.size() - 1; }
   int face_size(size_t f) const { return face_offsets[f + 1] - face_offsets[f]; }

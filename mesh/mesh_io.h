@@ -26,7 +26,7 @@ class MeshError : public std::runtime_error {
 struct ReadOptions {
   // Non-manifold edges/vertices and faces repeating a vertex are errors by default.
   // With split_nonmanifold they are made manifold by duplicating vertices; each change
-  // is reported through `warn`.
+  // is reported through `warn` (what exactly is done: mesh/polygon_manifold.h).
   bool split_nonmanifold = false;
   // Receives warnings (unknown tags, ignored elements, repairs). Default: stderr.
   std::function<void(const std::string&)> warn;
@@ -38,6 +38,9 @@ Polygons read_obj_polygons(std::istream& in, const std::string& name, const Read
 Polygons read_off_polygons(std::istream& in, const std::string& name, const ReadOptions& opts = {});
 
 // Validate and build the half-edge mesh (manifoldness, repeated vertices, crease edges exist).
+// Errors name the line of the offending face or tag (Polygons::lines) and give vertex
+// indices 0-based. Isolated vertices are kept. After a split_nonmanifold repair, new vertex
+// copies follow the input vertices, and tags apply to every copy of their vertex, edge or face.
 Mesh build_mesh(const Polygons& polys, const std::string& name, const ReadOptions& opts = {});
 
 // read_polygons + build_mesh; format by extension (.obj, .off), case-insensitive.
@@ -52,10 +55,13 @@ struct WriteOptions {
   bool binary = false;  // PLY only
   std::vector<PlyScalar> vertex_scalars;                   // PLY only
   std::vector<std::array<std::uint8_t, 3>> vertex_colors;  // PLY (red green blue), OFF ignores
-  bool skip_holes = true;  // hole faces are not written
+  bool skip_holes = true;  // OFF, PLY: hole faces are not written (OBJ keeps them, with `t hole`)
 };
 
-// Format by extension: .obj, .off, .ply. Atomic (temp file + rename).
+// Format by extension: .obj, .off, .ply. Atomic (temp file + rename). Refuses (MeshError,
+// no file) out-of-range indices, faces of < 3 vertices, non-finite points, and PLY scalars
+// or colours whose count is not the vertex count. Numbers are written in the shortest
+// form that reads back to the same double. OBJ writes the tags, OFF and PLY cannot.
 void write_polygons(const Polygons& polys, const std::string& path, const WriteOptions& opts = {});
 void write_mesh(const Mesh& mesh, const std::string& path, const WriteOptions& opts = {});
 

@@ -1,7 +1,8 @@
 # One GoogleTest executable per tests/<layer>/<name>_test.cpp, linked to that layer's library.
 include(GoogleTest)
 find_package(GTest REQUIRED)
-set(SUBDIV_TEST_ENV "SUBDIV_SOURCE_DIR=${CMAKE_SOURCE_DIR};SUBDIV_SHARED_DIR=${SUBDIV_SHARED_DIR};SUBDIV_BIN_DIR=${CMAKE_BINARY_DIR}/bin")
+# Paths reach the tests as compile-time defaults (test_paths.cpp); SUBDIV_SOURCE_DIR,
+# SUBDIV_SHARED_DIR and SUBDIV_BIN_DIR in the environment override them.
 function(subdiv_add_tests layer libs)
   file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*_test.cpp)
   foreach(src ${TEST_SOURCES})
@@ -9,7 +10,11 @@ function(subdiv_add_tests layer libs)
     add_executable(${name} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/test_paths.cpp)
     target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(${name} PRIVATE ${libs} GTest::gtest GTest::gtest_main)
-    gtest_discover_tests(${name} PROPERTIES ENVIRONMENT "${SUBDIV_TEST_ENV}" DISCOVERY_TIMEOUT 60)
+    target_compile_definitions(${name} PRIVATE
+      SUBDIV_DEFAULT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+      SUBDIV_DEFAULT_SHARED_DIR="${SUBDIV_SHARED_DIR}"
+      SUBDIV_DEFAULT_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
   endforeach()
 endfunction()
 subdiv_add_tests(mesh "mesh")

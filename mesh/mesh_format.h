@@ -1,0 +1,24 @@
+// mesh_format: the per-format readers and writers behind mesh_io.h's dispatching entry
+// points (internal to the mesh library).
+#pragma once
+
+#include "mesh/mesh_io.h"
+
+#include <ostream>
+
+namespace subdiv {
+
+// Tag indices against the element counts (crease/corner vertices, hole faces), with the
+// tag's line in the message.
+void check_tag_indices(const Polygons& p, const std::string& name);
+// Face indices in range, finite points: what every writer needs.
+void check_writable(const Polygons& p, const std::string& name);
+
+// Shortest text that reads back to the same double.
+void write_number(std::ostream& out, double x);
+
+void write_obj(const Polygons& p, std::ostream& out);
+void write_off(const Polygons& p, std::ostream& out, const WriteOptions& opts);
+void write_ply(const Polygons& p, std::ostream& out, const WriteOptions& opts, const std::string& name);
+
+}  // namespace subdiv

@@ -1,0 +1,108 @@
+// mesh_io: format dispatch by extension, checks shared by the readers and writers.
+#include "mesh/mesh_io.h"
+
+#include "mesh/atomic_file.h"
+#include "mesh/line_reader.h"
+#include "mesh/mesh_format.h"
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+namespace subdiv {
+namespace {
+
+std::string lower_ext(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+}  // namespace
+
+void check_tag_indices(const Polygons& p, const std::string& name) {
+  const long long nv = static_cast<long long>(p.points.size()), nf = static_cast<long long>(p.n_faces());
+  auto line = [](const std::vector<int>& lines, size_t i) { return i < lines.size() ? lines[i] : 0; };
+  for (size_t i = 0; i < p.creases.size(); ++i) {
+    auto [e, s] = p.creases[i];
+    for (int v : e)
+      if (v < 0 || v >= nv)
+        throw mesh_error(name, line(p.lines.creases, i),
+                         "crease vertex " + std::to_string(v) + " (0-based) is out of range (" +
+                             std::to_string(nv) + " vertices)");
+    if (e[0] == e[1])
+      throw mesh_error(name, line(p.lines.creases, i), "crease joins vertex " + std::to_string(e[0]) + " to itself");
+  }
+  for (size_t i = 0; i < p.corners.size(); ++i)
+    if (p.corners[i].first < 0 || p.corners[i].first >= nv)
+      throw mesh_error(name, line(p.lines.corners, i),
+                       "corner vertex " + std::to_string(p.corners[i].first) + " (0-based) is out of range (" +
+                           std::to_string(nv) + " vertices)");
+  for (size_t i = 0; i < p.holes.size(); ++i)
+    if (p.holes[i] < 0 || p.holes[i] >= nf)
+      throw mesh_error(name, line(p.lines.holes, i),
+                       "hole face " + std::to_string(p.holes[i]) + " (0-based) is out of range (" +
+                           std::to_string(nf) + " faces)");
+}
+
+void write_number(std::ostream& out, double x) {
+  char buf[32];
+  auto res = std::to_chars(buf, buf + sizeof buf, x);
+  out.write(buf, res.ptr - buf);
+}
+
+void check_writable(const Polygons& p, const std::string& name) {
+  if (p.face_offsets.empty() || p.face_offsets.back() != static_cast<int>(p.face_vertices.size()))
+    throw MeshError(name + ": inconsistent face offsets");
+  const int nv = static_cast<int>(p.points.size());
+  for (size_t f = 0; f < p.n_faces(); ++f) {
+    if (p.face_size(f) < 3) throw MeshError(name + ": face " + std::to_string(f) + " has fewer than 3 vertices");
+    for (int k = p.face_offsets[f]; k < p.face_offsets[f + 1]; ++k)
+      if (p.face_vertices[k] < 0 || p.face_vertices[k] >= nv)
+        throw MeshError(name + ": face " + std::to_string(f) + " uses vertex " + std::to_string(p.face_vertices[k]) +
+                        " of " + std::to_string(nv));
+  }
+  for (size_t v = 0; v < p.points.size(); ++v)
+    for (double x : p.points[v])
+      if (!std::isfinite(x)) throw MeshError(name + ": vertex " + std::to_string(v) + " has a non-finite coordinate");
+  check_tag_indices(p, name);
+}
+
+Polygons read_polygons(const std::string& path, const ReadOptions& opts) {
+  std::string ext = lower_ext(path);
+  if (ext != ".obj" && ext != ".off")
+    throw MeshError(path + ": unknown mesh format '" + ext + "' (expected .obj or .off)");
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw MeshError(path + ": is a directory, not a mesh file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw MeshError(path + ": cannot open: " + std::strerror(errno));
+  return ext == ".obj" ? read_obj_polygons(in, path, opts) : read_off_polygons(in, path, opts);
+}
+
+Mesh read_mesh(const std::string& path, const ReadOptions& opts) {
+  return build_mesh(read_polygons(path, opts), path, opts);
+}
+
+void write_polygons(const Polygons& p, const std::string& path, const WriteOptions& opts) {
+  std::string ext = lower_ext(path);
+  if (ext != ".obj" && ext != ".off" && ext != ".ply")
+    throw MeshError(path + ": unknown output format '" + ext + "' (expected .obj, .off or .ply)");
+  check_writable(p, path);
+  const bool binary = ext == ".ply" && opts.binary;
+  AtomicFile file(path, binary);
+  if (ext == ".obj") write_obj(p, file.stream());
+  else if (ext == ".off") write_off(p, file.stream(), opts);
+  else write_ply(p, file.stream(), opts, path);
+  file.commit();
+}
+
+void write_mesh(const Mesh& mesh, const std::string& path, const WriteOptions& opts) {
+  write_polygons(to_polygons(mesh), path, opts);
+}
+
+}  // namespace subdiv

@@ -1,0 +1,149 @@
+// Through the `subdiv` binary: every bad input exits 1 with one line "PATH:LINE: ..." on
+// stderr and leaves no output file (nor a temporary) behind.
+#include "test_paths.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+
+// The `subdiv` binary: SUBDIV_BIN_DIR, else ../bin from the test's working directory
+// (build/tests under CTest). Empty when neither has it.
+inline std::string subdiv_binary() {
+  for (const std::string& dir : {subdiv::test::bin_dir(), std::string("../bin")}) {
+    std::filesystem::path p = std::filesystem::path(dir) / "subdiv";
+    if (std::filesystem::exists(p)) return std::filesystem::absolute(p).string();
+  }
+  return {};
+}
+
+namespace {
+
+struct CliRun {
+  int status = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class CliErrors : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    work = fs::temp_directory_path() / ("subdiv_cli_errors_" + std::to_string(::getpid()));
+    fs::create_directories(work);
+    bin = subdiv_binary();
+    ASSERT_FALSE(bin.empty()) << "the subdiv CLI is not built (target subdiv_cli)";
+  }
+  void TearDown() override { fs::remove_all(work); }
+
+  CliRun run(const std::string& args) {
+    const fs::path out = work / "stdout.txt", err = work / "stderr.txt";
+    std::string cmd = "'" + bin + "' " + args + " > '" + out.string() + "' 2> '" + err.string() + "'";
+    int raw = std::system(cmd.c_str());
+    CliRun r;
+    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    r.out = slurp(out);
+    r.err = slurp(err);
+    fs::remove(out);
+    fs::remove(err);
+    return r;
+  }
+  // Files in the work directory other than the captured streams.
+  std::vector<std::string> leftovers() {
+    std::vector<std::string> names;
+    for (auto& e : fs::directory_iterator(work)) names.push_back(e.path().filename().string());
+    return names;
+  }
+
+  fs::path work;
+  std::string bin;
+};
+
+std::map<std::string, int> expected_lines() {
+  std::map<std::string, int> out;
+  std::ifstream in(subdiv::test::source_dir() + "/tests/data/bad/expected.txt");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ls(line);
+    std::string file;
+    int n;
+    ls >> file >> n;
+    out[file] = n;
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_F(CliErrors, BadInputsExitOneWithOneLineAndNoOutput) {
+  const std::string dir = subdiv::test::source_dir() + "/tests/data/bad";
+  auto lines = expected_lines();
+  ASSERT_GE(lines.size(), 25u);
+  for (const auto& [file, line] : lines) {
+    const std::string path = dir + "/" + file;
+    const std::string prefix = line > 0 ? path + ":" + std::to_string(line) + ": " : path + ": ";
+    {  // the error comes from reading, before any writer runs: one output format is enough
+      const fs::path out = work / (file.find(".off") != std::string::npos ? "out.ply" : "out.obj");
+      CliRun r = run("convert '" + path + "' -o '" + out.string() + "'");
+      EXPECT_EQ(r.status, 1) << file << ": " << r.err;
+      EXPECT_EQ(r.err.rfind(prefix, 0), 0u) << "expected '" << prefix << "', got: " << r.err;
+      EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+      EXPECT_TRUE(r.out.empty()) << r.out;
+      EXPECT_TRUE(leftovers().empty()) << file << ": left " << leftovers().front();
+    }
+    CliRun info = run("info '" + path + "'");
+    EXPECT_EQ(info.status, 1) << file;
+    EXPECT_EQ(info.err.rfind(prefix, 0), 0u) << info.err;
+  }
+}
+
+TEST_F(CliErrors, RepairableInputsConvertWithSplitNonmanifold) {
+  const std::string dir = subdiv::test::source_dir() + "/tests/data/bad";
+  for (const char* file : {"nonmanifold_edge.obj", "nonmanifold_vertex.obj", "repeated_vertex.off",
+                           "inconsistent_orientation.obj"}) {
+    const fs::path out = work / "fixed.obj";
+    CliRun r = run("convert --split-nonmanifold '" + dir + "/" + file + "' -o '" + out.string() + "'");
+    EXPECT_EQ(r.status, 0) << file << ": " << r.err;
+    EXPECT_NE(r.err.find("warning: "), std::string::npos) << "repairs are reported: " << r.err;
+    EXPECT_TRUE(fs::exists(out)) << file;
+    CliRun again = run("info '" + out.string() + "'");  // the repaired file reads cleanly
+    EXPECT_EQ(again.status, 0) << again.err;
+    fs::remove(out);
+  }
+}
+
+TEST_F(CliErrors, BadOptionsAndUnwritableOutput) {
+  const std::string cube = subdiv::test::model("cube.obj");
+  CliRun missing_o = run("convert '" + cube + "'");
+  EXPECT_EQ(missing_o.status, 1);
+  EXPECT_EQ(std::count(missing_o.err.begin(), missing_o.err.end(), '\n'), 1) << missing_o.err;
+  CliRun no_file = run("info '" + (work / "absent.obj").string() + "'");
+  EXPECT_EQ(no_file.status, 1);
+  EXPECT_NE(no_file.err.find("absent.obj: cannot open"), std::string::npos) << no_file.err;
+  CliRun bad_ext = run("convert '" + cube + "' -o '" + (work / "x.stl").string() + "'");
+  EXPECT_EQ(bad_ext.status, 1);
+  EXPECT_TRUE(leftovers().empty());
+  fs::create_directories(work / "ro");
+  fs::permissions(work / "ro", fs::perms::owner_read | fs::perms::owner_exec);
+  CliRun ro = run("convert '" + cube + "' -o '" + (work / "ro" / "x.obj").string() + "'");
+  fs::permissions(work / "ro", fs::perms::owner_all);
+  if (::geteuid() != 0) {  // root writes anywhere
+    EXPECT_EQ(ro.status, 1) << ro.err;
+    EXPECT_FALSE(fs::exists(work / "ro" / "x.obj"));
+  }
+  CliRun ok = run("convert '" + cube + "' -o '" + (work / "good.ply").string() + "' --binary");
+  EXPECT_EQ(ok.status, 0) << ok.err;
+  EXPECT_TRUE(fs::exists(work / "good.ply"));
+}

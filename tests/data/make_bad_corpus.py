@@ -1,0 +1,75 @@
+#!/usr/bin/env python3
+"""Write tests/data/bad/: one file per kind of bad input, and bad/expected.txt listing for
+each file the line its error must name (0: none) and a part of the message.
+Run with /usr/bin/python3 tests/data/make_bad_corpus.py; the outputs are committed."""
+import os
+
+HERE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "bad")
+CUBE_V = "v -1 -1 -1\nv 1 -1 -1\nv -1 1 -1\nv 1 1 -1\nv -1 -1 1\nv 1 -1 1\nv -1 1 1\nv 1 1 1\n"
+CUBE_F = "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n"
+CUBE_OFF_V = "".join(l[2:] + "\n" for l in CUBE_V.splitlines())
+QUAD_V = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\n"
+QUAD_OFF = "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n1 1 0\n3 0 1 2\n"
+
+files, expected = {}, []
+
+
+def add(name, data, line, what):
+    files[name] = data if isinstance(data, bytes) else data.encode()
+    expected.append(f"{name} {line} {what}")
+
+
+def last_line(text):
+    return text.count("\n") + (0 if text.endswith("\n") else 1)
+
+
+add("empty.obj", "", 0, "empty file")
+add("empty.off", "", 0, "empty file")
+add("only_comments.obj", "# nothing here\n\n# really\n", 3, "no faces")
+t = "# cut in the middle of a vertex line\n" + CUBE_V[:64]
+add("truncated.obj", t, last_line(t), "vertex needs 3 coordinates")
+t = "OFF\n8 6 12\n" + CUBE_OFF_V + "4 0 2 3 1\n4 4 5 7 6\n4 0 1"
+add("truncated.off", t, last_line(t), "face declares 4 vertices but lists 2")
+t = "OFF\n# header promises 6 faces\n8 6 12\n" + CUBE_OFF_V + "4 0 2 3 1\n4 4 5 7 6\n"
+add("missing_faces.off", t, last_line(t), "file ends after 2 of 6 faces")
+add("garbage.obj", bytes([0x7F, 0x45, 0x4C, 0x46, 2, 1, 1, 0, 0, 0, 0xFF, 0xFE, 0x0A, 0x13, 0]), 1, "binary data")
+add("garbage.off", b"OFF\n2 1 0\n\x00\x01\x02\x03\xfa\xfb" * 1 + bytes(range(256)), 3, "binary data")
+add("index_zero.obj", QUAD_V + "f 1 2 3\nf 0 2 4\n", 6, "face vertex index 0")
+add("index_out_of_range.obj", QUAD_V + "f 1 2 3\nf 2 4 9\n", 6, "face vertex index 9 is out of range")
+add("negative_out_of_range.obj", QUAD_V + "f -1 -2 -3\nf -1 -2 -5\n", 6, "refers before the first vertex")
+add("index_out_of_range.off", QUAD_OFF + "3 1 3 4\n", 8, "face vertex index 4 is out of range")
+add("face_two_vertices.obj", QUAD_V + "f 1 2 3\nf 2 4\n", 6, "face needs at least 3 vertices")
+add("face_two_vertices.off", QUAD_OFF + "2 1 3\n", 8, "face needs at least 3 vertices")
+add("face_count_mismatch.off", QUAD_OFF + "4 1 3 2\n", 8, "face declares 4 vertices but lists 3")
+add("nan_coordinate.obj", "v 0 0 0\nv 1 nan 0\nv 0 1 0\nf 1 2 3\n", 2, "is not finite")
+add("inf_coordinate.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 -inf 0\n3 0 1 2\n", 5, "is not finite")
+add("not_a_number.obj", "v 0 0 0\nv 1 0 0\nv 0 1.0.0 0\nf 1 2 3\n", 3, "is not a number")
+add("header_too_large.off", "OFF\n# asks for far more than memory (or this file) holds\n2000000000 2000000000 0\n0 0 0\n", 3,
+    "more than the file")
+add("header_too_many.off", "OFF\n10 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", 2, "more than the file")
+add("repeated_vertex.obj", QUAD_V + "f 1 2 3\nf 2 4 3 2\n", 6, "face repeats vertex 1 (0-based)")
+add("repeated_vertex.off", QUAD_OFF + "4 1 3 3 2\n", 8, "face repeats vertex 3 (0-based)")
+add("nonmanifold_edge.obj", QUAD_V + "v 0 0 1\nf 1 2 3\nf 2 1 4\nf 1 2 5\n", 8,
+    "non-manifold edge 0-1 (0-based vertices) is used by 3 faces")
+add("nonmanifold_vertex.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv -1 0 0\nv 0 -1 0\nf 1 2 3\nf 1 4 5\n", 7,
+    "non-manifold vertex 0 (0-based)")
+add("inconsistent_orientation.obj", QUAD_V + "f 1 2 3\nf 2 3 4\n", 6,
+    "edge 1-2 (0-based vertices) is used twice in the same direction")
+add("crease_not_an_edge.obj", CUBE_V + CUBE_F + "t crease 2/1/0 0 1 2.0\nt crease 2/1/0 0 7 1.0\n", 16,
+    "crease edge 0-7 (0-based vertices) is not an edge")
+add("crease_index_out_of_range.obj", CUBE_V + CUBE_F + "t crease 2/1/0 0 8 1.0\n", 15,
+    "crease vertex 8 (0-based) is out of range")
+add("crease_missing_sharpness.obj", CUBE_V + CUBE_F + "t crease 2/1/0 0 1\n", 15, "declares 3 arguments")
+add("hole_out_of_range.obj", CUBE_V + "t hole 1/0/0 6\n" + CUBE_F, 9, "hole face 6 (0-based) is out of range")
+add("bad_interpolateboundary.obj", CUBE_V + CUBE_F + "t interpolateboundary 1/0/0 3\n", 15, "interpolateboundary")
+
+os.makedirs(HERE, exist_ok=True)
+for old in os.listdir(HERE):
+    os.remove(os.path.join(HERE, old))
+for name, data in files.items():
+    with open(os.path.join(HERE, name), "wb") as f:
+        f.write(data)
+with open(os.path.join(HERE, "expected.txt"), "w") as f:
+    f.write("# FILE LINE MESSAGE-PART: reading FILE must fail with 'PATH:LINE: ...' ('PATH: ...' for LINE 0)\n")
+    f.write("# containing MESSAGE-PART. Written by tests/data/make_bad_corpus.py.\n")
+    f.write("".join(e + "\n" for e in expected))
