@@ -1,0 +1,68 @@
+// `subdiv refine IN -l K -o OUT [--limit] [--binary] [--split-nonmanifold]`: uniform
+// Catmull-Clark refinement to level K with our own engine (subdiv/refine.h), matching
+// OpenSubdiv Far; --limit moves the last level's vertices to their limit positions
+// (-l 0 --limit: limit positions of the control vertices). OUT's extension picks the
+// format (.obj keeps the remaining crease/corner tags; .off/.ply drop them). Hole faces
+// are not written; vertices keep Far's numbering, so vertices only holes used remain.
+#include "apps/cli/commands.h"
+#include "mesh/mesh_io.h"
+#include "subdiv/refine.h"
+
+#include <iostream>
+#include <memory>
+#include <vector>
+
+namespace subdiv::cli {
+namespace {
+
+struct RefineArgs {
+  std::string input, output;
+  int level = 1;
+  bool limit = false, binary = false, split = false;
+};
+
+int run_refine(const RefineArgs& a) {
+  const std::string ext = lower_extension(a.output);
+  if (ext != ".obj" && ext != ".off" && ext != ".ply")
+    throw CliError(a.output + ": unsupported output format '" + ext + "' (use .obj, .off or .ply)");
+  if (a.level < 0) throw CliError("-l/--level must be >= 0, got " + std::to_string(a.level));
+  std::vector<std::string> repairs;
+  ReadOptions ro;
+  ro.split_nonmanifold = a.split;
+  ro.warn = [&](const std::string& w) { repairs.push_back(w); };
+  Mesh mesh = read_mesh(a.input, ro);
+  for (const auto& w : repairs) std::cerr << "warning: " << w << "\n";
+  RefineOptions opts;
+  opts.limit = a.limit;
+  const Polygons out = refine_uniform(mesh, a.level, opts);
+  std::vector<char> used(out.points.size(), 0);
+  for (int v : out.face_vertices) used[v] = 1;
+  size_t unused = 0;
+  for (char u : used) unused += !u;
+  WriteOptions wo;
+  wo.binary = a.binary;
+  ensure_parent_dir(a.output);
+  write_polygons(out, a.output, wo);
+  std::cout << "wrote " << a.output << ": level " << a.level << (a.limit ? " limit positions" : "") << ", "
+            << out.points.size() << " vertices, " << out.n_faces() << " faces";
+  if (!out.creases.empty() || !out.corners.empty())
+    std::cout << ", " << out.creases.size() << " crease edges, " << out.corners.size() << " corners";
+  if (unused) std::cout << " (" << unused << " vertices used only by hole faces, kept for Far's numbering)";
+  std::cout << "\n";
+  return 0;
+}
+
+SUBDIV_REGISTER_COMMAND(refine, "refine", "Uniform Catmull-Clark refinement (optionally to limit positions)",
+                        [](CLI::App& sub) {
+  auto a = std::make_shared<RefineArgs>();
+  sub.add_option("input", a->input, "Input mesh (.obj, .off)")->required();
+  sub.add_option("-l,--level", a->level, "Refinement level K >= 0 (default 1)");
+  sub.add_option("-o,--output", a->output, "Output mesh (.obj, .off, .ply)")->required();
+  sub.add_flag("--limit", a->limit, "Move the last level's vertices to their exact limit positions");
+  sub.add_flag("--binary", a->binary, "Binary PLY");
+  sub.add_flag("--split-nonmanifold", a->split, "Make non-manifold input manifold by duplicating vertices");
+  return [a]() { return run_refine(*a); };
+});
+
+}  // namespace
+}  // namespace subdiv::cli
