@@ -15,6 +15,6 @@ bin="$root/build/bin/subdiv"
 "$bin" refine "$model" -l 3 -o "$out/$name-l3.obj"
 "$bin" refine "$model" -l 3 --limit -o "$out/$name-l3-limit.ply"
 "$bin" refine "$model" -l 0 --limit -o "$out/$name-control-limit.obj"
-if "$bin" --help 2>/dev/null | grep -q "sheet"; then
+if "$bin" sheet --help >/dev/null 2>&1; then
   "$bin" sheet "$model" -o "$out/$name-sheet.png"
 fi

@@ -19,7 +19,19 @@ struct LimitPoint {
   Vec3 Du{0, 0, 0}, Dv{0, 0, 0}, Duu{0, 0, 0}, Duv{0, 0, 0}, Dvv{0, 0, 0};
   // With respect to the evaluated sub-tile's own parameterization; always finite.
   Vec3 du{0, 0, 0}, dv{0, 0, 0}, duu{0, 0, 0}, duv{0, 0, 0}, dvv{0, 0, 0};
-  int depth = 0;              // D = d * 2^depth (first), d * 4^depth (second)
+  // Scale exponent of the local parameterization: D = d * 2^depth (first), d * 4^depth
+  // (second). For B-spline tiles it is the tile's subdivision level; deep near an EV it is
+  // chosen so that first and second derivatives both stay representable (it then differs
+  // from `level` and can be < 0).
+  int depth = 0;
+  // Second derivatives for curvature: duu, duv, dvv plus tangential multiples of du, dv (the
+  // 2-jet of the same surface in a chart with the same first derivatives). Near an EV the
+  // true second derivatives have a large tangential part (from the subdominant eigenvalue)
+  // that swamps their normal component in rounding; these have it removed. Curvature from
+  // (du, dv, duu_c, duv_c, dvv_c) equals curvature from (du, dv, duu, duv, dvv) exactly in
+  // exact arithmetic, and stays accurate at any depth. Equal to duu.. away from EVs.
+  Vec3 duu_c{0, 0, 0}, duv_c{0, 0, 0}, dvv_c{0, 0, 0};
+  int level = 0;              // subdivision level of the evaluated tile (0: the base face)
   bool exact = true;          // false: approximated by local refinement, see error_bound
   double error_bound = 0.0;   // bound on the position error when !exact (absolute)
   bool at_ev = false;         // (u,v) is an extraordinary vertex: Du/Dv/curvature undefined there

@@ -1,0 +1,170 @@
+// `subdiv curvature IN --field mean|gauss|k1|k2|maxabs|willmore [--tolerance T | --grid N]
+//  [--range LO:HI | --percentile P] [--map coolwarm|viridis|magma] [--log] -o OUT.ply`:
+// a limit tessellation coloured by a curvature field (PLY vertex colours, any mesh viewer),
+// its legend OUT-legend.png, and a summary of the field (where its extremes are).
+#include "apps/cli/commands.h"
+#include "mesh/mesh_io.h"
+#include "render/colorbar_image.h"
+#include "subdiv/curvature_field.h"
+#include "subdiv/limit_eval.h"
+#include "subdiv/tessellate.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+namespace subdiv::cli {
+
+// cmd_tessellate.cpp
+TessellateOptions tessellate_options(double tolerance, int grid, bool quads, int max_level, int order);
+EvalOptions eval_options_for(const Mesh& mesh, const TessellateOptions& o);
+std::vector<PlyScalar> tessellation_fields(const Tessellation& t);
+
+namespace {
+
+struct CurvArgs {
+  std::string input, output, field, range, map;
+  double tolerance = 1e-3, percentile = 1;
+  int grid = 0;
+  bool log = false, json = false, binary = false;
+};
+
+std::string legend_path(const std::string& out) {
+  std::filesystem::path p(out);
+  return (p.parent_path() / (p.stem().string() + "-legend.png")).string();
+}
+
+nlohmann::json where(const Tessellation& t, int i) {
+  if (i < 0) return nullptr;
+  const auto& p = t.polygons.points[i];
+  return {{"vertex", i}, {"face", t.face[i]}, {"u", t.u[i]}, {"v", t.v[i]}, {"xyz", {p[0], p[1], p[2]}}};
+}
+
+int run_curvature(const CurvArgs& a) {
+  if (lower_extension(a.output) != ".ply") throw CliError(a.output + ": output must be .ply (vertex colours)");
+  CurvatureKind kind;
+  try {
+    kind = parse_curvature_kind(a.field);
+  } catch (const std::invalid_argument& e) {
+    throw CliError(std::string("--field: ") + e.what());
+  }
+  const bool is_signed = curvature_kind_signed(kind);
+  render::TableMap map = is_signed ? render::TableMap::CoolWarm : render::TableMap::Viridis;
+  if (!a.map.empty()) {
+    try {
+      map = render::parse_table_map(a.map);
+    } catch (const std::invalid_argument& e) {
+      throw CliError(std::string("--map: ") + e.what());
+    }
+  }
+  double lo = 0, hi = 0;
+  const bool explicit_range = !a.range.empty();
+  if (explicit_range) {
+    const auto colon = a.range.find(':');
+    try {
+      if (colon == std::string::npos) throw std::invalid_argument("no colon");
+      size_t n1 = 0, n2 = 0;
+      lo = std::stod(a.range.substr(0, colon), &n1);
+      hi = std::stod(a.range.substr(colon + 1), &n2);
+      if (n1 != colon || n2 != a.range.size() - colon - 1) throw std::invalid_argument("trailing characters");
+    } catch (const std::exception&) {
+      throw CliError("--range: expected LO:HI, got '" + a.range + "'");
+    }
+    if (!(std::isfinite(lo) && std::isfinite(hi) && hi > lo)) throw CliError("--range: need finite LO < HI");
+    if (a.log && !is_signed && !(lo > 0)) throw CliError("--range: --log on a magnitude needs LO > 0");
+  }
+  if (!(a.percentile >= 0 && a.percentile < 50)) throw CliError("--percentile must be in [0, 50)");
+
+  const Mesh mesh = read_mesh(a.input);
+  const TessellateOptions o = tessellate_options(a.tolerance, a.grid, false, 10, 4);
+  const LimitEvaluator eval(mesh, eval_options_for(mesh, o));
+  const Tessellation t = tessellate(mesh, eval, o);
+  const std::vector<double> values = curvature_values(t, kind);
+  const FieldStats st = field_stats(values);
+  ColorScale scale;
+  try {
+    scale = make_color_scale(values, is_signed, a.log, a.percentile, explicit_range ? &lo : nullptr,
+                             explicit_range ? &hi : nullptr);
+  } catch (const std::invalid_argument& e) {
+    throw CliError(e.what());
+  }
+  const render::ColorBarImage legend = render::make_color_bar(map, scale, curvature_kind_label(kind));
+
+  WriteOptions w;
+  w.binary = a.binary;
+  w.vertex_scalars = tessellation_fields(t);
+  w.vertex_scalars.push_back({"value", values, false});
+  w.vertex_colors.resize(values.size());
+  for (size_t i = 0; i < values.size(); ++i) w.vertex_colors[i] = render::table_color8(map, scale_to_unit(scale, values[i]));
+  ensure_parent_dir(a.output);
+  const std::string lpath = legend_path(a.output);
+  render::write_color_bar_png(legend, lpath);
+  write_polygons(t.polygons, a.output, w);
+
+  nlohmann::json j;
+  j["input"] = a.input;
+  j["output"] = a.output;
+  j["legend"] = {{"path", lpath},
+                 {"bar", {{"x0", legend.bar_x0}, {"x1", legend.bar_x1}, {"top", legend.bar_top}, {"bottom", legend.bar_bottom}}},
+                 {"ticks", nlohmann::json::array()}};
+  for (auto& [v, s] : legend.ticks) j["legend"]["ticks"].push_back({{"value", v}, {"label", s}});
+  j["field"] = curvature_kind_name(kind);
+  j["map"] = render::table_map_name(map);
+  j["range"] = {{"lo", scale.lo}, {"hi", scale.hi}, {"log", scale.log}, {"symmetric_log_linear", scale.lin}};
+  j["triangles"] = t.n_triangles();
+  j["vertices"] = t.n_vertices();
+  j["max_deviation"] = t.max_deviation.distance;
+  j["approximate_vertices"] = t.approximate_vertices;
+  j["count"] = st.count;
+  j["undefined"] = st.undefined;
+  j["overflowed"] = st.overflowed;
+  j["min"] = st.min;
+  j["max"] = st.max;
+  j["mean"] = st.mean;
+  j["argmin"] = where(t, st.argmin);
+  j["argmax"] = where(t, st.argmax);
+  nlohmann::json pj = nlohmann::json::object();
+  for (auto& [p, v] : st.percentiles) pj[render::color_bar_label(p)] = v;
+  j["percentiles"] = pj;
+  if (a.json) {
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::ostream& out = std::cout;
+  out << curvature_kind_label(kind) << " on " << t.n_triangles() << " triangles (" << t.n_vertices()
+      << " vertices, max deviation " << t.max_deviation.distance << ")\n";
+  out << "values: " << st.count << " (undefined at EVs: " << st.undefined << ", overflowed: " << st.overflowed << ")\n";
+  out << "min " << st.min << " at " << j["argmin"].dump() << "\nmax " << st.max << " at " << j["argmax"].dump() << "\n";
+  out << "mean " << st.mean << "\npercentiles:";
+  for (auto& [p, v] : st.percentiles) out << " p" << p << "=" << v;
+  out << "\ncolour range [" << scale.lo << ", " << scale.hi << "]" << (scale.log ? " log" : "") << ", map "
+      << render::table_map_name(map) << "\nlegend: " << lpath << "\n";
+  return 0;
+}
+
+SUBDIV_REGISTER_COMMAND(curvature, "curvature", "Colour the limit surface by a curvature field (PLY + legend PNG)",
+                        [](CLI::App& sub) {
+                          auto a = std::make_shared<CurvArgs>();
+                          sub.add_option("input", a->input, "Input mesh (.obj, .off)")->required();
+                          sub.add_option("--field", a->field, "mean, gauss, k1, k2, maxabs or willmore")->required();
+                          auto* tol = sub.add_option("--tolerance", a->tolerance, "Tessellation tolerance (relative, default 1e-3)");
+                          auto* grid = sub.add_option("--grid", a->grid, "Uniform N x N grid per face instead")
+                                           ->check(CLI::PositiveNumber);
+                          tol->excludes(grid);
+                          auto* range = sub.add_option("--range", a->range, "Colour range LO:HI");
+                          auto* pct = sub.add_option("--percentile", a->percentile,
+                                                     "Colour range from the [P, 100-P] percentiles (default 1)");
+                          range->excludes(pct);
+                          sub.add_option("--map", a->map, "coolwarm (default for signed fields), viridis (default for magnitudes), magma");
+                          sub.add_flag("--log", a->log, "Logarithmic scale (symmetric log for signed fields)");
+                          sub.add_option("-o,--output", a->output, "Output .ply")->required();
+                          sub.add_flag("--binary", a->binary, "Binary PLY");
+                          sub.add_flag("--json", a->json, "Print the summary as JSON");
+                          return [a]() { return run_curvature(*a); };
+                        });
+
+}  // namespace
+}  // namespace subdiv::cli

@@ -1,0 +1,190 @@
+// `subdiv render IN -o OUT.png [...]`: headless render (EGL, no X or GPU needed) of a
+// control mesh at a subdivision level, with the shading, shadows, environment, overlays
+// and camera chosen on the command line; `--turntable N` writes N frames around the model.
+#include "apps/cli/commands.h"
+#include "mesh/mesh_io.h"
+#include "render/env_map.h"
+#include "render/gl_context.h"
+#include "render/renderer.h"
+#include "render/scene_geometry.h"
+#include "render/shading_choice.h"
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+namespace subdiv::cli {
+namespace {
+
+struct RenderArgs {
+  std::string input, output = "", size = "512x512", shading = "phong", shadows = "pcf", env, camera, light;
+  std::string range;
+  int level = 2, turntable = 0, samples = 4, shadow_map = 2048, grid = 0;
+  double tolerance = 0.0, exposure = 1.0, light_size = 0.04, light_intensity = 2.5, env_rotation = 0.0;
+  bool limit = false, cage = false, wire = false, no_ground = false, linear = false;
+};
+
+// "A,B,..." -> exactly n numbers, else CliError naming the option.
+std::vector<float> parse_numbers(const std::string& text, size_t n, const std::string& option) {
+  std::vector<float> v;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    char* end = nullptr;
+    float x = std::strtof(item.c_str(), &end);
+    if (item.empty() || *end != '\0' || !std::isfinite(x))
+      throw CliError(option + ": expected " + std::to_string(n) + " comma-separated numbers, got '" + text + "'");
+    v.push_back(x);
+  }
+  if (v.size() != n)
+    throw CliError(option + ": expected " + std::to_string(n) + " comma-separated numbers, got '" + text + "'");
+  return v;
+}
+
+std::pair<int, int> parse_size(const std::string& s) {
+  int w = 0, h = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(s.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X') || w < 1 || h < 1 ||
+      w > 16384 || h > 16384)
+    throw CliError("--size: expected WxH with 1 <= W, H <= 16384, got '" + s + "'");
+  return {w, h};
+}
+
+std::string frame_path(const std::string& out, int i) {
+  std::filesystem::path p(out);
+  char num[16];
+  std::snprintf(num, sizeof num, "_%03d", i);
+  return (p.parent_path() / (p.stem().string() + num + p.extension().string())).string();
+}
+
+int run_render(const RenderArgs& a) {
+  using namespace subdiv::render;
+  if (lower_extension(a.output) != ".png") throw CliError("-o: the output must be a .png file, got '" + a.output + "'");
+  if (a.tolerance < 0.0 || (a.tolerance > 0.0 && !(a.tolerance < 1.0)))
+    throw CliError("--tolerance: expected 0 < T < 1 (relative to the bounding-box diagonal)");
+  if (a.level < 0 || a.level > 8) throw CliError("--level: expected 0..8, got " + std::to_string(a.level));
+  if (a.turntable < 0 || a.turntable > 3600) throw CliError("--turntable: expected 1..3600 frames");
+  auto [width, height] = parse_size(a.size);
+  ShadingChoice choice;
+  ShadowMode shadow_mode;
+  try {
+    choice = parse_shading(a.shading);
+    shadow_mode = parse_shadow_mode(a.shadows);
+  } catch (const std::invalid_argument& e) {
+    throw CliError(std::string(a.shading == "" ? "--shading" : "--shading/--shadows") + ": " + e.what());
+  }
+  if ((choice.shading == Shading::Env || choice.shading == Shading::Mirror) && a.env.empty())
+    throw CliError("--shading " + a.shading + " needs --env FILE.hdr");
+  std::vector<float> cam = a.camera.empty() ? std::vector<float>{35, 20, 1} : parse_numbers(a.camera, 3, "--camera");
+  if (!(cam[2] > 0)) throw CliError("--camera: the distance must be > 0");
+  std::vector<float> light = a.light.empty() ? std::vector<float>{-35, 55} : parse_numbers(a.light, 2, "--light");
+  RenderSettings s;
+  if (!a.range.empty()) {
+    auto r = parse_numbers(a.range, 2, "--range");
+    if (!(r[1] > r[0])) throw CliError("--range: expected MIN,MAX with MIN < MAX");
+    s.field_range = {r[0], r[1]};
+  }
+  if (a.shadow_map < 16 || a.shadow_map > 16384) throw CliError("--shadow-map: expected 16..16384 texels");
+
+  Mesh mesh = read_mesh(a.input);
+  EnvMap env;
+  if (!a.env.empty()) env = load_env_map(a.env);
+
+  std::unique_ptr<HeadlessContext> ctx;
+  try {
+    ctx = std::make_unique<HeadlessContext>();
+  } catch (const GlContextError& e) {
+    throw CliError(e.what());
+  }
+  SceneOptions so;
+  so.level = a.level;
+  so.limit = a.limit;
+  so.curvature = choice.shading == Shading::Curvature;
+  so.field = choice.field;
+  so.grid = a.grid;
+  so.tolerance = a.tolerance;
+  SceneGeometry scene = build_scene(mesh, so);
+  Renderer renderer;
+  renderer.set_surface(scene.surface);
+  renderer.set_cage(scene.cage);
+  renderer.set_wire(scene.wire);
+  if (!a.env.empty()) renderer.set_environment(env);
+
+  s.width = width, s.height = height;
+  s.samples = a.samples;
+  s.shading = choice.shading;
+  s.shadows.mode = shadow_mode;
+  s.shadows.map_size = a.shadow_map;
+  s.shadows.light_size = float(a.light_size);
+  s.show_cage = a.cage, s.show_wire = a.wire, s.show_ground = !a.no_ground;
+  s.light_azimuth_deg = light[0], s.light_elevation_deg = light[1];
+  s.light_intensity = float(a.light_intensity);
+  s.env_rotation_deg = float(a.env_rotation);
+  s.tone_map.exposure = float(a.exposure);
+  s.tone_map.curve = a.linear || s.shading == Shading::Curvature ? ToneMapCurve::Linear : ToneMapCurve::Filmic;
+  s.field_label = scene.field_label;
+  Camera camera = Camera::framed(renderer.bounds(), cam[0], cam[1], cam[2]);
+
+  ensure_parent_dir(a.output);
+  if (a.turntable == 0) {
+    renderer.render(camera, s);
+    write_png(renderer.read_image(), a.output);
+    return 0;
+  }
+  for (int i = 0; i < a.turntable; ++i) {
+    Camera c = camera;
+    c.azimuth_deg = cam[0] + 360.0f * float(i) / float(a.turntable);
+    renderer.render(c, s);
+    write_png(renderer.read_image(), frame_path(a.output, i));
+  }
+  // A video too when ffmpeg is installed (frames stay either way).
+  if (std::system("command -v ffmpeg > /dev/null 2>&1") == 0) {
+    std::filesystem::path p(a.output);
+    std::string pattern = (p.parent_path() / (p.stem().string() + "_%03d.png")).string();
+    std::string video = (p.parent_path() / (p.stem().string() + ".mp4")).string();
+    std::string cmd = "ffmpeg -loglevel error -y -framerate 30 -i '" + pattern +
+                      "' -pix_fmt yuv420p -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' '" + video + "'";
+    if (std::system(cmd.c_str()) != 0) std::cerr << "subdiv: warning: ffmpeg failed; frames kept\n";
+  } else {
+    std::cerr << "subdiv: " << a.turntable << " frames written; no video (ffmpeg is not installed)\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+SUBDIV_REGISTER_COMMAND(render, "render", "Render a mesh to PNG headlessly (OpenGL through EGL)", [](CLI::App& sub) {
+  auto args = std::make_shared<RenderArgs>();
+  sub.add_option("input", args->input, "Input mesh (.obj, .off)")->required();
+  sub.add_option("-o,--output", args->output, "Output image (.png); with --turntable, OUT_000.png ...")->required();
+  sub.add_option("--size", args->size, "Image size WxH (default 512x512)");
+  auto* level = sub.add_option("--level", args->level, "Subdivision level K (default 2)");
+  sub.add_option("--tolerance", args->tolerance,
+                 "Adaptive limit tessellation to this deviation (relative to the bbox diagonal) instead of --level")
+      ->excludes(level);
+  sub.add_flag("--limit", args->limit, "Move the level's vertices to the limit surface");
+  sub.add_option("--shading", args->shading, "phong | curvature[:mean|gaussian|k1|k2] | env | mirror | prt");
+  sub.add_option("--shadows", args->shadows, "none | hard | pcf | pcss (default pcf)");
+  sub.add_option("--shadow-map", args->shadow_map, "Shadow map size in texels (default 2048)");
+  sub.add_option("--light-size", args->light_size, "PCSS light size: tangent of its angular radius (default 0.04)");
+  sub.add_option("--light", args->light, "Key light azimuth,elevation in degrees (default -35,55)");
+  sub.add_option("--light-intensity", args->light_intensity, "Key light irradiance (default 2.5)");
+  sub.add_option("--env", args->env, "Environment map (.hdr, equirectangular)");
+  sub.add_option("--env-rotation", args->env_rotation, "Rotate the environment about +y (degrees)");
+  sub.add_option("--exposure", args->exposure, "Exposure factor before tone mapping (default 1)");
+  sub.add_flag("--linear", args->linear, "Linear tone curve instead of filmic");
+  sub.add_option("--range", args->range, "Curvature colour range MIN,MAX (default: robust auto range)");
+  sub.add_option("--grid", args->grid, "Curvature: limit samples per face edge (default max(8, 2^level))");
+  sub.add_flag("--cage", args->cage, "Overlay the control cage");
+  sub.add_flag("--wire", args->wire, "Overlay the wireframe of the drawn polygons");
+  sub.add_flag("--no-ground", args->no_ground, "No ground plane");
+  sub.add_option("--camera", args->camera, "Camera azimuth,elevation,distance (degrees, relative; default 35,20,1)");
+  sub.add_option("--samples", args->samples, "MSAA samples (default 4)");
+  sub.add_option("--turntable", args->turntable, "Write N frames around the model (and an MP4 with ffmpeg)");
+  return [args]() { return run_render(*args); };
+});
+
+}  // namespace subdiv::cli

@@ -1,0 +1,109 @@
+// `subdiv sheet IN -o OUT.png`: a contact sheet of one model, rendered headlessly: the
+// control cage, subdivision levels 1-3 with their wireframes, the limit surface coloured
+// by mean curvature (with its colour bar) and a lit presentation render.
+#include "apps/cli/commands.h"
+#include "mesh/mesh_io.h"
+#include "render/env_map.h"
+#include "render/gl_context.h"
+#include "render/renderer.h"
+#include "render/scene_geometry.h"
+
+#include <iostream>
+#include <memory>
+
+namespace subdiv::cli {
+namespace {
+
+struct SheetArgs {
+  std::string input, output, env, camera;
+  int tile = 320;
+};
+
+int run_sheet(const SheetArgs& a) {
+  using namespace subdiv::render;
+  if (lower_extension(a.output) != ".png") throw CliError("-o: the output must be a .png file, got '" + a.output + "'");
+  if (a.tile < 32 || a.tile > 4096) throw CliError("--tile: expected 32..4096 pixels, got " + std::to_string(a.tile));
+  float az = 35, el = 20;
+  if (!a.camera.empty() && std::sscanf(a.camera.c_str(), "%f,%f", &az, &el) != 2)
+    throw CliError("--camera: expected AZ,EL in degrees, got '" + a.camera + "'");
+  Mesh mesh = read_mesh(a.input);
+  EnvMap env;
+  if (!a.env.empty()) env = load_env_map(a.env);
+  std::unique_ptr<HeadlessContext> ctx;
+  try {
+    ctx = std::make_unique<HeadlessContext>();
+  } catch (const GlContextError& e) {
+    throw CliError(e.what());
+  }
+
+  const int cols = 3, rows = 2;
+  Image sheet(cols * a.tile, rows * a.tile);
+  SceneGeometry cage = build_scene(mesh, SceneOptions{0, false, false, CurvatureField::Mean, 0});
+  // Every panel uses the same camera, framed to the cage (which encloses the levels).
+  Bounds frame = cage.surface.bounds();
+  for (const auto& p : cage.cage.positions) frame.min = glm::min(frame.min, p), frame.max = glm::max(frame.max, p);
+  Camera camera = Camera::framed(frame, az, el, 1.0f);
+
+  Renderer r;  // one renderer: shaders compile once, the environment is prefiltered once
+  if (!a.env.empty()) r.set_environment(env);
+  auto panel = [&](int index, const SceneGeometry& g, RenderSettings s, bool cage_lines) {
+    r.set_surface(g.surface);
+    r.set_wire(g.wire);
+    r.set_cage(cage_lines ? g.cage : LineSet{});
+    s.width = s.height = a.tile;
+    r.render(camera, s);
+    sheet.paste(r.read_image(), (index % cols) * a.tile, (index / cols) * a.tile);
+  };
+
+  RenderSettings base;
+  base.shadows.mode = ShadowMode::Pcf;
+  RenderSettings s = base;
+  s.show_cage = true;
+  s.caption = "control cage";
+  panel(0, cage, s, true);
+  for (int level = 1; level <= 3; ++level) {
+    SceneGeometry g = build_scene(mesh, SceneOptions{level, false, false, CurvatureField::Mean, 0});
+    s = base;
+    s.show_wire = level < 3;
+    s.caption = "level " + std::to_string(level);
+    panel(level, g, s, false);
+  }
+  s = base;
+  try {
+    SceneGeometry g = build_scene(mesh, SceneOptions{3, false, true, CurvatureField::Mean, 0});
+    s.shading = Shading::Curvature;
+    s.tone_map.curve = ToneMapCurve::Linear;
+    s.field_label = g.field_label;
+    s.caption = "limit surface, mean curvature";
+    panel(4, g, s, false);
+  } catch (const std::runtime_error& e) {
+    // The exact evaluator may be missing from this build: show the limit positions instead.
+    std::cerr << "subdiv: warning: " << e.what() << "; limit panel without curvature\n";
+    SceneGeometry g = build_scene(mesh, SceneOptions{3, true, false, CurvatureField::Mean, 0});
+    s.caption = "limit positions (no curvature)";
+    panel(4, g, s, false);
+  }
+  s = base;
+  s.shadows.mode = ShadowMode::Pcss;
+  s.shading = a.env.empty() ? Shading::Phong : Shading::Env;
+  s.caption = "presentation";
+  panel(5, build_scene(mesh, SceneOptions{3, true, false, CurvatureField::Mean, 0}), s, false);
+
+  ensure_parent_dir(a.output);
+  write_png(sheet, a.output);
+  return 0;
+}
+
+}  // namespace
+
+SUBDIV_REGISTER_COMMAND(sheet, "sheet", "Contact sheet: cage, levels 1-3, limit curvature, lit render", [](CLI::App& sub) {
+  auto args = std::make_shared<SheetArgs>();
+  sub.add_option("input", args->input, "Input mesh (.obj, .off)")->required();
+  sub.add_option("-o,--output", args->output, "Output image (.png)")->required();
+  sub.add_option("--tile", args->tile, "Panel size in pixels (default 320; the sheet is 3 x 2 panels)");
+  sub.add_option("--env", args->env, "Environment map (.hdr) for the presentation panel");
+  sub.add_option("--camera", args->camera, "Camera azimuth,elevation in degrees (default 35,20)");
+  return [args]() { return run_sheet(*args); };
+});
+
+}  // namespace subdiv::cli

@@ -1,0 +1,165 @@
+// `subdiv tessellate IN (--tolerance T | --grid N) -o OUT.ply|.obj|.off`: a tessellation of
+// the exact limit surface (subdiv/tessellate.h). PLY output carries per-vertex fields:
+// nx ny nz K H k1 k2, principal directions d1x..d2z, and face u v (where each vertex was
+// evaluated). Prints triangles produced and the measured maximum deviation.
+#include "apps/cli/commands.h"
+#include "mesh/mesh_io.h"
+#include "subdiv/limit_eval.h"
+#include "subdiv/tessellate.h"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <memory>
+
+namespace subdiv::cli {
+
+// Shared with cmd_curvature.cpp: options -> TessellateOptions, and the PLY vertex fields.
+TessellateOptions tessellate_options(double tolerance, int grid, bool quads, int max_level, int order) {
+  TessellateOptions o;
+  if (grid > 0) {
+    o.mode = TessMode::Uniform;
+    o.grid = grid;
+  } else {
+    if (!(tolerance > 0) || !std::isfinite(tolerance)) throw CliError("--tolerance must be > 0");
+    o.mode = TessMode::Adaptive;
+    o.tolerance = tolerance;
+  }
+  if (max_level < 1 || max_level > 14) throw CliError("--max-level must be in [1, 14]");
+  if (order < 2 || order > 16) throw CliError("--measure-order must be in [2, 16]");
+  o.max_level = max_level;
+  o.measure_samples = order;
+  o.primitive = quads ? TessPrimitive::Quads : TessPrimitive::Triangles;
+  return o;
+}
+
+// Evaluator tolerance for approximate (boundary, crease) faces: well below the asked one.
+EvalOptions eval_options_for(const Mesh& mesh, const TessellateOptions& o) {
+  EvalOptions e;
+  const double diag = control_bbox_diagonal(mesh);
+  if (o.mode == TessMode::Adaptive && diag > 0) e.tolerance = std::min(e.tolerance, 0.01 * o.tolerance * diag);
+  e.tolerance = std::max(e.tolerance, 1e-13 * std::max(diag, 1.0));
+  return e;
+}
+
+std::vector<PlyScalar> tessellation_fields(const Tessellation& t) {
+  auto clamp_f = [](double x) {  // overflowed curvature: to the float range; NaN (at EVs) kept
+    const double m = std::numeric_limits<float>::max();
+    return std::isnan(x) ? x : std::clamp(x, -m, m);
+  };
+  std::vector<PlyScalar> s;
+  const size_t n = t.n_vertices();
+  auto add = [&](const char* name, bool as_float, auto get) {
+    PlyScalar p{name, std::vector<double>(n), as_float};
+    for (size_t i = 0; i < n; ++i) p.values[i] = get(i);
+    s.push_back(std::move(p));
+  };
+  for (int c = 0; c < 3; ++c) add(c == 0 ? "nx" : c == 1 ? "ny" : "nz", true, [&](size_t i) { return t.normal[i][c]; });
+  add("K", true, [&](size_t i) { return clamp_f(t.K[i]); });
+  add("H", true, [&](size_t i) { return clamp_f(t.H[i]); });
+  add("k1", true, [&](size_t i) { return clamp_f(t.k1[i]); });
+  add("k2", true, [&](size_t i) { return clamp_f(t.k2[i]); });
+  const char* d1[3] = {"d1x", "d1y", "d1z"};
+  const char* d2[3] = {"d2x", "d2y", "d2z"};
+  for (int c = 0; c < 3; ++c) add(d1[c], true, [&](size_t i) { return t.dir1[i][c]; });
+  for (int c = 0; c < 3; ++c) add(d2[c], true, [&](size_t i) { return t.dir2[i][c]; });
+  add("face", false, [&](size_t i) { return double(t.face[i]); });
+  add("u", false, [&](size_t i) { return t.u[i]; });
+  add("v", false, [&](size_t i) { return t.v[i]; });
+  return s;
+}
+
+namespace {
+
+struct TessArgs {
+  std::string input, output;
+  double tolerance = 0;
+  int grid = 0;
+  bool quads = false, binary = false, json = false;
+  int max_level = 10, order = 4;
+};
+
+int run_tessellate(const TessArgs& a) {
+  const std::string ext = lower_extension(a.output);
+  if (ext != ".ply" && ext != ".obj" && ext != ".off") throw CliError(a.output + ": output must be .ply, .obj or .off");
+  const Mesh mesh = read_mesh(a.input);
+  const TessellateOptions o = tessellate_options(a.tolerance, a.grid, a.quads, a.max_level, a.order);
+  const auto t0 = std::chrono::steady_clock::now();
+  const LimitEvaluator eval(mesh, eval_options_for(mesh, o));
+  const Tessellation t = tessellate(mesh, eval, o);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ensure_parent_dir(a.output);
+  WriteOptions w;
+  w.binary = a.binary;
+  if (ext == ".ply") w.vertex_scalars = tessellation_fields(t);
+  write_polygons(t.polygons, a.output, w);
+
+  const auto& d = t.max_deviation;
+  const double rel = t.diagonal > 0 ? d.distance / t.diagonal : 0;
+  std::map<int, int> levels;
+  for (int l : t.face_level)
+    if (l >= 0) ++levels[l];
+  if (a.json) {
+    nlohmann::json j;
+    j["input"] = a.input;
+    j["output"] = a.output;
+    j["mode"] = o.mode == TessMode::Uniform ? "uniform" : "adaptive";
+    j["triangles"] = t.n_triangles();
+    j["polygons"] = t.n_polygons();
+    j["vertices"] = t.n_vertices();
+    j["approximate_vertices"] = t.approximate_vertices;
+    j["bbox_diagonal"] = t.diagonal;
+    j["tolerance"] = o.mode == TessMode::Adaptive ? nlohmann::json(o.tolerance) : nlohmann::json(nullptr);
+    j["tolerance_met"] = t.tolerance_met;
+    j["max_deviation"] = {{"absolute", d.distance}, {"relative", rel}, {"face", d.face}, {"u", d.u}, {"v", d.v}};
+    j["passes"] = t.passes;
+    j["seconds"] = secs;
+    nlohmann::json lv = nlohmann::json::object();
+    for (auto [l, n] : levels) lv[std::to_string(l)] = n;
+    j["face_levels"] = lv;
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::cout << "triangles: " << t.n_triangles() << " (" << t.n_polygons() << " polygons, " << t.n_vertices()
+            << " vertices)\n";
+  std::cout << "max deviation: " << d.distance << " (" << rel << " of the bbox diagonal " << t.diagonal
+            << ") at face " << d.face << " (u, v) = (" << d.u << ", " << d.v << "), measured at order-" << o.measure_samples
+            << " barycentric samples of every triangle\n";
+  if (o.mode == TessMode::Adaptive)
+    std::cout << "tolerance: " << o.tolerance << " (" << t.tolerance << ") " << (t.tolerance_met ? "met" : "NOT met (--max-level reached)")
+              << " after " << t.passes << " pass(es)\n";
+  std::cout << "face levels:";
+  for (auto [l, n] : levels) std::cout << " " << l << ":" << n;
+  std::cout << (o.mode == TessMode::Uniform ? " (grid N)" : " (2^L segments per base edge)") << "\n";
+  std::cout << "approximate vertices: " << t.approximate_vertices << "\n";
+  std::cout << "time: " << secs << " s\n";
+  return 0;
+}
+
+std::function<int()> setup_tessellate(CLI::App& sub) {
+  auto a = std::make_shared<TessArgs>();
+  sub.add_option("input", a->input, "Input mesh (.obj, .off)")->required();
+  auto* tol = sub.add_option("--tolerance", a->tolerance, "Max deviation from the limit surface, relative to the bbox diagonal");
+  auto* grid = sub.add_option("--grid", a->grid, "Uniform N x N grid per face (per n-gon sub-face)")->check(CLI::PositiveNumber);
+  tol->excludes(grid);
+  sub.add_option("-o,--output", a->output, "Output mesh (.ply with fields, .obj, .off)")->required();
+  sub.add_flag("--quads", a->quads, "Keep regular cells as quads (transition cells are triangles)");
+  sub.add_flag("--binary", a->binary, "Binary PLY");
+  sub.add_flag("--json", a->json, "Print a JSON summary");
+  sub.add_option("--max-level", a->max_level, "Adaptive: at most 2^L segments per base edge (1..14)");
+  sub.add_option("--measure-order", a->order, "Barycentric sample order of the deviation check (2..16)");
+  return [a, tol, grid]() {
+    if (tol->count() + grid->count() != 1) throw CliError("give one of --tolerance T or --grid N");
+    return run_tessellate(*a);
+  };
+}
+
+SUBDIV_REGISTER_COMMAND(tessellate, "tessellate", "Tessellate the exact limit surface (uniform or to a tolerance)",
+                        setup_tessellate);
+
+}  // namespace
+}  // namespace subdiv::cli

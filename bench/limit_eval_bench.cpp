@@ -1,0 +1,256 @@
+// Exact limit evaluation (subdiv/limit_eval.h) against OpenSubdiv Bfr in the same process:
+// 1,000,000 random (face, u, v) samples sorted by face, position + first + second
+// derivatives, on a 384- and a 24,576-face quad sphere (cube faces split 8x8 / 64x64 and
+// projected to the sphere: valence-3 EVs at the 8 corners) and on Spot. Also the setup
+// time of both and a multi-threaded (TBB) figure for ours. Both write each face's results
+// into a reused buffer (the consumer, e.g. a tessellator, takes them face by face), so
+// neither run is bound by streaming 1M results to memory.
+//
+//   build/bench/limit_eval_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include "mesh/mesh_io.h"
+#include "subdiv/limit_eval.h"
+
+#include <opensubdiv/bfr/refinerSurfaceFactory.h>
+#include <opensubdiv/bfr/surface.h>
+#include <opensubdiv/far/topologyDescriptor.h>
+#include <opensubdiv/far/topologyRefinerFactory.h>
+
+#include <benchmark/benchmark.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <random>
+
+using namespace subdiv;
+namespace osd = OpenSubdiv;
+namespace Bfr = OpenSubdiv::Bfr;
+
+namespace {
+
+Mesh quad_sphere(int k) {
+  Mesh m;
+  std::map<std::array<int, 3>, PolyMesh::VertexHandle> verts;
+  auto vid = [&](int x, int y, int z) {
+    auto it = verts.find({x, y, z});
+    if (it != verts.end()) return it->second;
+    Vec3 p(2.0 * x / k - 1, 2.0 * y / k - 1, 2.0 * z / k - 1);
+    return verts[{x, y, z}] = m.poly.add_vertex(p.normalized());
+  };
+  for (int axis = 0; axis < 3; ++axis)
+    for (int side = 0; side < 2; ++side)
+      for (int i = 0; i < k; ++i)
+        for (int j = 0; j < k; ++j) {
+          auto P = [&](int a, int b) {
+            int c[3];
+            c[axis] = side ? k : 0;
+            c[(axis + 1) % 3] = a;
+            c[(axis + 2) % 3] = b;
+            return vid(c[0], c[1], c[2]);
+          };
+          if (side)
+            m.poly.add_face(P(i, j), P(i + 1, j), P(i + 1, j + 1), P(i, j + 1));
+          else
+            m.poly.add_face(P(i, j), P(i, j + 1), P(i + 1, j + 1), P(i + 1, j));
+        }
+  m.sync_tags();
+  return m;
+}
+
+struct Case {
+  Mesh mesh;
+  std::unique_ptr<LimitEvaluator> eval;
+  std::vector<int> face_begin;  // samples of face f: [face_begin[f], face_begin[f+1])
+  std::vector<double> uv;       // 2 per sample
+  std::unique_ptr<osd::Far::TopologyRefiner> refiner;
+  std::vector<double> points;
+  int n_samples() const { return static_cast<int>(uv.size() / 2); }
+  int max_per_face() const {
+    int m = 0;
+    for (size_t f = 0; f + 1 < face_begin.size(); ++f) m = std::max(m, face_begin[f + 1] - face_begin[f]);
+    return m;
+  }
+};
+
+std::unique_ptr<osd::Far::TopologyRefiner> far_refiner(const Mesh& m) {
+  std::vector<int> counts, verts;
+  for (auto f : m.poly.faces()) {
+    int n = 0;
+    for (auto v : m.poly.fv_ccw_range(f)) verts.push_back(v.idx()), ++n;
+    counts.push_back(n);
+  }
+  osd::Far::TopologyDescriptor desc;
+  desc.numVertices = static_cast<int>(m.n_vertices());
+  desc.numFaces = static_cast<int>(counts.size());
+  desc.numVertsPerFace = counts.data();
+  desc.vertIndicesPerFace = verts.data();
+  osd::Sdc::Options sdc;
+  sdc.SetVtxBoundaryInterpolation(osd::Sdc::Options::VTX_BOUNDARY_EDGE_ONLY);
+  using Factory = osd::Far::TopologyRefinerFactory<osd::Far::TopologyDescriptor>;
+  return std::unique_ptr<osd::Far::TopologyRefiner>(Factory::Create(desc, Factory::Options(osd::Sdc::SCHEME_CATMARK, sdc)));
+}
+
+Case& get_case(int which) {
+  static std::map<int, std::unique_ptr<Case>> cases;
+  auto& c = cases[which];
+  if (c) return *c;
+  c = std::make_unique<Case>();
+  c->mesh = which == 0 ? quad_sphere(8) : which == 1 ? quad_sphere(64)
+                                                     : read_mesh(std::string(SUBDIV_SHARED_DIR) + "/models/meshes/spot_control_mesh.obj");
+  c->eval = std::make_unique<LimitEvaluator>(c->mesh);
+  c->refiner = far_refiner(c->mesh);
+  for (auto v : c->mesh.poly.vertices())
+    for (int k = 0; k < 3; ++k) c->points.push_back(c->mesh.poly.point(v)[k]);
+  // 1M random samples, uniform over faces and over each face's domain, sorted by face.
+  const int F = c->eval->n_faces(), S = 1000000;
+  std::mt19937 rng(42);
+  std::uniform_int_distribution<int> face(0, F - 1);
+  std::uniform_real_distribution<double> U(0, 1);
+  std::vector<int> fs(S);
+  for (int& f : fs) f = face(rng);
+  std::sort(fs.begin(), fs.end());
+  c->face_begin.assign(F + 1, 0);
+  for (int f : fs) ++c->face_begin[f + 1];
+  for (int f = 0; f < F; ++f) c->face_begin[f + 1] += c->face_begin[f];
+  for (int f : fs) {
+    const int n = c->eval->face_size(f);
+    if (n == 4) {
+      c->uv.push_back(U(rng));
+      c->uv.push_back(U(rng));
+    } else {
+      const int udim = n < 10 ? 2 + (n > 4) : 1 + static_cast<int>(std::sqrt(float(n - 1)));
+      const int k = std::uniform_int_distribution<int>(0, n - 1)(rng);
+      c->uv.push_back(k % udim + 0.5 * U(rng));
+      c->uv.push_back(k / udim + 0.5 * U(rng));
+    }
+  }
+  return *c;
+}
+
+const char* kNames[3] = {"sphere384", "sphere24576", "spot"};
+
+void BM_OursEval(benchmark::State& state) {
+  Case& c = get_case(static_cast<int>(state.range(0)));
+  std::vector<LimitPoint> out(c.max_per_face());
+  for (auto _ : state) {
+    for (int f = 0; f + 1 < static_cast<int>(c.face_begin.size()); ++f) {
+      const int b = c.face_begin[f], n = c.face_begin[f + 1] - b;
+      if (n) c.eval->evaluate(f, &c.uv[2 * b], n, out.data());
+      benchmark::DoNotOptimize(out.data());
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * c.n_samples());
+  state.SetLabel(kNames[state.range(0)]);
+}
+
+void BM_OursEvalTBB(benchmark::State& state) {
+  Case& c = get_case(static_cast<int>(state.range(0)));
+  const int F = static_cast<int>(c.face_begin.size()) - 1;
+  tbb::enumerable_thread_specific<std::vector<LimitPoint>> buffers(std::vector<LimitPoint>(c.max_per_face()));
+  for (auto _ : state) {
+    tbb::parallel_for(0, F, [&](int f) {
+      const int b = c.face_begin[f], n = c.face_begin[f + 1] - b;
+      auto& out = buffers.local();
+      if (n) c.eval->evaluate(f, &c.uv[2 * b], n, out.data());
+      benchmark::DoNotOptimize(out.data());
+    });
+  }
+  state.SetItemsProcessed(state.iterations() * c.n_samples());
+  state.SetLabel(kNames[state.range(0)]);
+}
+
+// Bfr as its tutorials use it: per face, build the Surface and its patch points, then
+// evaluate that face's samples (caching off; default approximation levels).
+void BM_BfrEval(benchmark::State& state) {
+  Case& c = get_case(static_cast<int>(state.range(0)));
+  Bfr::SurfaceFactory::Options o;
+  o.EnableCaching(false);
+  Bfr::RefinerSurfaceFactory<> factory(*c.refiner, o);
+  std::vector<double> out(c.max_per_face() * 18);
+  Bfr::Surface<double> s;
+  std::vector<double> pp;
+  for (auto _ : state) {
+    for (int f = 0; f + 1 < static_cast<int>(c.face_begin.size()); ++f) {
+      const int b = c.face_begin[f], n = c.face_begin[f + 1] - b;
+      if (!n) continue;
+      factory.InitVertexSurface(f, &s);
+      pp.resize(3 * s.GetNumPatchPoints());
+      s.PreparePatchPoints(c.points.data(), 3, pp.data(), 3);
+      for (int i = b; i < b + n; ++i) {
+        double* o18 = &out[18 * (i - b)];
+        s.Evaluate(&c.uv[2 * i], pp.data(), 3, o18, o18 + 3, o18 + 6, o18 + 9, o18 + 12, o18 + 15);
+      }
+      benchmark::DoNotOptimize(out.data());
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * c.n_samples());
+  state.SetLabel(kNames[state.range(0)]);
+}
+
+// Bfr with every face's Surface and patch points prepared beforehand (evaluation only).
+void BM_BfrEvalPrebuilt(benchmark::State& state) {
+  Case& c = get_case(static_cast<int>(state.range(0)));
+  Bfr::SurfaceFactory::Options o;
+  o.EnableCaching(false);
+  Bfr::RefinerSurfaceFactory<> factory(*c.refiner, o);
+  const int F = static_cast<int>(c.face_begin.size()) - 1;
+  std::vector<Bfr::Surface<double>> surf(F);
+  std::vector<std::vector<double>> pp(F);
+  for (int f = 0; f < F; ++f) {
+    factory.InitVertexSurface(f, &surf[f]);
+    pp[f].resize(3 * surf[f].GetNumPatchPoints());
+    surf[f].PreparePatchPoints(c.points.data(), 3, pp[f].data(), 3);
+  }
+  std::vector<double> out(c.max_per_face() * 18);
+  for (auto _ : state) {
+    for (int f = 0; f < F; ++f) {
+      for (int i = c.face_begin[f]; i < c.face_begin[f + 1]; ++i) {
+        double* o18 = &out[18 * (i - c.face_begin[f])];
+        surf[f].Evaluate(&c.uv[2 * i], pp[f].data(), 3, o18, o18 + 3, o18 + 6, o18 + 9, o18 + 12, o18 + 15);
+      }
+      benchmark::DoNotOptimize(out.data());
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * c.n_samples());
+  state.SetLabel(kNames[state.range(0)]);
+}
+
+void BM_OursSetup(benchmark::State& state) {
+  Case& c = get_case(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    LimitEvaluator e(c.mesh);
+    benchmark::DoNotOptimize(&e);
+  }
+  state.SetLabel(kNames[state.range(0)]);
+}
+
+void BM_BfrSetupAllFaces(benchmark::State& state) {
+  Case& c = get_case(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    Bfr::SurfaceFactory::Options o;
+    o.EnableCaching(false);
+    Bfr::RefinerSurfaceFactory<> factory(*c.refiner, o);
+    Bfr::Surface<double> s;
+    std::vector<double> pp;
+    for (int f = 0; f < c.eval->n_faces(); ++f) {
+      factory.InitVertexSurface(f, &s);
+      pp.resize(3 * s.GetNumPatchPoints());
+      s.PreparePatchPoints(c.points.data(), 3, pp.data(), 3);
+      benchmark::DoNotOptimize(pp.data());
+    }
+  }
+  state.SetLabel(kNames[state.range(0)]);
+}
+
+}  // namespace
+
+BENCHMARK(BM_OursEval)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BfrEval)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BfrEvalPrebuilt)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OursEvalTBB)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_OursSetup)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BfrSetupAllFaces)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+BENCHMARK_MAIN();

@@ -1,0 +1,124 @@
+// renderer: draws a scene (object surface, optional cage and wireframe overlays, a ground
+// disc that receives the key light's shadows, a background) with one shading module into
+// offscreen framebuffers: multisampled linear HDR -> resolve -> exposure + tone map + sRGB
+// into 8-bit -> 2D overlays (colour bar, labels). The same code serves the headless EGL
+// front end (read_image) and GLFW windows (blit_to). Needs a current OpenGL 4.5 context.
+//
+// Work is only redone when its inputs change: the shadow map when light, geometry or map
+// size change; the environment's cube map, prefiltering and SH only in set_environment().
+#pragma once
+
+#include "render/camera.h"
+#include "render/colormap.h"
+#include "render/env_lighting.h"
+#include "render/image.h"
+#include "render/shadow_map.h"
+#include "render/surface_mesh.h"
+#include "render/tone_map.h"
+
+#include <glm/glm.hpp>
+
+#include <map>
+#include <memory>
+#include <string>
+
+namespace subdiv::render {
+
+class ShadingModule;
+class Overlay;
+class CurvatureShading;
+
+enum class Shading { Phong, Curvature, Env, Mirror };
+
+struct RenderSettings {
+  int width = 512, height = 512;
+  int samples = 4;  // MSAA samples (clamped to what the driver offers; 1 = off)
+  Shading shading = Shading::Phong;
+  ShadowSettings shadows;
+  bool show_cage = false, show_wire = false, show_ground = true;
+  bool show_background_env = true;  // env background when a map is loaded (not for curvature)
+  // Key light: direction from azimuth / elevation (degrees, same convention as Camera).
+  float light_azimuth_deg = -35.0f, light_elevation_deg = 55.0f;
+  float light_intensity = 2.5f;  // irradiance at normal incidence (linear)
+  float env_rotation_deg = 0.0f, env_intensity = 1.0f;
+  glm::vec3 albedo{0.60f, 0.50f, 0.40f};  // linear
+  float roughness = 0.45f;
+  glm::vec3 ground_albedo{0.35f, 0.35f, 0.35f};
+  ToneMapSettings tone_map;
+  // Curvature shading: colour map and range (auto: robust range of the field when min == max).
+  ColorMap color_map = ColorMap::Diverging;
+  FieldRange field_range{0.0f, 0.0f};
+  bool show_color_bar = true;
+  std::string field_label = "field";
+  std::string caption;  // optional text at the top left
+
+  glm::vec3 to_light() const;
+};
+
+// Per-pixel result of the shadow probe pass (see Renderer::probe_ground_shadows).
+struct ShadowProbe {
+  int width = 0, height = 0;
+  std::vector<glm::vec4> pixels;  // row 0 = top; xyz world position, w as below
+  static constexpr float kObject = -1.0f, kBackground = -2.0f;  // else w = visibility in [0,1]
+};
+
+class Renderer {
+ public:
+  Renderer();
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  void set_surface(const SurfaceMesh& surface);  // also places the ground under it
+  void set_cage(const LineSet& cage);
+  void set_wire(const LineSet& wire);
+  void set_environment(const EnvMap& map, const EnvLightingOptions& opts = {});
+  bool has_environment() const { return env_.loaded(); }
+  const EnvLighting& environment() const { return env_; }
+
+  void render(const Camera& camera, const RenderSettings& s);
+  Image read_image() const;      // last frame, 8-bit sRGB
+  FloatImage read_hdr() const;   // last frame, linear HDR before exposure and tone map
+  // Copies the last frame into framebuffer `fbo` (0 = window) of size w x h.
+  void blit_to(unsigned fbo, int w, int h) const;
+
+  // One sample a pixel, no MSAA: where the ground is seen, its world position and the key
+  // light's visibility by the shadow map (s.shadows.mode decides the filter).
+  ShadowProbe probe_ground_shadows(const Camera& camera, const RenderSettings& s);
+
+  // What the camera should frame: the surface and, once set, the cage.
+  const Bounds& bounds() const { return frame_bounds_; }
+  const Bounds& surface_bounds() const { return bounds_; }
+  const SurfaceMesh& surface() const { return surface_; }
+  FieldRange auto_field_range() const;  // robust symmetric range of the surface's field
+  int shadow_map_redraws() const { return shadow_.redraw_count(); }
+  int environment_loads() const { return env_.load_count(); }
+  size_t n_triangles() const { return surface_.n_triangles(); }
+
+ private:
+  struct Targets;
+  ShaderProgram& program_for(Shading s);
+  void ensure_targets(int w, int h, int samples);
+  void update_shadow_map(const RenderSettings& s);
+  void set_common(ShaderProgram& p, const Camera& camera, const RenderSettings& s, float aspect);
+  Bounds ground_bounds() const;
+  void place_ground(const Bounds& b);
+
+  SurfaceMesh surface_;
+  Bounds bounds_, frame_bounds_;
+  GpuMesh surface_gpu_, ground_gpu_, cage_gpu_, wire_gpu_;
+  unsigned surface_version_ = 0;
+  glm::vec3 ground_center_{0.0f};
+  float ground_radius_ = 1.0f;
+  ShadowMap shadow_;
+  EnvLighting env_;
+  ToneMapPass tone_map_;
+  std::unique_ptr<Overlay> overlay_;
+  std::map<Shading, std::unique_ptr<ShadingModule>> modules_;
+  std::map<Shading, ShaderProgram> programs_;
+  ShaderProgram background_, lines_, probe_;
+  unsigned empty_vao_ = 0;
+  std::unique_ptr<Targets> targets_;
+};
+
+}  // namespace subdiv::render

@@ -1,0 +1,40 @@
+// surface_mesh: what the GPU draws, built on the CPU from a polygon mesh.
+//
+// Triangles (polygons fanned from their first vertex; hole faces skipped) with smooth
+// area-weighted vertex normals and an optional per-vertex scalar field (curvature), and
+// line sets for the cage / wireframe overlays (each polygon edge once).
+#pragma once
+
+#include "mesh/mesh.h"
+#include "render/camera.h"
+
+#include <glm/glm.hpp>
+
+#include <cstdint>
+#include <vector>
+
+namespace subdiv::render {
+
+struct SurfaceMesh {
+  std::vector<glm::vec3> positions;
+  std::vector<glm::vec3> normals;
+  std::vector<float> field;                // empty, or one value per vertex
+  std::vector<std::uint32_t> triangles;    // 3 indices each
+
+  size_t n_triangles() const { return triangles.size() / 3; }
+  Bounds bounds() const;
+};
+
+struct LineSet {
+  std::vector<glm::vec3> positions;
+  std::vector<std::uint32_t> segments;  // 2 indices each
+};
+
+// Triangulate `polys` (holes listed in polys.holes are skipped) and compute vertex normals.
+SurfaceMesh triangulate(const Polygons& polys);
+// Recompute smooth area-weighted vertex normals of `m` from its triangles.
+void compute_vertex_normals(SurfaceMesh& m);
+// Every edge of every (non-hole) polygon once.
+LineSet polygon_edges(const Polygons& polys);
+
+}  // namespace subdiv::render

@@ -1,0 +1,95 @@
+// tessellate: a triangle (or quad) mesh of the Catmull-Clark limit surface, every vertex
+// evaluated exactly on it (LimitEvaluator) with its normal, curvatures and principal
+// directions (differential.h) and the (face, u, v) it came from.
+//
+// Domain: each base quad is one patch in its (u, v); an n-gon is n patches, Bfr's quad
+// sub-faces (sub-face k has corner k at local (0,0), the midpoint of edge k at (1,0), the
+// face centre at (1,1), the midpoint of edge k-1 at (0,1)). A patch is an r x r grid.
+//
+// Modes:
+//   Uniform   every patch an N x N grid.
+//   Adaptive  each base face f gets an edge level L_f (2^L_f segments per base edge; quad
+//             patches 2^L, n-gon sub-faces 2^(L-1)): chosen from the measured deviation of
+//             candidate grids, then the finished tessellation is measured densely and faces
+//             whose triangles still deviate more than the tolerance go one level up, until
+//             none does (or max_level is reached; the result says the measured maximum).
+// Crack-free joins: a base edge is sampled once, at the finer of its two faces' rates (a
+// power-of-two multiple of the coarser); its sample points are vertices shared by both
+// faces, evaluated once from one owning face, so positions are bitwise equal. A grid cell
+// next to a finer side becomes a fan around a new vertex at the cell centre (transition
+// cell), so there are no T-junctions. Hole faces are omitted.
+#pragma once
+
+#include "mesh/mesh.h"
+#include "subdiv/limit_eval.h"
+
+#include <array>
+#include <vector>
+
+namespace subdiv {
+
+enum class TessMode { Uniform, Adaptive };
+enum class TessPrimitive { Triangles, Quads };  // Quads: regular cells stay quads
+
+struct TessellateOptions {
+  TessMode mode = TessMode::Adaptive;
+  int grid = 8;              // Uniform: N x N per quad face (per n-gon sub-face)
+  double tolerance = 1e-3;   // Adaptive: max deviation, relative to the control bbox diagonal
+  int max_level = 10;        // Adaptive: at most 2^max_level segments per base edge
+  int max_passes = 8;        // Adaptive: measure-and-raise passes after the initial choice
+  int measure_samples = 4;   // dense check: barycentric lattice of this order per triangle
+                             // (Uniform: 0 skips the check; Adaptive: at least 2)
+  TessPrimitive primitive = TessPrimitive::Triangles;
+  bool fields = true;        // compute normals, curvatures and directions at the vertices
+};
+
+// Where a deviation was measured: base face, its (u, v) and the distance there.
+struct DeviationSample {
+  double distance = 0;
+  int face = -1;
+  double u = 0, v = 0;
+};
+
+struct Tessellation {
+  Polygons polygons;  // points on the limit surface; triangles (and quads in Quads mode)
+  // Per vertex: where it was evaluated (base face, Bfr (u, v)) and what was found there.
+  std::vector<int> face;
+  std::vector<double> u, v;
+  std::vector<Vec3> normal, dir1, dir2;     // unit; dir* NaN at an EV
+  std::vector<double> K, H, k1, k2;         // NaN where undefined (at an EV)
+  std::vector<char> at_ev, overflow;        // curvature undefined / saturated (clamped to +-inf)
+  std::vector<char> approximate;            // evaluated approximately (LimitPoint::exact false)
+  int approximate_vertices = 0;
+  // Per output polygon: its base face and, per corner (parallel to face_vertices), the
+  // corner's (u, v) in that face (a shared vertex may have been evaluated from another face).
+  std::vector<int> polygon_face;
+  std::vector<std::array<double, 2>> corner_uv;
+  std::vector<int> face_level;  // per base face: Uniform: N; Adaptive: L_f; -1 for holes
+  double diagonal = 0;          // control bounding-box diagonal
+  double tolerance = 0;         // absolute tolerance asked (Adaptive), 0 for Uniform
+  DeviationSample max_deviation;  // measured by measure_deviation (absolute)
+  int passes = 0;               // Adaptive: measure-and-raise passes done
+  bool tolerance_met = true;    // Adaptive: false when max_level stopped the refinement
+
+  size_t n_vertices() const { return polygons.points.size(); }
+  size_t n_polygons() const { return polygons.n_faces(); }
+  size_t n_triangles() const;  // quads count as two
+};
+
+// Throws EvalError (one line) for bad options (grid < 1, tolerance <= 0 ...).
+Tessellation tessellate(const Mesh& mesh, const LimitEvaluator& eval, const TessellateOptions& opts = {});
+
+// Dense check: per output triangle (quads as two), the limit surface at the barycentric
+// lattice points of order `order` (excluding the corners) against the flat triangle;
+// returns the largest point-to-triangle distance, and fills per_polygon (if given) with each
+// polygon's largest. Parallel (TBB).
+DeviationSample measure_deviation(const Tessellation& t, const LimitEvaluator& eval, int order,
+                                  std::vector<double>* per_polygon = nullptr);
+
+// Distance from p to the triangle (a, b, c) (closest point, Ericson 5.1.5).
+double point_triangle_distance(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
+
+// Diagonal of the bounding box of the mesh's control points.
+double control_bbox_diagonal(const Mesh& mesh);
+
+}  // namespace subdiv

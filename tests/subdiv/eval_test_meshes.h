@@ -1,0 +1,195 @@
+// Small closed meshes for the limit-evaluation tests, and their OpenSubdiv Far refiner.
+#pragma once
+
+#include "mesh/mesh.h"
+
+#include <opensubdiv/far/primvarRefiner.h>
+#include <opensubdiv/far/topologyDescriptor.h>
+#include <opensubdiv/far/topologyRefinerFactory.h>
+
+#include <cmath>
+#include <memory>
+#include <random>
+#include <vector>
+
+namespace subdiv::test {
+
+inline Mesh make_mesh(const std::vector<Vec3>& pts, const std::vector<std::vector<int>>& faces) {
+  Mesh m;
+  std::vector<PolyMesh::VertexHandle> vh;
+  for (const Vec3& p : pts) vh.push_back(m.poly.add_vertex(p));
+  for (const auto& f : faces) {
+    std::vector<PolyMesh::VertexHandle> fv;
+    for (int i : f) fv.push_back(vh[i]);
+    m.poly.add_face(fv);
+  }
+  m.sync_tags();
+  return m;
+}
+
+// Cube with each face split k x k, projected to the unit sphere (EVs of valence 3 at the
+// 8 cube corners), with a little deterministic jitter.
+inline Mesh quad_sphere(int k, double jitter = 0.0) {
+  std::vector<Vec3> pts;
+  std::vector<std::vector<int>> faces;
+  std::vector<std::vector<int>> grid;
+  auto key = [&](int x, int y, int z) { return (x * (k + 1) + y) * (k + 1) + z; };
+  std::vector<int> index((k + 1) * (k + 1) * (k + 1), -1);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> J(-jitter, jitter);
+  auto vid = [&](int x, int y, int z) {
+    int& id = index[key(x, y, z)];
+    if (id < 0) {
+      Vec3 p(2.0 * x / k - 1, 2.0 * y / k - 1, 2.0 * z / k - 1);
+      p.normalize();
+      if (jitter > 0) p += Vec3(J(rng), J(rng), J(rng));
+      id = static_cast<int>(pts.size());
+      pts.push_back(p);
+    }
+    return id;
+  };
+  // Six faces, counter-clockwise seen from outside.
+  for (int axis = 0; axis < 3; ++axis)
+    for (int side = 0; side < 2; ++side)
+      for (int i = 0; i < k; ++i)
+        for (int j = 0; j < k; ++j) {
+          auto P = [&](int a, int b) {
+            int c[3];
+            c[axis] = side ? k : 0;
+            c[(axis + 1) % 3] = a;
+            c[(axis + 2) % 3] = b;
+            return vid(c[0], c[1], c[2]);
+          };
+          if (side)
+            faces.push_back({P(i, j), P(i + 1, j), P(i + 1, j + 1), P(i, j + 1)});
+          else
+            faces.push_back({P(i, j), P(i, j + 1), P(i + 1, j + 1), P(i + 1, j)});
+        }
+  return make_mesh(pts, faces);
+}
+
+// N-gonal prism: N side quads and two N-gon caps (EVs after one step), jittered.
+inline Mesh prism(int N, double jitter = 0.05) {
+  std::vector<Vec3> pts;
+  std::vector<std::vector<int>> faces;
+  std::mt19937 rng(N);
+  std::uniform_real_distribution<double> J(-jitter, jitter);
+  for (int z = 0; z < 2; ++z)
+    for (int i = 0; i < N; ++i) {
+      const double a = 2 * M_PI * i / N;
+      pts.push_back(Vec3(std::cos(a) + J(rng), std::sin(a) + J(rng), (z ? 1.0 : -1.0) + J(rng)));
+    }
+  for (int i = 0; i < N; ++i) faces.push_back({i, (i + 1) % N, N + (i + 1) % N, N + i});
+  std::vector<int> top, bottom;
+  for (int i = 0; i < N; ++i) {
+    top.push_back(N + i);
+    bottom.push_back(N - 1 - i);
+  }
+  faces.push_back(top);
+  faces.push_back(bottom);
+  return make_mesh(pts, faces);
+}
+
+namespace osd = OpenSubdiv;
+
+inline std::unique_ptr<osd::Far::TopologyRefiner> far_refiner(const Mesh& m) {
+  std::vector<int> counts, verts;
+  for (auto f : m.poly.faces()) {
+    int n = 0;
+    for (auto v : m.poly.fv_ccw_range(f)) {
+      verts.push_back(v.idx());
+      ++n;
+    }
+    counts.push_back(n);
+  }
+  osd::Far::TopologyDescriptor desc;
+  desc.numVertices = static_cast<int>(m.n_vertices());
+  desc.numFaces = static_cast<int>(counts.size());
+  desc.numVertsPerFace = counts.data();
+  desc.vertIndicesPerFace = verts.data();
+  // Tags: creases, corners, holes, boundary interpolation, crease method.
+  std::vector<int> crease_pairs, corner_verts, holes;
+  std::vector<float> crease_w, corner_w;
+  for (auto e : m.poly.edges())
+    if (e.idx() < static_cast<int>(m.edge_sharpness.size()) && m.edge_sharpness[e.idx()] > 0) {
+      auto h = m.poly.halfedge_handle(e, 0);
+      crease_pairs.push_back(m.poly.from_vertex_handle(h).idx());
+      crease_pairs.push_back(m.poly.to_vertex_handle(h).idx());
+      crease_w.push_back(static_cast<float>(m.edge_sharpness[e.idx()]));
+    }
+  for (size_t v = 0; v < m.vertex_sharpness.size(); ++v)
+    if (m.vertex_sharpness[v] > 0) {
+      corner_verts.push_back(static_cast<int>(v));
+      corner_w.push_back(static_cast<float>(m.vertex_sharpness[v]));
+    }
+  for (size_t f = 0; f < m.face_hole.size(); ++f)
+    if (m.face_hole[f]) holes.push_back(static_cast<int>(f));
+  desc.numCreases = static_cast<int>(crease_w.size());
+  desc.creaseVertexIndexPairs = crease_pairs.data();
+  desc.creaseWeights = crease_w.data();
+  desc.numCorners = static_cast<int>(corner_w.size());
+  desc.cornerVertexIndices = corner_verts.data();
+  desc.cornerWeights = corner_w.data();
+  desc.numHoles = static_cast<int>(holes.size());
+  desc.holeIndices = holes.data();
+  osd::Sdc::Options sdc;
+  sdc.SetVtxBoundaryInterpolation(m.boundary == BoundaryInterpolation::None ? osd::Sdc::Options::VTX_BOUNDARY_NONE
+                                  : m.boundary == BoundaryInterpolation::EdgeAndCorner
+                                      ? osd::Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER
+                                      : osd::Sdc::Options::VTX_BOUNDARY_EDGE_ONLY);
+  sdc.SetCreasingMethod(m.crease_method == CreaseMethod::Chaikin ? osd::Sdc::Options::CREASE_CHAIKIN
+                                                                 : osd::Sdc::Options::CREASE_UNIFORM);
+  sdc.SetTriangleSubdivision(m.triangle_subdivision == TriangleSubdivision::Smooth ? osd::Sdc::Options::TRI_SUB_SMOOTH
+                                                                                   : osd::Sdc::Options::TRI_SUB_CATMARK);
+  using Factory = osd::Far::TopologyRefinerFactory<osd::Far::TopologyDescriptor>;
+  return std::unique_ptr<osd::Far::TopologyRefiner>(
+      Factory::Create(desc, Factory::Options(osd::Sdc::SCHEME_CATMARK, sdc)));
+}
+
+struct FarPoint {
+  double p[3];
+  void Clear() { p[0] = p[1] = p[2] = 0; }
+  void AddWithWeight(const FarPoint& s, double w) {
+    p[0] += w * s.p[0];
+    p[1] += w * s.p[1];
+    p[2] += w * s.p[2];
+  }
+};
+
+// Limit positions and tangents of the vertices of Far's uniform level `level`.
+struct FarLimit {
+  std::vector<Vec3> P, T1, T2;
+  // Far orders child vertices from parent vertices first (UniformOptions default), so the
+  // child of base vertex v is vertex v of every level.
+};
+inline FarLimit far_limit(const Mesh& m, int level) {
+  auto refiner = far_refiner(m);
+  osd::Far::TopologyRefiner::UniformOptions uo(level);
+  uo.fullTopologyInLastLevel = true;  // Limit() needs it
+  refiner->RefineUniform(uo);
+  std::vector<FarPoint> buf(refiner->GetNumVerticesTotal());
+  int i = 0;
+  for (auto v : m.poly.vertices()) {
+    const Vec3& p = m.poly.point(v);
+    buf[i++] = FarPoint{{p[0], p[1], p[2]}};
+  }
+  osd::Far::PrimvarRefinerReal<double> primvar(*refiner);
+  FarPoint* src = buf.data();
+  for (int l = 1; l <= level; ++l) {
+    FarPoint* dst = src + refiner->GetLevel(l - 1).GetNumVertices();
+    primvar.Interpolate(l, src, dst);
+    src = dst;
+  }
+  const int n = refiner->GetLevel(level).GetNumVertices();
+  std::vector<FarPoint> P(n), T1(n), T2(n);
+  primvar.Limit(src, P, T1, T2);
+  FarLimit out;
+  for (int k = 0; k < n; ++k) {
+    out.P.push_back(Vec3(P[k].p[0], P[k].p[1], P[k].p[2]));
+    out.T1.push_back(Vec3(T1[k].p[0], T1[k].p[1], T1[k].p[2]));
+    out.T2.push_back(Vec3(T2[k].p[0], T2[k].p[1], T2[k].p[2]));
+  }
+  return out;
+}
+
+}  // namespace subdiv::test

@@ -1,0 +1,273 @@
+// Limit-surface tessellation (subdiv/tessellate.h): vertices exactly on the limit surface,
+// shared vertices consistent from both faces, watertight results with the input's Euler
+// characteristic, adaptive tolerance met by an independent dense sampling of the surface.
+#include "mesh/mesh_io.h"
+#include "subdiv/differential.h"
+#include "subdiv/limit_eval.h"
+#include "subdiv/tessellate.h"
+#include "test_paths.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <set>
+
+namespace subdiv {
+namespace {
+
+Mesh load(const std::string& path) { return read_mesh(path); }
+
+Vec3 point(const Tessellation& t, int i) {
+  const auto& p = t.polygons.points[i];
+  return Vec3(p[0], p[1], p[2]);
+}
+
+int euler(const Mesh& m) {
+  int f = 0;
+  for (auto fh : m.poly.faces()) f += !(fh.idx() < int(m.face_hole.size()) && m.face_hole[fh.idx()]);
+  return int(m.n_vertices()) - int(m.n_edges()) + f;
+}
+
+// Every directed edge once and every undirected edge twice (closed inputs), or, with
+// open_ok, once on the border of a base face's domain (the rim of a hole); returns V - E + F.
+int check_watertight(const Tessellation& t, const std::string& what, bool open_ok = false) {
+  const Polygons& P = t.polygons;
+  std::set<std::pair<int, int>> directed;
+  std::map<std::pair<int, int>, int> undirected;
+  std::set<int> used;
+  for (size_t f = 0; f < P.n_faces(); ++f) {
+    const int o = P.face_offsets[f], n = P.face_size(f);
+    for (int k = 0; k < n; ++k) {
+      const int a = P.face_vertices[o + k], b = P.face_vertices[o + (k + 1) % n];
+      EXPECT_NE(a, b) << what;
+      EXPECT_TRUE(directed.insert({a, b}).second) << what << ": directed edge twice " << a << "-" << b;
+      ++undirected[{std::min(a, b), std::max(a, b)}];
+      used.insert(a);
+    }
+  }
+  int bad = 0;
+  auto on_rim = [&](int i) {
+    const double u = t.u[i], v = t.v[i];
+    return u == std::floor(u) || v == std::floor(v) || u == std::floor(u) + 0.5 || v == std::floor(v) + 0.5;
+  };
+  for (auto& [e, c] : undirected) bad += c != 2 && !(open_ok && c == 1 && on_rim(e.first) && on_rim(e.second));
+  EXPECT_EQ(bad, 0) << what << ": edges without exactly two faces (cracks or T-junctions)";
+  EXPECT_EQ(used.size(), P.points.size()) << what << ": unused vertices";
+  return int(P.points.size()) - int(undirected.size()) + int(P.n_faces());
+}
+
+// Every vertex equals an independent evaluation at its (face, u, v); every polygon corner,
+// evaluated from the polygon's own face at its corner (u, v), is the same point (up to the
+// rounding of two evaluations), so edge vertices shared between faces are consistent.
+void check_on_surface(const Mesh& mesh, const LimitEvaluator& eval, const Tessellation& t, const std::string& what) {
+  const double diag = control_bbox_diagonal(mesh);
+  double worst = 0, worst_corner = 0, worst_normal = 0;
+  for (size_t i = 0; i < t.n_vertices(); ++i) {
+    const LimitPoint p = eval.evaluate(t.face[i], t.u[i], t.v[i]);
+    worst = std::max(worst, (p.P - point(t, int(i))).norm());
+    const Differential d = differential(p);
+    worst_normal = std::max(worst_normal, (d.normal - t.normal[i]).norm());
+    if (!d.undefined_at_ev) {
+      EXPECT_EQ(d.H, t.H[i]);
+      EXPECT_EQ(d.K, t.K[i]);
+    }
+  }
+  const Polygons& P = t.polygons;
+  for (size_t c = 0; c < P.face_vertices.size(); ++c) {
+    const int f = t.polygon_face[std::upper_bound(P.face_offsets.begin(), P.face_offsets.end(), int(c)) -
+                                 P.face_offsets.begin() - 1];
+    const Vec3 q = eval.evaluate(f, t.corner_uv[c][0], t.corner_uv[c][1]).P;
+    worst_corner = std::max(worst_corner, (q - point(t, P.face_vertices[c])).norm());
+  }
+  EXPECT_LE(worst, 1e-12) << what;
+  EXPECT_LE(worst_normal, 1e-12) << what;
+  EXPECT_LE(worst_corner, 1e-9 * diag) << what << ": a shared vertex is not the same point from its other face";
+}
+
+// Independent check of the tolerance: the limit surface sampled on a dense grid in each
+// base face (offset from the tessellation's parameter lines) against the nearest triangle
+// of that face's output. Returns the largest distance.
+double dense_distance(const Mesh& mesh, const LimitEvaluator& eval, const Tessellation& t, int per_patch) {
+  const Polygons& P = t.polygons;
+  std::vector<std::vector<int>> by_face(mesh.n_faces());
+  for (size_t p = 0; p < P.n_faces(); ++p) by_face[t.polygon_face[p]].push_back(int(p));
+  double worst = 0;
+  for (int f = 0; f < int(mesh.n_faces()); ++f) {
+    if (by_face[f].empty()) continue;
+    const int n = eval.face_size(f);
+    std::vector<std::array<double, 2>> uvs;
+    for (int j = 0; j < per_patch; ++j)
+      for (int i = 0; i < per_patch; ++i) {
+        const double s = (i + 0.2 + 0.6 * ((i * 7 + j * 3) % 5) / 4.0) / per_patch;
+        const double r = (j + 0.2 + 0.6 * ((i * 3 + j * 5) % 7) / 6.0) / per_patch;
+        if (n == 4) {
+          uvs.push_back({s, r});
+        } else {
+          const int udim = n < 10 ? 2 + (n > 4) : 1 + int(std::sqrt(float(n - 1)));
+          for (int k = 0; k < n; ++k) uvs.push_back({k % udim + 0.5 * s, k / udim + 0.5 * r});
+        }
+      }
+    for (auto& uv : uvs) {
+      const Vec3 q = eval.evaluate(f, uv[0], uv[1]).P;
+      double best = 1e300;
+      for (int p : by_face[f]) {
+        const int o = P.face_offsets[p], m = P.face_size(p);
+        for (int k = 1; k + 1 < m; ++k)
+          best = std::min(best, point_triangle_distance(q, point(t, P.face_vertices[o]), point(t, P.face_vertices[o + k]),
+                                                        point(t, P.face_vertices[o + k + 1])));
+      }
+      worst = std::max(worst, best);
+    }
+  }
+  return worst;
+}
+
+TessellateOptions uniform(int n) {
+  TessellateOptions o;
+  o.mode = TessMode::Uniform;
+  o.grid = n;
+  return o;
+}
+TessellateOptions adaptive(double tol) {
+  TessellateOptions o;
+  o.tolerance = tol;
+  return o;
+}
+
+TEST(Tessellate, PointTriangleDistance) {
+  const Vec3 a(0, 0, 0), b(2, 0, 0), c(0, 2, 0);
+  EXPECT_DOUBLE_EQ(point_triangle_distance(Vec3(0.5, 0.5, 3), a, b, c), 3.0);     // above the interior
+  EXPECT_DOUBLE_EQ(point_triangle_distance(Vec3(-3, -4, 0), a, b, c), 5.0);       // nearest corner a
+  EXPECT_DOUBLE_EQ(point_triangle_distance(Vec3(1, -2, 0), a, b, c), 2.0);        // nearest edge ab
+  EXPECT_DOUBLE_EQ(point_triangle_distance(Vec3(2, 2, 0), a, b, c), std::sqrt(2.0));  // edge bc
+}
+
+TEST(Tessellate, UniformCountsAndExactVertices) {
+  for (const char* name : {"cube.obj", "torus_grid.obj", "pyramid.obj", "tetrahedron.obj"}) {
+    const Mesh mesh = load(subdiv::test::model(name));
+    const LimitEvaluator eval(mesh);
+    const Tessellation t = tessellate(mesh, eval, uniform(3));
+    // Quads: 3 x 3 cells, 2 triangles each; n-gons: n sub-faces of 3 x 3, their quad
+    // neighbours' 6-sample sides stitched; with all quads the counts are exact.
+    bool all_quads = true;
+    for (int f = 0; f < eval.n_faces(); ++f) all_quads &= eval.face_size(f) == 4;
+    if (all_quads) {
+      EXPECT_EQ(t.n_triangles(), mesh.n_faces() * 18) << name;
+      EXPECT_EQ(t.n_vertices(), mesh.n_vertices() + mesh.n_edges() * 2 + mesh.n_faces() * 4) << name;
+    }
+    check_on_surface(mesh, eval, t, name);
+    EXPECT_EQ(check_watertight(t, name), euler(mesh)) << name;
+  }
+}
+
+TEST(Tessellate, QuadPrimitiveKeepsRegularCells) {
+  const Mesh mesh = load(subdiv::test::model("torus_grid.obj"));
+  const LimitEvaluator eval(mesh);
+  TessellateOptions o = uniform(4);
+  o.primitive = TessPrimitive::Quads;
+  const Tessellation t = tessellate(mesh, eval, o);
+  EXPECT_EQ(t.n_polygons(), 48u * 16u);
+  EXPECT_EQ(t.n_triangles(), 48u * 32u);
+  EXPECT_EQ(check_watertight(t, "torus quads"), 0);
+}
+
+TEST(Tessellate, AdaptiveCrackFreeAndExact) {
+  for (const char* name : {"cube.obj", "torus_grid.obj", "genus2.obj", "pyramid.obj", "octahedron.off"}) {
+    const Mesh mesh = load(subdiv::test::model(name));
+    const LimitEvaluator eval(mesh);
+    const Tessellation t = tessellate(mesh, eval, adaptive(2e-3));
+    check_on_surface(mesh, eval, t, name);
+    EXPECT_EQ(check_watertight(t, name), euler(mesh)) << name;
+    EXPECT_TRUE(t.tolerance_met) << name;
+    EXPECT_LE(t.max_deviation.distance, t.tolerance) << name;
+  }
+}
+
+// Mixed levels must occur, or the stitching would not be exercised.
+TEST(Tessellate, AdaptiveLevelsDifferAndStitch) {
+  const Mesh mesh = load(subdiv::test::model("genus2.obj"));
+  const LimitEvaluator eval(mesh);
+  const Tessellation t = tessellate(mesh, eval, adaptive(1e-3));
+  std::set<int> levels(t.face_level.begin(), t.face_level.end());
+  EXPECT_GE(levels.size(), 2u);
+  EXPECT_EQ(check_watertight(t, "genus2"), -2);
+}
+
+// Adaptive meets its tolerance on our cube and torus, checked by dense sampling.
+TEST(Tessellate, AdaptiveToleranceDenseOwnModels) {
+  for (const char* name : {"cube.obj", "torus_grid.obj", "pyramid.obj"}) {
+    const Mesh mesh = load(subdiv::test::model(name));
+    const LimitEvaluator eval(mesh);
+    for (double tol : {1e-2, 1e-3}) {
+      const Tessellation t = tessellate(mesh, eval, adaptive(tol));
+      const double d = dense_distance(mesh, eval, t, 6);
+      EXPECT_LE(d, tol * t.diagonal) << name << " tol " << tol;
+      EXPECT_LE(t.max_deviation.distance, tol * t.diagonal) << name << " tol " << tol;
+      // No more than needed: the worst triangle is within a factor 8 of the tolerance
+      // (one level less halves the grid, and the deviation drops about 4x per level).
+      EXPECT_GT(t.max_deviation.distance, tol * t.diagonal / 8) << name << " tol " << tol;
+    }
+  }
+}
+
+// Spot and representative OpenSubdiv shapes: catmark_torus (regular), catmark_gregory_test8
+// (pentagons next to EVs), catmark_hole_test1 (a hole), catmark_righthanded (104 EVs,
+// valence up to 5); and our creased_cube (infinitely sharp crease and corners: approximate
+// faces). Faces evaluated by local refinement are slow, so those run at 1e-2.
+struct SharedCase {
+  const char* path;
+  double tol;
+};
+class TessellateShared : public ::testing::TestWithParam<SharedCase> {};
+
+TEST_P(TessellateShared, AdaptiveToleranceDense) {
+  const SharedCase c = GetParam();
+  if (c.path[0] != '.') SUBDIV_REQUIRE_SHARED();
+  const std::string path =
+      c.path[0] == '.' ? subdiv::test::model(c.path + 2) : subdiv::test::shared_dir() + "/models/" + c.path;
+  const Mesh mesh = load(path);
+  const LimitEvaluator eval(mesh);
+  const Tessellation t = tessellate(mesh, eval, adaptive(c.tol));
+  const double d = dense_distance(mesh, eval, t, 4);
+  EXPECT_LE(d, c.tol * t.diagonal) << c.path;
+  EXPECT_TRUE(t.tolerance_met) << c.path;
+  const bool hole = std::string(c.path).find("hole") != std::string::npos;
+  EXPECT_EQ(check_watertight(t, c.path, hole), euler(mesh)) << c.path;
+  if (hole) {
+    for (int f : t.polygon_face) EXPECT_FALSE(mesh.face_hole[f]) << "hole face tessellated";
+  }
+  // Approximate evaluation is reported exactly: count it independently.
+  int approx = 0;
+  for (size_t i = 0; i < t.n_vertices(); ++i) approx += !eval.evaluate(t.face[i], t.u[i], t.v[i]).exact;
+  EXPECT_EQ(approx, t.approximate_vertices) << c.path;
+  if (std::string(c.path).find("creased") != std::string::npos) {
+    EXPECT_GT(approx, 0);
+  }
+  std::printf("%s tol %g: %zu triangles, measured %.3g, dense %.3g (of tolerance %.3g)\n", c.path, c.tol,
+              t.n_triangles(), t.max_deviation.distance, d, c.tol * t.diagonal);
+}
+
+// Spot and representative OpenSubdiv shapes: catmark_torus (regular), catmark_gregory_test8
+// (pentagons next to EVs), catmark_hole_test1 (a hole), catmark_righthanded (104 EVs,
+// valence up to 5); and our creased_cube (infinitely sharp crease and corners: approximate
+// faces). Faces evaluated by local refinement are slow, so those run at 1e-2.
+INSTANTIATE_TEST_SUITE_P(Shapes, TessellateShared,
+                         ::testing::Values(SharedCase{"meshes/spot_control_mesh.obj", 1e-3},
+                                           SharedCase{"opensubdiv/catmark_torus.obj", 1e-4},
+                                           SharedCase{"opensubdiv/catmark_gregory_test8.obj", 1e-2},
+                                           SharedCase{"./creased_cube.obj", 2e-2},
+                                           SharedCase{"opensubdiv/catmark_hole_test1.obj", 1e-2},
+                                           SharedCase{"opensubdiv/catmark_righthanded.obj", 1e-3}));
+
+TEST(Tessellate, BadOptions) {
+  const Mesh mesh = load(subdiv::test::model("cube.obj"));
+  const LimitEvaluator eval(mesh);
+  EXPECT_THROW(tessellate(mesh, eval, uniform(0)), EvalError);
+  EXPECT_THROW(tessellate(mesh, eval, adaptive(0)), EvalError);
+  EXPECT_THROW(tessellate(mesh, eval, adaptive(-1)), EvalError);
+}
+
+}  // namespace
+}  // namespace subdiv
