@@ -8,6 +8,7 @@
 //       a 24,576-face quad sphere at an 8 x 8 grid per face (level-3 equivalent), TBB on
 //       all cores; vertices/s as a counter.
 #include "mesh/mesh_io.h"
+#include "mesh/primitives.h"
 #include "subdiv/limit_eval.h"
 #include "subdiv/tessellate.h"
 
@@ -19,42 +20,11 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <map>
 #include <string>
 
 using namespace subdiv;
 
 namespace {
-
-// Cube faces split k x k, projected to the unit sphere (6 k^2 quads, 8 valence-3 EVs).
-Mesh quad_sphere(int k) {
-  Mesh m;
-  std::map<std::array<int, 3>, PolyMesh::VertexHandle> verts;
-  auto vid = [&](int x, int y, int z) {
-    auto it = verts.find({x, y, z});
-    if (it != verts.end()) return it->second;
-    Vec3 p(2.0 * x / k - 1, 2.0 * y / k - 1, 2.0 * z / k - 1);
-    return verts[{x, y, z}] = m.poly.add_vertex(p.normalized());
-  };
-  for (int axis = 0; axis < 3; ++axis)
-    for (int side = 0; side < 2; ++side)
-      for (int i = 0; i < k; ++i)
-        for (int j = 0; j < k; ++j) {
-          auto P = [&](int a, int b) {
-            int c[3];
-            c[axis] = side ? k : 0;
-            c[(axis + 1) % 3] = a;
-            c[(axis + 2) % 3] = b;
-            return vid(c[0], c[1], c[2]);
-          };
-          if (side)
-            m.poly.add_face(P(i, j), P(i + 1, j), P(i + 1, j + 1), P(i, j + 1));
-          else
-            m.poly.add_face(P(i, j), P(i, j + 1), P(i + 1, j + 1), P(i + 1, j));
-        }
-  m.sync_tags();
-  return m;
-}
 
 std::string shared(const std::string& rel) { return std::string(SUBDIV_SHARED_DIR) + "/models/" + rel; }
 
@@ -130,7 +100,7 @@ void BM_TessellateSpot(benchmark::State& state) {
 BENCHMARK(BM_TessellateSpot)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_TessellateSphereGrid8(benchmark::State& state) {
-  static const Mesh mesh = quad_sphere(64);
+  static const Mesh mesh = make_quad_sphere(64);
   static const LimitEvaluator eval(mesh);
   TessellateOptions o;
   o.mode = TessMode::Uniform;

@@ -1,0 +1,13 @@
+// primitives: control meshes generated in code, for benchmarks and examples.
+#pragma once
+
+#include "mesh/mesh.h"
+
+namespace subdiv {
+
+// Quad sphere: the cube [-1,1]^3 with each face split k x k, every vertex projected to the
+// unit sphere; 6 k^2 quads, closed, counter-clockwise seen from outside, 8 extraordinary
+// vertices of valence 3 at the cube corners. k = 64 gives the 24,576-face benchmark sphere.
+Mesh make_quad_sphere(int k);
+
+}  // namespace subdiv
