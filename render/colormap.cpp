@@ -1,25 +1,18 @@
 #include "render/colormap.h"
+#include "render/colormap_tables.h"
 
 #include <algorithm>
 #include <cmath>
 
 namespace subdiv::render {
 
-// Viridis at 9 evenly spaced points (matplotlib's _viridis_data, matplotlib.cm.viridis at t = i / 8).
-static const glm::vec3 kViridis[9] = {
-    {0.267004f, 0.004874f, 0.329415f}, {0.278826f, 0.175490f, 0.483397f}, {0.229739f, 0.322361f, 0.545706f},
-    {0.172719f, 0.448791f, 0.557885f}, {0.127568f, 0.566949f, 0.550556f}, {0.157851f, 0.683765f, 0.501686f},
-    {0.369214f, 0.788888f, 0.382914f}, {0.678489f, 0.863742f, 0.189503f}, {0.993248f, 0.906157f, 0.143936f}};
-
+// The renderer's maps are the published 256-entry tables of colormap_tables.h (Moreland's
+// cool-warm, matplotlib's viridis), so the shader, the on-image colour bar and the
+// `subdiv curvature` PLY colours all show the same colours.
 glm::vec3 colormap(ColorMap map, float t) {
   t = std::clamp(std::isfinite(t) ? t : 0.5f, 0.0f, 1.0f);
-  if (map == ColorMap::Viridis) {
-    float x = t * 8.0f;
-    int i = std::min(int(x), 7);
-    return glm::mix(kViridis[i], kViridis[i + 1], x - float(i));
-  }
-  const glm::vec3 cool(0.230f, 0.299f, 0.754f), white(0.865f, 0.865f, 0.865f), warm(0.706f, 0.016f, 0.150f);
-  return t < 0.5f ? glm::mix(cool, white, t * 2.0f) : glm::mix(white, warm, t * 2.0f - 1.0f);
+  const std::array<float, 3> c = table_color(map == ColorMap::Viridis ? TableMap::Viridis : TableMap::CoolWarm, t);
+  return glm::vec3(c[0], c[1], c[2]);
 }
 
 std::vector<glm::vec3> colormap_table(ColorMap map, int n) {

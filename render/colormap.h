@@ -1,7 +1,8 @@
 // colormap: colour maps for scalar fields (curvature), shared by the surface shader
 // (uploaded as a 1D texture) and the on-image colour bar, so both show the same colours.
-//   Diverging  blue - white - red (Moreland 2009 "cool to warm" end points) for signed fields
+//   Diverging  Moreland 2009 "cool to warm" (256-entry table) for signed fields
 //   Viridis    perceptually uniform sequential map (van der Walt & Smith, matplotlib 2015)
+// Both come from the published tables in colormap_tables.h.
 // Colours are display (sRGB-encoded) values in [0, 1].
 #pragma once
 

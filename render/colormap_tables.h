@@ -1,7 +1,7 @@
 // colormap_tables: full published colour-map tables (256 entries) for the curvature
 // command's PLY colours and legend: Moreland's cool-warm (diverging, for signed fields,
 // centred on zero) and matplotlib's viridis and magma (sequential, for magnitudes).
-// render/colormap.h keeps the renderer's own compact maps; these are the reference tables.
+// render/colormap.h's renderer maps are looked up in these tables.
 #pragma once
 
 #include <array>

@@ -96,9 +96,9 @@ Bounds Renderer::ground_bounds() const {
 
 FieldRange Renderer::auto_field_range() const { return robust_range(surface_.field, 0.05f, true); }
 
-ShaderProgram& Renderer::program_for(Shading s) {
-  auto it = programs_.find(s);
-  if (it != programs_.end()) return it->second;
+ShadingModule& Renderer::module_for(Shading s) {
+  auto found = modules_.find(s);
+  if (found != modules_.end()) return *found->second;
   std::unique_ptr<ShadingModule> m;
   switch (s) {
     case Shading::Phong: m = std::make_unique<BlinnPhongShading>(); break;
@@ -106,9 +106,19 @@ ShaderProgram& Renderer::program_for(Shading s) {
     case Shading::Env: m = std::make_unique<EnvShading>(); break;
     case Shading::Mirror: m = std::make_unique<MirrorShading>(); break;
   }
-  ShaderProgram p(m->name(), surface_vertex_glsl(), surface_fragment_glsl(*m));
-  modules_[s] = std::move(m);
-  return programs_.emplace(s, std::move(p)).first->second;
+  return *(modules_[s] = std::move(m));
+}
+
+ShaderProgram& Renderer::program_for(Shading s, int surface_kind, int shadow_mode, int env_loaded) {
+  int key = ((int(s) * 2 + surface_kind) * 4 + shadow_mode) * 2 + env_loaded;
+  auto it = programs_.find(key);
+  if (it != programs_.end()) return it->second;
+  ShadingModule& m = module_for(s);
+  SurfaceVariant v;
+  v.surface_kind = surface_kind, v.shadow_mode = shadow_mode, v.env_loaded = env_loaded;
+  ShaderProgram p(m.name() + (surface_kind == 1 ? " (ground)" : ""), surface_vertex_glsl(),
+                  surface_fragment_glsl(m, v));
+  return programs_.emplace(key, std::move(p)).first->second;
 }
 
 void Renderer::ensure_targets(int w, int h, int samples) {
@@ -182,7 +192,11 @@ void Renderer::render(const Camera& camera, const RenderSettings& s) {
   glm::mat4 view_proj = camera.projection(aspect) * camera.view();
   float env_rot = glm::radians(s.env_rotation_deg);
 
-  ShaderProgram& surf = program_for(s.shading);  // before binding: may compile
+  // Before binding: may compile. Shadow mode as set_common() binds it.
+  int shadow_mode = s.shadows.mode != ShadowMode::None && !surface_gpu_.empty() ? int(s.shadows.mode) : 0;
+  int env_loaded = env_.loaded() ? 1 : 0;
+  ShaderProgram& surf = program_for(s.shading, 0, shadow_mode, env_loaded);
+  ShaderProgram* ground = s.show_ground ? &program_for(s.shading, 1, shadow_mode, env_loaded) : nullptr;
   update_shadow_map(s);
   glBindFramebuffer(GL_FRAMEBUFFER, t.msaa_fbo);
   glViewport(0, 0, s.width, s.height);
@@ -226,8 +240,12 @@ void Renderer::render(const Camera& camera, const RenderSettings& s) {
     glPolygonOffset(1.0f, 1.0f);
   }
   surface_gpu_.draw();
-  if (s.show_ground) {
-    surf.set("u_surface_kind", 1);
+  if (ground) {
+    ground->use();
+    set_common(*ground, camera, s, aspect);
+    env_.bind(*ground, 2, env_rot, s.env_intensity);
+    modules_[s.shading]->set_uniforms(*ground);
+    ground->set("u_surface_kind", 1);
     glEnable(GL_BLEND);
     glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
     ground_gpu_.draw();

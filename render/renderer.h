@@ -97,7 +97,9 @@ class Renderer {
 
  private:
   struct Targets;
-  ShaderProgram& program_for(Shading s);
+  ShadingModule& module_for(Shading s);
+  // Surface program specialised for one draw (see SurfaceVariant in surface_shader.h).
+  ShaderProgram& program_for(Shading s, int surface_kind, int shadow_mode, int env_loaded);
   void ensure_targets(int w, int h, int samples);
   void update_shadow_map(const RenderSettings& s);
   void set_common(ShaderProgram& p, const Camera& camera, const RenderSettings& s, float aspect);
@@ -115,7 +117,7 @@ class Renderer {
   ToneMapPass tone_map_;
   std::unique_ptr<Overlay> overlay_;
   std::map<Shading, std::unique_ptr<ShadingModule>> modules_;
-  std::map<Shading, ShaderProgram> programs_;
+  std::map<int, ShaderProgram> programs_;  // key: see program_for
   ShaderProgram background_, lines_, probe_;
   unsigned empty_vao_ = 0;
   std::unique_ptr<Targets> targets_;

@@ -160,10 +160,31 @@ mat2 poisson_rotation() {
   return mat2(c, s, -s, c);
 }
 
+// Four outer taps first (one per quadrant); where they agree (fully lit or fully shadowed)
+// the other twelve are skipped. The skip is a loop with a dynamic trip count of 0 or 1:
+// llvmpipe runs both sides of an if (masked) but leaves a loop once no lane needs it.
 float pcf(vec3 uvz, float radius, mat2 rot) {
-  float sum = 0.0;
-  for (int i = 0; i < 16; ++i) sum += texture(u_shadow_cmp, vec3(uvz.xy + rot * kPoisson[i] * radius, uvz.z));
-  return sum / 16.0;
+  float sum = texture(u_shadow_cmp, vec3(uvz.xy + rot * kPoisson[0] * radius, uvz.z))
+            + texture(u_shadow_cmp, vec3(uvz.xy + rot * kPoisson[1] * radius, uvz.z))
+            + texture(u_shadow_cmp, vec3(uvz.xy + rot * kPoisson[7] * radius, uvz.z))
+            + texture(u_shadow_cmp, vec3(uvz.xy + rot * kPoisson[13] * radius, uvz.z));
+  int rest = (sum == 0.0 || sum == 4.0) ? 0 : 1;
+  for (int k = 0; k < rest; ++k) {
+    sum += texture(u_shadow_cmp, vec3(uvz.xy + rot * kPoisson[2] * radius, uvz.z))
+         + texture(u_shadow_cmp, vec3(uvz.xy + rot * kPoisson[3] * radius, uvz.z))
+         + texture(u_shadow_cmp, vec3(uvz.xy + rot * kPoisson[4] * radius, uvz.z))
+         + texture(u_shadow_cmp, vec3(uvz.xy + rot * kPoisson[5] * radius, uvz.z))
+         + texture(u_shadow_cmp, vec3(uvz.xy + rot * kPoisson[6] * radius, uvz.z))
+         + texture(u_shadow_cmp, vec3(uvz.xy + rot * kPoisson[8] * radius, uvz.z))
+         + texture(u_shadow_cmp, vec3(uvz.xy + rot * kPoisson[9] * radius, uvz.z))
+         + texture(u_shadow_cmp, vec3(uvz.xy + rot * kPoisson[10] * radius, uvz.z))
+         + texture(u_shadow_cmp, vec3(uvz.xy + rot * kPoisson[11] * radius, uvz.z))
+         + texture(u_shadow_cmp, vec3(uvz.xy + rot * kPoisson[12] * radius, uvz.z))
+         + texture(u_shadow_cmp, vec3(uvz.xy + rot * kPoisson[14] * radius, uvz.z))
+         + texture(u_shadow_cmp, vec3(uvz.xy + rot * kPoisson[15] * radius, uvz.z));
+    return sum / 16.0;
+  }
+  return sum / 4.0;
 }
 
 float key_light_visibility(vec3 P, vec3 N) {

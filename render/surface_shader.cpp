@@ -83,6 +83,21 @@ std::string surface_fragment_glsl(const ShadingModule& module) {
   return std::string(kPrelude) + ShadowMap::glsl() + EnvLighting::glsl() + kKeyLight + module.glsl() + kMain;
 }
 
+std::string specialize_int_uniform(std::string src, const std::string& name, int value) {
+  const std::string decl = "uniform int " + name + ";";
+  size_t at = src.find(decl);
+  if (at != std::string::npos) src.replace(at, decl.size(), "const int " + name + " = " + std::to_string(value) + ";");
+  return src;
+}
+
+std::string surface_fragment_glsl(const ShadingModule& module, const SurfaceVariant& v) {
+  std::string src = surface_fragment_glsl(module);
+  src = specialize_int_uniform(std::move(src), "u_surface_kind", v.surface_kind);
+  src = specialize_int_uniform(std::move(src), "u_shadow_mode", v.shadow_mode);
+  src = specialize_int_uniform(std::move(src), "u_env_loaded", v.env_loaded);
+  return src;
+}
+
 std::string shadow_probe_fragment_glsl() {
   return std::string(kPrelude) + ShadowMap::glsl() + R"(
 void main() {
