@@ -1,5 +1,6 @@
 // `subdiv info`: JSON and text output against a brute-force count from the file's raw
 // `v`/`f` lines, and --split-nonmanifold.
+#include "cli_run.h"
 #include "test_paths.h"
 
 #include <gtest/gtest.h>
@@ -14,33 +15,10 @@
 
 namespace {
 
-// The `subdiv` binary: SUBDIV_BIN_DIR, else ../bin from the test's working directory
-// (build/tests under CTest). Empty when neither has it.
-inline std::string subdiv_binary() {
-  for (const std::string& dir : {subdiv::test::bin_dir(), std::string("../bin")}) {
-    std::filesystem::path p = std::filesystem::path(dir) / "subdiv";
-    if (std::filesystem::exists(p)) return std::filesystem::absolute(p).string();
-  }
-  return {};
-}
+using subdiv::test::CliRun;
+using subdiv::test::subdiv_binary;
 
-struct CliRun {
-  int status = -1;
-  std::string out;
-};
-
-CliRun run(const std::string& args) {
-  std::string cmd = "'" + subdiv_binary() + "' " + args + " 2>/dev/null";
-  CliRun r;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  int raw = ::pclose(p);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return r;
-}
+CliRun run(const std::string& args) { return subdiv::test::run_subdiv(args); }
 
 struct Raw {
   int v = 0, e = 0, f = 0;

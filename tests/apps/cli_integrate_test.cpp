@@ -1,5 +1,6 @@
 // `subdiv integrate`: the CLI's JSON against independent references: Gauss-Bonnet
 // (2 pi chi), and area/volume of a finely refined limit mesh (brute force, polygon sums).
+#include "cli_run.h"
 #include "test_paths.h"
 
 #include "mesh/mesh_io.h"
@@ -16,23 +17,10 @@
 
 namespace {
 
-struct CliRun {
-  int status = -1;
-  std::string out;
-};
+using subdiv::test::CliRun;
 
 CliRun run_integrate(const std::string& args) {
-  std::string bin = subdiv::test::bin_dir() + "/subdiv";
-  std::string cmd = "'" + bin + "' integrate " + args + " 2>&1";
-  CliRun r;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  int raw = ::pclose(p);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return r;
+  return subdiv::test::run_subdiv("integrate " + args, subdiv::test::Stderr::Merge);
 }
 
 // Area and enclosed volume of the level-K limit mesh, fan-triangulated.
@@ -60,7 +48,7 @@ void refined_area_volume(const std::string& path, int level, double& area, doubl
 class CliIntegrate : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (!std::filesystem::exists(subdiv::test::bin_dir() + "/subdiv"))
+    if (subdiv::test::subdiv_binary().empty())
       GTEST_SKIP() << "subdiv binary not built at " << subdiv::test::bin_dir();
   }
 };

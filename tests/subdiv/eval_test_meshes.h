@@ -1,6 +1,7 @@
 // Small closed meshes for the limit-evaluation tests, and their OpenSubdiv Far refiner.
 #pragma once
 
+#include "test_mesh.h"
 #include "mesh/mesh.h"
 
 #include <opensubdiv/far/primvarRefiner.h>
@@ -13,19 +14,6 @@
 #include <vector>
 
 namespace subdiv::test {
-
-inline Mesh make_mesh(const std::vector<Vec3>& pts, const std::vector<std::vector<int>>& faces) {
-  Mesh m;
-  std::vector<PolyMesh::VertexHandle> vh;
-  for (const Vec3& p : pts) vh.push_back(m.poly.add_vertex(p));
-  for (const auto& f : faces) {
-    std::vector<PolyMesh::VertexHandle> fv;
-    for (int i : f) fv.push_back(vh[i]);
-    m.poly.add_face(fv);
-  }
-  m.sync_tags();
-  return m;
-}
 
 // Cube with each face split k x k, projected to the unit sphere (EVs of valence 3 at the
 // 8 cube corners), with a little deterministic jitter.

@@ -6,6 +6,7 @@
 #include "subdiv/stam_eigen.h"
 
 #include <gtest/gtest.h>
+#include "test_mesh.h"
 
 #include <cmath>
 #include <random>
@@ -14,18 +15,7 @@ using namespace subdiv;
 
 namespace {
 
-Mesh make_mesh(const std::vector<Vec3>& pts, const std::vector<std::vector<int>>& faces) {
-  Mesh m;
-  std::vector<PolyMesh::VertexHandle> vh;
-  for (const Vec3& p : pts) vh.push_back(m.poly.add_vertex(p));
-  for (const auto& f : faces) {
-    std::vector<PolyMesh::VertexHandle> fv;
-    for (int i : f) fv.push_back(vh[i]);
-    m.poly.add_face(fv);
-  }
-  m.sync_tags();
-  return m;
-}
+using subdiv::test::make_mesh;
 
 // Torus grid nu x nv, face (i, j) = (i,j), (i+1,j), (i+1,j+1), (i,j+1); bumpy so that no
 // derivative vanishes by symmetry.

@@ -6,6 +6,7 @@
 // interpolated with PrimvarRefinerReal<double>.
 #pragma once
 
+#include "test_mesh.h"
 #include "mesh/mesh.h"
 #include "mesh/mesh_io.h"
 #include "subdiv/refine.h"
@@ -139,20 +140,6 @@ inline std::vector<OsdPoint> osd_limit(const osd::TopologyRefiner& r, const std:
 }
 
 // ---- meshes built in code, and the comparison the refine_* tests share ----
-
-// A Mesh from a polygon list (programmatic meshes while avoiding file I/O).
-inline Mesh make_mesh(const std::vector<Vec3>& pts, const std::vector<std::vector<int>>& faces) {
-  Mesh m;
-  std::vector<PolyMesh::VertexHandle> vh;
-  for (const auto& p : pts) vh.push_back(m.poly.add_vertex(p));
-  for (const auto& f : faces) {
-    std::vector<PolyMesh::VertexHandle> fv;
-    for (int i : f) fv.push_back(vh[i]);
-    m.poly.add_face(fv);
-  }
-  m.sync_tags();
-  return m;
-}
 
 inline void set_crease(Mesh& m, int a, int b, double s) {
   auto h = m.poly.find_halfedge(PolyMesh::VertexHandle(a), PolyMesh::VertexHandle(b));
