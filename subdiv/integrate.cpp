@@ -2,6 +2,7 @@
 
 #include "subdiv/differential.h"
 #include "subdiv/limit_eval.h"
+#include "subdiv/sector_eigen.h"
 #include "subdiv/stam_eigen.h"
 #include "subdiv/topology.h"
 
@@ -312,7 +313,10 @@ bool is_closed(const Mesh& mesh) {
 }
 
 PatchSurface limit_patch_surface(const Mesh& mesh, const LimitEvaluator& eval) {
-  const Level level = level_from_mesh(mesh);
+  SchemeOptions scheme;
+  const Level level = level_from_mesh(mesh, &scheme);
+  VertexFaces vf;
+  vf.build(level);
   // Smooth interior vertices: valence != 4 makes them EVs.
   std::vector<char> smooth_interior(static_cast<size_t>(level.n_vertices), 1);
   for (int e = 0; e < level.n_edges(); ++e)
@@ -322,11 +326,30 @@ PatchSurface limit_patch_surface(const Mesh& mesh, const LimitEvaluator& eval) {
     if (is_sharp(level.vertex_sharp(v))) smooth_interior[v] = 0;
   auto ev_corner = [&](int valence, bool smooth) {
     EvCorner c;
-    if (!smooth || valence == 4 || valence < 3) return c;  // valence 2: no Stam rings
+    if (!smooth || valence == 4 || valence < 3) return c;
     const StamEigen& e = stam_eigen(valence);
     c.is_ev = true;
     c.lambda = e.lambda;
     c.mu = e.mu;
+    return c;
+  };
+  // Corner k of face f: Stam's eigenvalues at smooth interior vertices; elsewhere (faces
+  // evaluated by iteration: boundaries, creases, darts, valence 2) the sector's own
+  // eigenvalues where it is irregular, and conservative ratios while semi-sharp tags decay.
+  auto corner_of_face = [&](int f, int k) {
+    const int v = level.face_verts[level.face_begin(f) + k];
+    const int valence = level.vertex_n_edges[v];
+    if (smooth_interior[v] && valence >= 3) return ev_corner(valence, true);
+    EvCorner c;
+    if (eval.face_method(f) != FaceMethod::Iterated) return c;
+    double lambda = 0.5, mu = 0.25;
+    const CornerKind kind = classify_corner(level, vf, scheme, f, k, lambda, mu);
+    if (kind == CornerKind::Regular) return c;
+    c.is_ev = true;
+    if (kind == CornerKind::Irregular) {
+      c.lambda = lambda;
+      c.mu = mu;
+    }
     return c;
   };
   struct Patch {
@@ -337,13 +360,10 @@ PatchSurface limit_patch_surface(const Mesh& mesh, const LimitEvaluator& eval) {
   auto patches = std::make_shared<std::vector<Patch>>();
   for (int f = 0; f < level.n_faces(); ++f) {
     if (level.is_hole(f) || eval.face_method(f) == FaceMethod::Hole) continue;
-    const int n = level.face_size(f), b = level.face_begin(f);
+    const int n = level.face_size(f);
     if (n == 4) {
       Patch p{f, -1, 0, 0, {}};
-      for (int c = 0; c < 4; ++c) {
-        int v = level.face_verts[b + c];
-        p.corners[c] = ev_corner(level.vertex_n_edges[v], smooth_interior[v]);
-      }
+      for (int c = 0; c < 4; ++c) p.corners[c] = corner_of_face(f, c);
       patches->push_back(p);
       continue;
     }
@@ -351,9 +371,8 @@ PatchSurface limit_patch_surface(const Mesh& mesh, const LimitEvaluator& eval) {
     // valence n (Ptex / Bfr QUAD_SUBFACES), udim = 1 + isqrt(n - 1) sub-faces per row.
     const int udim = 1 + static_cast<int>(std::sqrt(static_cast<double>(n - 1)) + 1e-9);
     for (int k = 0; k < n; ++k) {
-      int v = level.face_verts[b + k];
       Patch p{f, k, static_cast<double>(k % udim), static_cast<double>(k / udim), {}};
-      p.corners[0] = ev_corner(level.vertex_n_edges[v], smooth_interior[v]);
+      p.corners[0] = corner_of_face(f, k);
       p.corners[2] = ev_corner(n, true);
       patches->push_back(p);
     }

@@ -2,7 +2,9 @@
 
 #include "subdiv/bspline_patch.h"
 #include "subdiv/face_neighborhood.h"
-#include "subdiv/limit_approx.h"
+#include "subdiv/limit_iterate.h"
+#include "subdiv/sharp_patch.h"
+#include "subdiv/topology.h"
 #include "subdiv/stam_eigen.h"
 #include "subdiv/stam_patch.h"
 
@@ -29,7 +31,7 @@ LimitPoint evaluate_ev_patch(int valence, const Vec3* points, double u, double v
 
 namespace {
 
-enum class NodeKind : std::uint8_t { BSpline, Stam, Split4, SplitSub, Approx };
+enum class NodeKind : std::uint8_t { BSpline, Stam, Split4, SplitSub, Iterate };
 
 struct Node {
   NodeKind kind = NodeKind::BSpline;
@@ -53,7 +55,7 @@ struct LimitEvaluator::Impl {
   std::vector<Node> nodes;
   std::vector<std::array<Vec3, 16>> bspline;
   std::vector<StamPatch> stam;
-  std::unique_ptr<ApproxEvaluator> approx;
+  std::unique_ptr<IteratedEvaluator> iterated;
   Stats stats;
 
   // Try to make face g of T a leaf; returns false if it needs refinement first.
@@ -163,7 +165,7 @@ LimitEvaluator::LimitEvaluator(const Mesh& mesh, const EvalOptions& opts) : impl
   I.points.reserve(mesh.n_vertices());
   for (auto v : mesh.poly.vertices()) I.points.push_back(mesh.poly.point(v));
   const int F = I.topo.n_faces();
-  I.method.assign(F, FaceMethod::Approximate);
+  I.method.assign(F, FaceMethod::Iterated);
   I.root.assign(F, -1);
 
   SharpEdges sharp;
@@ -203,7 +205,11 @@ LimitEvaluator::LimitEvaluator(const Mesh& mesh, const EvalOptions& opts) : impl
   };
 
   std::vector<char> all_valid(I.topo.n_vertices, 1);
-  std::vector<int> approx_faces;
+  std::vector<int> iterated_faces;
+  // Faces at boundaries and sharp features: regular ones are B-splines with phantom points.
+  Level base;
+  VertexFaces base_vf;
+  bool base_built = false;
   for (int f = 0; f < F; ++f) {
     if (is_hole(f)) {
       I.method[f] = FaceMethod::Hole;
@@ -214,8 +220,26 @@ LimitEvaluator::LimitEvaluator(const Mesh& mesh, const EvalOptions& opts) : impl
     I.nodes.emplace_back();
     I.root[f] = slot;
     if (!smooth_ring(f)) {
-      I.nodes[slot].kind = NodeKind::Approx;
-      approx_faces.push_back(f);
+      if (I.topo.face_size(f) == 4) {
+        if (!base_built) {
+          base = level_from_mesh(mesh);
+          base_vf.build(base);
+          base_built = true;
+        }
+        std::array<Vec3, 16> cp;
+        if (regular_sharp_grid(base, base_vf, f, I.points.data(), cp)) {
+          I.nodes[slot].kind = NodeKind::BSpline;
+          I.nodes[slot].data = static_cast<int>(I.bspline.size());
+          I.bspline.push_back(cp);
+          I.method[f] = FaceMethod::Regular;
+          ++I.stats.regular_faces;
+          ++I.stats.sharp_regular_faces;
+          ++I.stats.bspline_tiles;
+          continue;
+        }
+      }
+      I.nodes[slot].kind = NodeKind::Iterate;
+      iterated_faces.push_back(f);
       continue;
     }
     Node node;
@@ -239,12 +263,13 @@ LimitEvaluator::LimitEvaluator(const Mesh& mesh, const EvalOptions& opts) : impl
       I.bspline.resize(n_bs);
       I.stam.resize(n_st);
       I.nodes[slot] = Node{};
-      I.nodes[slot].kind = NodeKind::Approx;
-      approx_faces.push_back(f);
+      I.nodes[slot].kind = NodeKind::Iterate;
+      iterated_faces.push_back(f);
     }
   }
-  I.stats.approximate_faces = static_cast<int>(approx_faces.size());
-  if (!approx_faces.empty() && opts.approximate_fallback) I.approx = std::make_unique<ApproxEvaluator>(mesh, opts.tolerance, opts.max_approx_level);
+  I.stats.iterated_faces = static_cast<int>(iterated_faces.size());
+  if (!iterated_faces.empty() && opts.allow_iteration)
+    I.iterated = std::make_unique<IteratedEvaluator>(mesh, opts.max_iteration_depth);
 }
 
 LimitEvaluator::~LimitEvaluator() = default;
@@ -256,7 +281,7 @@ int LimitEvaluator::face_size(int f) const { return impl_->topo.face_size(f); }
 FaceMethod LimitEvaluator::face_method(int f) const { return impl_->method.at(f); }
 bool LimitEvaluator::face_is_exact(int f) const {
   const FaceMethod m = face_method(f);
-  return m == FaceMethod::Regular || m == FaceMethod::Stam || m == FaceMethod::LocalRefined;
+  return m != FaceMethod::Hole && (m != FaceMethod::Iterated || impl_->iterated);
 }
 const LimitEvaluator::Stats& LimitEvaluator::stats() const { return impl_->stats; }
 
@@ -291,10 +316,10 @@ void LimitEvaluator::evaluate(int f, const double* uv, int count, LimitPoint* ou
                       std::to_string(f));
     LimitPoint& p = out[i];
     const Node* node = &I.nodes[I.root[f]];
-    if (node->kind == NodeKind::Approx) {
-      if (!I.approx) throw EvalError("face " + std::to_string(f) + " cannot be evaluated exactly (approximation disabled)");
+    if (node->kind == NodeKind::Iterate) {
+      if (!I.iterated) throw EvalError("face " + std::to_string(f) + " needs local iteration (disabled)");
       p = LimitPoint{};
-      I.approx->evaluate(f, u, v, p);
+      I.iterated->evaluate(f, u, v, p);
       continue;
     }
     if (node->kind == NodeKind::BSpline && node->rot == 0 && node->level == 0) {  // regular face

@@ -10,9 +10,13 @@
 // extraordinary vertex (EV) use J. Stam, "Exact Evaluation of Catmull-Clark Subdivision
 // Surfaces at Arbitrary Parameter Values", SIGGRAPH 1998 (eigenstructure in stam_eigen.h);
 // n-gons and quads with several EVs are refined locally first (one or two steps) and
-// their sub-quads evaluated as above. Faces whose neighbourhood has boundaries, creases,
-// corners or holes are evaluated approximately (local refinement to `tolerance`) and say
-// so: LimitPoint::exact = false with an absolute position bound in error_bound.
+// their sub-quads evaluated as above. Quads at boundaries and infinitely sharp creases and
+// corners whose corners are regular are B-splines with phantom points (sharp_patch.h).
+// The rest (irregular boundary/crease/corner vertices, darts, semi-sharp tags, interior
+// valence 2) are refined locally per point until the point lies in one of those patches
+// (limit_iterate.h): exact too, in O(log(1/distance to the irregular vertex)) steps.
+// Only points closer than 2^-max_iteration_depth to such a vertex are approximated, with
+// LimitPoint::exact = false and an absolute position bound in error_bound.
 #pragma once
 
 #include "mesh/mesh.h"
@@ -24,19 +28,20 @@
 namespace subdiv {
 
 struct EvalOptions {
-  double tolerance = 1e-6;   // position error bound asked of approximate faces (absolute)
-  int max_approx_level = 30; // local refinement depth limit for approximate faces
-  // Faces the exact methods do not cover are approximated (else evaluating them throws).
-  bool approximate_fallback = true;
+  // Local refinement depth limit of iterated faces (1100 reaches u, v = 1e-300).
+  int max_iteration_depth = 1100;
+  // Faces without a closed-form patch are evaluated by local iteration (else evaluating
+  // them throws).
+  bool allow_iteration = true;
 };
 
 // How a face is evaluated.
 enum class FaceMethod {
   Hole,         // hole face: not part of the surface, cannot be evaluated
-  Regular,      // one bicubic B-spline patch (exact)
+  Regular,      // one bicubic B-spline patch, phantom points at sharp edges (exact)
   Stam,         // one patch with an EV at a corner (exact)
   LocalRefined, // refined locally into B-spline / Stam tiles (exact)
-  Approximate   // local refinement to a tolerance (not exact, bounded)
+  Iterated      // refined per point until it lies in a closed-form patch (exact)
 };
 
 class EvalError : public std::runtime_error {
@@ -54,7 +59,7 @@ class LimitEvaluator {
   int n_faces() const;
   int face_size(int face) const;           // number of vertices of the base face
   FaceMethod face_method(int face) const;
-  bool face_is_exact(int face) const;      // Regular, Stam or LocalRefined
+  bool face_is_exact(int face) const;      // not a hole (every method is exact)
   // (u, v) lies in the face's Bfr parameter domain (closed; for n-gons the union of the
   // sub-face squares). False for hole faces and faces out of range.
   bool face_domain_contains(int face, double u, double v) const;
@@ -65,8 +70,9 @@ class LimitEvaluator {
   void evaluate(int face, const double* uv, int n, LimitPoint* out) const;
 
   struct Stats {
-    int regular_faces = 0, stam_faces = 0, local_refined_faces = 0, approximate_faces = 0,
+    int regular_faces = 0, stam_faces = 0, local_refined_faces = 0, iterated_faces = 0,
         hole_faces = 0;
+    int sharp_regular_faces = 0;  // of regular_faces: boundary / crease / corner patches
     int bspline_tiles = 0, stam_tiles = 0;  // patches built, over all faces
     int max_valence = 0;
   };

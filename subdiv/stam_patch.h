@@ -136,7 +136,7 @@ inline void fill_limit_point(const Local& L, LimitPoint& p) {
     p.Du = p.Dv = p.Duu = p.Duv = p.Dvv = Vec3(nan, nan, nan);
   } else {
     p.at_ev = false;
-    if (L.exp >= -400 && L.exp <= 400) {  // exact power-of-two factors
+    if (L.exp >= -250 && L.exp <= 250) {  // exact power-of-two factors, f1 * f1 finite
       const double f1 = pow2(L.exp), f2 = f1 * f1;
       p.Du = f1 * p.du;
       p.Dv = f1 * p.dv;

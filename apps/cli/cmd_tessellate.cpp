@@ -37,14 +37,8 @@ TessellateOptions tessellate_options(double tolerance, int grid, bool quads, int
   return o;
 }
 
-// Evaluator tolerance for approximate (boundary, crease) faces: well below the asked one.
-EvalOptions eval_options_for(const Mesh& mesh, const TessellateOptions& o) {
-  EvalOptions e;
-  const double diag = control_bbox_diagonal(mesh);
-  if (o.mode == TessMode::Adaptive && diag > 0) e.tolerance = std::min(e.tolerance, 0.01 * o.tolerance * diag);
-  e.tolerance = std::max(e.tolerance, 1e-13 * std::max(diag, 1.0));
-  return e;
-}
+// Evaluator options for a tessellation (every face is evaluated exactly, see limit_eval.h).
+EvalOptions eval_options_for(const Mesh&, const TessellateOptions&) { return EvalOptions{}; }
 
 std::vector<PlyScalar> tessellation_fields(const Tessellation& t) {
   auto clamp_f = [](double x) {  // overflowed curvature: to the float range; NaN (at EVs) kept

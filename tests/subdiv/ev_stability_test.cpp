@@ -222,7 +222,8 @@ INSTANTIATE_TEST_SUITE_P(Valences, EvStability, ::testing::Values(3, 5, 6, 8, 16
 // is evaluated (at the EVs themselves curvature is undefined and flagged).
 TEST(PlanarEvs, TiltedJitteredDisksHaveZeroCurvature) {
   // A generic plane (no coordinate is zero) and in-plane jitter: K, H vanish up to rounding
-  // on the exactly evaluated faces (faces touching the disk boundary are approximations).
+  // on every face, boundary faces included (at irregular boundary vertices curvature is
+  // undefined and flagged; the normal is still the plane's).
   const Vec3 ex = Vec3(0.6, 0.64, 0.48), ey = OpenMesh::cross(Vec3(0.3, -0.5, 0.81).normalized(), ex).normalized();
   const Vec3 normal = OpenMesh::cross(ex, ey);
   for (int n : {3, 5, 8}) {
@@ -235,7 +236,10 @@ TEST(PlanarEvs, TiltedJitteredDisksHaveZeroCurvature) {
       for (double u : {1e-3, 0.1, 0.5, 0.77, 1.0})
         for (double v : {0.0, 0.2, 0.5, 1.0}) {
           Differential d = differential(eval.evaluate(f, u, v));
-          ASSERT_FALSE(d.undefined_at_ev);
+          if (d.undefined_at_ev) {  // an irregular boundary vertex of the disk
+            EXPECT_NEAR((d.normal - normal).norm(), 0, 1e-12);
+            continue;
+          }
           EXPECT_NEAR(d.K, 0, 1e-12) << n << " " << f << " " << u << " " << v;
           EXPECT_NEAR(d.H, 0, 1e-12) << n << " " << f << " " << u << " " << v;
           EXPECT_NEAR((d.normal - normal).norm(), 0, 1e-12);
