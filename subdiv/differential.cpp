@@ -102,6 +102,12 @@ Differential differential(const LimitPoint& p) {
   const double A11 = a.norm();
   const double A12 = OpenMesh::dot(b, d.tangent_u);
   const double A22 = OpenMesh::dot(b, d.tangent_v);
+  if (!(std::abs(A22) > 1e-13 * A11)) {  // du, dv parallel to rounding: no curvature from this chart
+    d.degenerate = true;
+    d.dir1 = d.tangent_u;
+    d.dir2 = d.tangent_v;
+    return d;
+  }
   // W = A^-T II A^-1 with A = [[A11, A12], [0, A22]]; A^-1 = [[i11, i12], [0, i22]].
   const double i11 = 1 / A11, i22 = 1 / A22, i12 = -A12 / (A11 * A22);
   // II A^-1

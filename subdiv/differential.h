@@ -36,7 +36,10 @@ struct Differential {
   bool undefined_at_ev = false;  // at an EV: curvature, forms and directions are NaN
   bool overflow = false;         // some curvature saturated to +-inf (true value > 1e308)
   bool degenerate = false;       // du x dv == 0 off an EV (degenerate control geometry):
-                                 // normal and curvature are 0, not meaningful
+                                 // normal and curvature are 0, not meaningful; or du, dv
+                                 // parallel to rounding (the chart folds, as it does deep
+                                 // at a one-face crease corner): normal kept, curvature 0
+                                 // and not meaningful
 };
 
 // Differential geometry at an evaluated limit point. Never NaN off an EV.

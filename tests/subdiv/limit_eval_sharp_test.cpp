@@ -225,3 +225,57 @@ TEST(LimitEvalSharp, DyadicPointsEqualFarLimit) {
               worst);
   EXPECT_GT(shapes, 20);
 }
+
+// Towards every irregular boundary, crease, corner and dart vertex of some tagged shapes,
+// along the diagonal of each face at it, u = v = t for t = 1e-1 ... 1e-300: every output
+// is finite (or saturated and flagged), never NaN; the position converges to the vertex's
+// limit, and the normal approaches the vertex normal (geometrically in most sectors; only
+// like 1 / log(1/t) at the three-crease corners of catmark_inf_crease1, a Jordan block of
+// the sector matrix: still 0.03 away at t = 1e-12).
+TEST(LimitEvalSharp, StabilityTowardsIrregularVertices) {
+  SUBDIV_REQUIRE_SHARED();
+  int corners = 0, points = 0, degenerate = 0;
+  double worst_normal = 0;
+  for (const char* name : {"catmark_edgeonly", "catmark_tent", "catmark_dart_edgeonly", "catmark_gregory_test1",
+                           "catmark_cube_creases1", "catmark_hole_test3", "catmark_inf_crease1"}) {
+    SCOPED_TRACE(name);
+    const Mesh m = read_mesh(shared_dir() + "/models/opensubdiv/" + name + ".obj");
+    LimitEvaluator ours(m);
+    for (int f = 0; f < ours.n_faces(); ++f) {
+      if (ours.face_method(f) != FaceMethod::Iterated || ours.face_size(f) != 4) continue;
+      for (int c = 0; c < 4; ++c) {
+        const double cu = (c == 1 || c == 2), cv = c >= 2;
+        const LimitPoint at = ours.evaluate(f, cu, cv);
+        if (!at.at_ev) continue;
+        ++corners;
+        for (int e = 1; e <= 300; e += 7) {
+          const double t = std::pow(10.0, -e);
+          const LimitPoint p = ours.evaluate(f, cu == 1 ? 1 - t : t, cv == 1 ? 1 - t : t);
+          if (cu == 1 && 1 - t == 1) break;  // 1 - t rounds to 1: the corner itself
+          const Differential d = differential(p);
+          for (int k = 0; k < 3; ++k) {
+            ASSERT_TRUE(std::isfinite(p.P[k]) && std::isfinite(d.normal[k])) << "t = 1e-" << e;
+            ASSERT_FALSE(std::isnan(p.Du[k]) || std::isnan(p.Dv[k]) || std::isnan(p.Duu[k]) || std::isnan(p.Dvv[k]));
+            if (!p.overflow) ASSERT_TRUE(std::isfinite(p.Du[k]) && std::isfinite(p.Duu[k])) << "t = 1e-" << e;
+          }
+          ASSERT_FALSE(std::isnan(d.K) || std::isnan(d.H)) << "t = 1e-" << e;
+          degenerate += d.degenerate;
+          ++points;
+          if (e >= 20) EXPECT_LT((p.P - at.P).norm(), 1e-12);
+        }
+        auto normal_error = [&](double t) {
+          const Differential d = differential(ours.evaluate(f, cu == 1 ? 1 - t : t, cv == 1 ? 1 - t : t));
+          return (d.normal - at.normal_at_ev).norm();
+        };
+        const double e4 = normal_error(1e-4), e12 = normal_error(1e-12);
+        worst_normal = std::max(worst_normal, e12);
+        EXPECT_LT(e12, 0.05);
+        EXPECT_LE(e12, std::max(e4, 1e-5));  // 1e-5: rounding where the chart folds
+      }
+    }
+  }
+  std::printf("irregular sharp vertices swept to 1e-300: %d corners, %d points (%d with a folded chart), normal "
+              "at 1e-12 within %.2g of the vertex normal\n",
+              corners, points, degenerate, worst_normal);
+  EXPECT_GT(corners, 20);
+}
