@@ -1,8 +1,9 @@
 #!/usr/bin/python3
 """Chart of bench/tessellate_bench --sweep=CSV: triangles against measured maximum deviation
 (uniform grids and adaptive tolerances) and build time, one column per mesh. Also prints a
-Markdown table: per tolerance, adaptive triangles against the fewest uniform triangles that
-reach it (uniform sweep points; '>' when no swept grid reached it).
+Markdown table: per decade tolerance, adaptive triangles against the smallest uniform grid N
+meeting it (the sweep's "uniform_best" rows, found by bisection over N; '>' with the finest
+grid run when none within the sweep's triangle bound did).
 
 usage: /usr/bin/python3 bench/plot_tessellation.py tess.csv docs/images/tessellation_chart.png
 """
@@ -18,8 +19,8 @@ import matplotlib.pyplot as plt
 rows = defaultdict(lambda: defaultdict(list))
 with open(sys.argv[1]) as f:
     for r in csv.DictReader(f):
-        rows[r["mesh"]][r["mode"]].append(
-            (float(r["parameter"]), int(r["triangles"]), float(r["max_deviation_rel"]), float(r["seconds"])))
+        rows[r["mesh"]][r["mode"]].append((float(r["parameter"]), int(r["triangles"]), float(r["max_deviation_rel"]),
+                                           float(r["seconds"]), int(r["grid"])))
 
 meshes = list(rows)
 fig, axes = plt.subplots(2, len(meshes), figsize=(5 * len(meshes), 8), squeeze=False)
@@ -44,17 +45,18 @@ fig.suptitle("Limit-surface tessellation: no more triangles than the tolerance n
 fig.tight_layout()
 fig.savefig(sys.argv[2], dpi=110)
 
-print("| mesh | tolerance | adaptive triangles | measured | uniform triangles (grid) | uniform / adaptive |")
-print("|---|---|---|---|---|---|")
+print("| mesh | tolerance | adaptive triangles (R) | measured | time | best uniform triangles (N) | measured | uniform / adaptive |")
+print("|---|---|---|---|---|---|---|---|")
 for mesh in meshes:
     uni = sorted(rows[mesh]["uniform"], key=lambda p: p[1])
-    for tol, tris, dev, sec in sorted(rows[mesh]["adaptive"], reverse=True):
+    best = {p[0]: p for p in rows[mesh]["uniform_best"]}
+    for tol, tris, dev, sec, grid in sorted(rows[mesh]["adaptive"], reverse=True):
         if tol not in (1e-2, 1e-3, 1e-4, 1e-5):
             continue
-        reach = [p for p in uni if p[2] <= tol]
-        if reach:
-            u = reach[0]
-            print(f"| {mesh} | {tol:g} | {tris:,} | {dev:.3g} | {u[1]:,} ({int(u[0])}) | {u[1] / tris:.1f} |")
+        head = f"| {mesh} | {tol:g} | {tris:,} ({grid}) | {dev:.3g} | {sec:.2f} s |"
+        b = best.get(tol)
+        if b and b[4] > 0:
+            print(f"{head} {b[1]:,} ({b[4]}) | {b[2]:.3g} | {b[1] / tris:.2f} |")
         else:
             u = uni[-1]
-            print(f"| {mesh} | {tol:g} | {tris:,} | {dev:.3g} | > {u[1]:,} (grid {int(u[0])}: {u[2]:.2g}) | > {u[1] / tris:.1f} |")
+            print(f"{head} > {u[1]:,} (N = {u[4]}: {u[2]:.2g}) | - | > {u[1] / tris:.1f} |")

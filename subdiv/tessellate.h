@@ -4,20 +4,25 @@
 //
 // Domain: each base quad is one patch in its (u, v); an n-gon is n patches, Bfr's quad
 // sub-faces (sub-face k has corner k at local (0,0), the midpoint of edge k at (1,0), the
-// face centre at (1,1), the midpoint of edge k-1 at (0,1)). A patch is an r x r grid.
+// face centre at (1,1), the midpoint of edge k-1 at (0,1)).
 //
 // Modes:
-//   Uniform   every patch an N x N grid.
-//   Adaptive  each base face f gets an edge level L_f (2^L_f segments per base edge; quad
-//             patches 2^L, n-gon sub-faces 2^(L-1)): chosen from the measured deviation of
-//             candidate grids, then the finished tessellation is measured densely and faces
-//             whose triangles still deviate more than the tolerance go one level up, until
-//             none does (or max_level is reached; the result says the measured maximum).
-// Crack-free joins: a base edge is sampled once, at the finer of its two faces' rates (a
-// power-of-two multiple of the coarser); its sample points are vertices shared by both
-// faces, evaluated once from one owning face, so positions are bitwise equal. A grid cell
-// next to a finer side becomes a fan around a new vertex at the cell centre (transition
-// cell), so there are no T-junctions. Hole faces are omitted.
+//   Uniform   every patch an N x N grid. A base edge is sampled once at the finer of its two
+//             faces' rates; a cell next to a finer side is a fan around its centre.
+//   Adaptive  every patch a quadtree, restricted so that leaves sharing a side (also across
+//             n-gon spokes and base edges) differ by at most one level; a leaf is split while
+//             its measured deviation (its own output triangles against the limit surface at a
+//             barycentric lattice) exceeds the tolerance, and after a split only new leaves and
+//             leaves whose transition sides changed are measured again. A leaf next to finer
+//             ones is a fan around its centre through the finer sides' midpoints (transition
+//             cell), any other leaf a quad. Levels are edge levels: 2^L segments per base edge
+//             (quad cells at depth L, n-gon sub-face cells at depth L - 1) on a root grid
+//             of R x R cells per patch (R 2^L segments; odd R in 1..15 tried, fewest kept).
+// Crack-free joins: every vertex has one name (base vertex, base edge + position, or face
+// interior) and is evaluated once, from one owning face (the smaller index), so both sides of
+// a shared edge hold bitwise-equal positions; there are no T-junctions. Hole faces are omitted.
+// Implementation: tessellate.cpp (entry points, measure), tess_uniform.cpp, tess_adaptive.cpp,
+// tess_common.cpp (topology, evaluation, concatenation).
 #pragma once
 
 #include "mesh/mesh.h"
@@ -35,10 +40,13 @@ struct TessellateOptions {
   TessMode mode = TessMode::Adaptive;
   int grid = 8;              // Uniform: N x N per quad face (per n-gon sub-face)
   double tolerance = 1e-3;   // Adaptive: max deviation, relative to the control bbox diagonal
-  int max_level = 10;        // Adaptive: at most 2^max_level segments per base edge
-  int max_passes = 8;        // Adaptive: measure-and-raise passes after the initial choice
-  int measure_samples = 4;   // dense check: barycentric lattice of this order per triangle
-                             // (Uniform: 0 skips the check; Adaptive: at least 2)
+  int max_level = 14;        // Adaptive: finest edge level (R 2^max_level segments per base edge)
+  int max_passes = 64;       // Adaptive: at most this many measure-and-split rounds (each splits
+                             // the leaves above the tolerance once)
+  int root_grid = 0;         // Adaptive: each patch starts as R x R root cells (R <= 64); 0: the
+                             // odd R in 1..15 giving the fewest triangles (probed at 4x tolerance)
+  int measure_samples = 4;   // dense check: barycentric lattice of this order per triangle, plus
+                             // its centroid (Uniform: 0 skips the check; Adaptive: at least 2)
   TessPrimitive primitive = TessPrimitive::Triangles;
   bool fields = true;        // compute normals, curvatures and directions at the vertices
 };
@@ -64,11 +72,14 @@ struct Tessellation {
   // corner's (u, v) in that face (a shared vertex may have been evaluated from another face).
   std::vector<int> polygon_face;
   std::vector<std::array<double, 2>> corner_uv;
-  std::vector<int> face_level;  // per base face: Uniform: N; Adaptive: L_f; -1 for holes
+  std::vector<int> face_level;  // per base face: Uniform: N; Adaptive: finest edge level L_f of
+                                // its leaves (2^L_f segments per base edge); -1 for holes
   double diagonal = 0;          // control bounding-box diagonal
   double tolerance = 0;         // absolute tolerance asked (Adaptive), 0 for Uniform
-  DeviationSample max_deviation;  // measured by measure_deviation (absolute)
-  int passes = 0;               // Adaptive: measure-and-raise passes done
+  DeviationSample max_deviation;  // measured (absolute): Uniform by measure_deviation; Adaptive the
+                                  // largest leaf measurement, equal to measure_deviation of the output
+  int root_grid = 1;            // Adaptive: R of the root grid (R 2^L segments per base edge)
+  int passes = 0;               // Adaptive: measure-and-split rounds done
   bool tolerance_met = true;    // Adaptive: false when max_level stopped the refinement
 
   size_t n_vertices() const { return polygons.points.size(); }
@@ -80,9 +91,9 @@ struct Tessellation {
 Tessellation tessellate(const Mesh& mesh, const LimitEvaluator& eval, const TessellateOptions& opts = {});
 
 // Dense check: per output triangle (quads as two), the limit surface at the barycentric
-// lattice points of order `order` (excluding the corners) against the flat triangle;
-// returns the largest point-to-triangle distance, and fills per_polygon (if given) with each
-// polygon's largest. Parallel (TBB).
+// lattice points of order `order` (excluding the corners) and the centroid against the flat
+// triangle; returns the largest point-to-triangle distance, and fills per_polygon (if given)
+// with each polygon's largest. Parallel (TBB). Adaptive output reports exactly this value.
 DeviationSample measure_deviation(const Tessellation& t, const LimitEvaluator& eval, int order,
                                   std::vector<double>* per_polygon = nullptr);
 

@@ -79,7 +79,7 @@ int run_curvature(const CurvArgs& a) {
   if (!(a.percentile >= 0 && a.percentile < 50)) throw CliError("--percentile must be in [0, 50)");
 
   const Mesh mesh = read_mesh(a.input);
-  const TessellateOptions o = tessellate_options(a.tolerance, a.grid, false, 10, 4);
+  const TessellateOptions o = tessellate_options(a.tolerance, a.grid, false, 14, 4);
   const LimitEvaluator eval(mesh, eval_options_for(mesh, o));
   const Tessellation t = tessellate(mesh, eval, o);
   const std::vector<double> values = curvature_values(t, kind);

@@ -74,7 +74,7 @@ struct TessArgs {
   double tolerance = 0;
   int grid = 0;
   bool quads = false, binary = false, json = false;
-  int max_level = 10, order = 4;
+  int max_level = 14, order = 4;
 };
 
 int run_tessellate(const TessArgs& a) {
@@ -128,7 +128,10 @@ int run_tessellate(const TessArgs& a) {
               << " after " << t.passes << " pass(es)\n";
   std::cout << "face levels:";
   for (auto [l, n] : levels) std::cout << " " << l << ":" << n;
-  std::cout << (o.mode == TessMode::Uniform ? " (grid N)" : " (2^L segments per base edge)") << "\n";
+  if (o.mode == TessMode::Uniform)
+    std::cout << " (grid N)\n";
+  else
+    std::cout << " (finest cells: R 2^L segments per base edge, root grid R = " << t.root_grid << ")\n";
   std::cout << "approximate vertices: " << t.approximate_vertices << "\n";
   std::cout << "time: " << secs << " s\n";
   return 0;
@@ -144,7 +147,7 @@ std::function<int()> setup_tessellate(CLI::App& sub) {
   sub.add_flag("--quads", a->quads, "Keep regular cells as quads (transition cells are triangles)");
   sub.add_flag("--binary", a->binary, "Binary PLY");
   sub.add_flag("--json", a->json, "Print a JSON summary");
-  sub.add_option("--max-level", a->max_level, "Adaptive: at most 2^L segments per base edge (1..14)");
+  sub.add_option("--max-level", a->max_level, "Adaptive: cells at most 2^L times finer than the root grid (1..14, default 14)");
   sub.add_option("--measure-order", a->order, "Barycentric sample order of the deviation check (2..16)");
   return [a, tol, grid]() {
     if (tol->count() + grid->count() != 1) throw CliError("give one of --tolerance T or --grid N");

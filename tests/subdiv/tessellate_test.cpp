@@ -182,6 +182,7 @@ TEST(Tessellate, AdaptiveCrackFreeAndExact) {
     EXPECT_EQ(check_watertight(t, name), euler(mesh)) << name;
     EXPECT_TRUE(t.tolerance_met) << name;
     EXPECT_LE(t.max_deviation.distance, t.tolerance) << name;
+    EXPECT_EQ(measure_deviation(t, eval, 4).distance, t.max_deviation.distance) << name;
   }
 }
 
@@ -214,8 +215,8 @@ TEST(Tessellate, AdaptiveToleranceDenseOwnModels) {
 
 // Spot and representative OpenSubdiv shapes: catmark_torus (regular), catmark_gregory_test8
 // (pentagons next to EVs), catmark_hole_test1 (a hole), catmark_righthanded (104 EVs,
-// valence up to 5); and our creased_cube (infinitely sharp crease and corners: approximate
-// faces). Faces evaluated by local refinement are slow, so those run at 1e-2.
+// valence up to 5); and our creased_cube (infinitely sharp crease and corners). Faces
+// evaluated by local refinement or iteration are slow, so those run at 1e-2.
 struct SharedCase {
   const char* path;
   double tol;
@@ -242,24 +243,107 @@ TEST_P(TessellateShared, AdaptiveToleranceDense) {
   int approx = 0;
   for (size_t i = 0; i < t.n_vertices(); ++i) approx += !eval.evaluate(t.face[i], t.u[i], t.v[i]).exact;
   EXPECT_EQ(approx, t.approximate_vertices) << c.path;
-  if (std::string(c.path).find("creased") != std::string::npos) {
-    EXPECT_GT(approx, 0);
-  }
+  // The reported deviation is the measurement of the output itself.
+  EXPECT_EQ(measure_deviation(t, eval, TessellateOptions{}.measure_samples).distance, t.max_deviation.distance) << c.path;
   std::printf("%s tol %g: %zu triangles, measured %.3g, dense %.3g (of tolerance %.3g)\n", c.path, c.tol,
               t.n_triangles(), t.max_deviation.distance, d, c.tol * t.diagonal);
 }
 
 // Spot and representative OpenSubdiv shapes: catmark_torus (regular), catmark_gregory_test8
 // (pentagons next to EVs), catmark_hole_test1 (a hole), catmark_righthanded (104 EVs,
-// valence up to 5); and our creased_cube (infinitely sharp crease and corners: approximate
-// faces). Faces evaluated by local refinement are slow, so those run at 1e-2.
+// valence up to 5); and our creased_cube (infinitely sharp crease and corners). Spot also at
+// 1e-4 (the quadtrees keep it small).
 INSTANTIATE_TEST_SUITE_P(Shapes, TessellateShared,
                          ::testing::Values(SharedCase{"meshes/spot_control_mesh.obj", 1e-3},
+                                           SharedCase{"meshes/spot_control_mesh.obj", 1e-4},
                                            SharedCase{"opensubdiv/catmark_torus.obj", 1e-4},
                                            SharedCase{"opensubdiv/catmark_gregory_test8.obj", 1e-2},
                                            SharedCase{"./creased_cube.obj", 2e-2},
                                            SharedCase{"opensubdiv/catmark_hole_test1.obj", 1e-2},
                                            SharedCase{"opensubdiv/catmark_righthanded.obj", 1e-3}));
+
+// Smallest uniform triangle count whose measured deviation meets tol (same order-4 measure),
+// by bisection over N in [1, max_n] (the deviation decreases with N); 0 if max_n does not.
+size_t best_uniform(const Mesh& mesh, const LimitEvaluator& eval, double tol, int max_n) {
+  auto meets = [&](int n, size_t* tris) {
+    const Tessellation u = tessellate(mesh, eval, uniform(n));
+    *tris = u.n_triangles();
+    return u.max_deviation.distance <= tol * u.diagonal;
+  };
+  size_t tris = 0, best = 0;
+  if (!meets(max_n, &best)) return 0;
+  int lo = 0, hi = max_n;  // lo fails (0: none tried), hi meets
+  while (hi - lo > 1) {
+    const int mid = (lo + hi) / 2;
+    if (meets(mid, &tris)) hi = mid, best = tris; else lo = mid;
+  }
+  return best;
+}
+
+// Against the best uniform grid under the same measurement. At 1e-3 the cube's deviation is
+// nearly uniform and isotropic over each face (the worst cells are at the middles of the base
+// edges, the best within 1.6x), so the root grid R (odd, 1..15) with its dyadic levels can at
+// best match the best N; it must not lose. At 1e-4 the EV corners dominate and adaptive must
+// need clearly fewer; on Spot (EVs everywhere) already at 1e-2.
+TEST(Tessellate, AdaptiveAgainstBestUniform) {
+  struct Case {
+    std::string path;
+    double tol;
+    int max_n;
+    double min_ratio;  // best uniform / adaptive triangles must be at least this
+  };
+  std::vector<Case> cases = {{subdiv::test::model("cube.obj"), 1e-3, 32, 1.0},
+                             {subdiv::test::model("cube.obj"), 1e-4, 96, 1.5}};
+  if (!subdiv::test::shared_dir().empty())
+    cases.push_back({subdiv::test::shared_dir() + "/models/meshes/spot_control_mesh.obj", 1e-2, 8, 1.5});
+  for (const Case& c : cases) {
+    const Mesh mesh = load(c.path);
+    const LimitEvaluator eval(mesh);
+    const Tessellation a = tessellate(mesh, eval, adaptive(c.tol));
+    ASSERT_TRUE(a.tolerance_met) << c.path;
+    EXPECT_LE(dense_distance(mesh, eval, a, 4), c.tol * a.diagonal) << c.path;
+    const size_t u = best_uniform(mesh, eval, c.tol, c.max_n);
+    ASSERT_GT(u, 0u) << c.path << " " << c.tol;
+    EXPECT_GE(double(u) / a.n_triangles(), c.min_ratio) << c.path << " " << c.tol;
+    std::printf("%s %g: adaptive %zu triangles (R %d), best uniform %zu (ratio %.2f)\n", c.path.c_str(), c.tol,
+                a.n_triangles(), a.root_grid, u, double(u) / a.n_triangles());
+  }
+}
+
+// Adaptive output with quads (cells without a finer neighbour) stays watertight, and its
+// reported deviation is measure_deviation's of the output.
+TEST(Tessellate, AdaptiveQuadsWatertight) {
+  for (const char* name : {"torus_grid.obj", "genus2.obj"}) {
+    const Mesh mesh = load(subdiv::test::model(name));
+    const LimitEvaluator eval(mesh);
+    TessellateOptions o = adaptive(1e-3);
+    o.primitive = TessPrimitive::Quads;
+    const Tessellation t = tessellate(mesh, eval, o);
+    EXPECT_LT(t.n_polygons(), t.n_triangles()) << name;
+    EXPECT_EQ(check_watertight(t, name), euler(mesh)) << name;
+    EXPECT_EQ(measure_deviation(t, eval, o.measure_samples).distance, t.max_deviation.distance) << name;
+    check_on_surface(mesh, eval, t, name);
+  }
+}
+
+// Stopped early (few rounds, or a low max_level), the output is still watertight, reports the
+// tolerance as not met, and its reported deviation is still that of the output.
+TEST(Tessellate, AdaptiveStoppedEarlyIsConsistent) {
+  const Mesh mesh = load(subdiv::test::model("genus2.obj"));
+  const LimitEvaluator eval(mesh);
+  for (int variant = 0; variant < 3; ++variant) {
+    TessellateOptions o = adaptive(1e-4);
+    if (variant == 0) o.max_passes = 2;
+    if (variant == 1) o.max_level = 2;
+    if (variant == 2) o.max_passes = 3, o.root_grid = 3;
+    const Tessellation t = tessellate(mesh, eval, o);
+    EXPECT_FALSE(t.tolerance_met) << variant;
+    EXPECT_GT(t.max_deviation.distance, t.tolerance) << variant;
+    EXPECT_EQ(measure_deviation(t, eval, o.measure_samples).distance, t.max_deviation.distance) << variant;
+    EXPECT_EQ(check_watertight(t, "genus2 stopped"), -2) << variant;
+    for (int l : t.face_level) EXPECT_LE(l, o.max_level) << variant;
+  }
+}
 
 TEST(Tessellate, BadOptions) {
   const Mesh mesh = load(subdiv::test::model("cube.obj"));
@@ -267,6 +351,9 @@ TEST(Tessellate, BadOptions) {
   EXPECT_THROW(tessellate(mesh, eval, uniform(0)), EvalError);
   EXPECT_THROW(tessellate(mesh, eval, adaptive(0)), EvalError);
   EXPECT_THROW(tessellate(mesh, eval, adaptive(-1)), EvalError);
+  TessellateOptions o = adaptive(1e-3);
+  o.root_grid = 65;
+  EXPECT_THROW(tessellate(mesh, eval, o), EvalError);
 }
 
 }  // namespace
