@@ -31,6 +31,29 @@ LimitPoint evaluate_ev_patch(int valence, const Vec3* points, double u, double v
 
 namespace {
 
+// A point of a B-spline tile stored in the base-aligned frame, at tile level `level` (side
+// 2^-level, so D = d 2^level, exactly; levels stay small here).
+inline void bspline_point(const Vec3* cp, double s, double t, int level, LimitPoint& p) {
+  const PatchValue pv = eval_bspline_patch(cp, s, t);
+  const double f1 = pow2(level), f2 = f1 * f1;
+  p.P = pv.P;
+  p.du = pv.Du;
+  p.dv = pv.Dv;
+  p.duu = p.duu_c = pv.Duu;
+  p.duv = p.duv_c = pv.Duv;
+  p.dvv = p.dvv_c = pv.Dvv;
+  p.Du = f1 * pv.Du;
+  p.Dv = f1 * pv.Dv;
+  p.Duu = f2 * pv.Duu;
+  p.Duv = f2 * pv.Duv;
+  p.Dvv = f2 * pv.Dvv;
+  p.depth = p.level = level;
+  p.exact = true;
+  p.error_bound = 0;
+  p.at_ev = p.overflow = false;
+  p.normal_at_ev = Vec3(0, 0, 0);
+}
+
 enum class NodeKind : std::uint8_t { BSpline, Stam, Split4, SplitSub, Iterate };
 
 struct Node {
@@ -73,8 +96,13 @@ struct LimitEvaluator::Impl {
       if (N == 4) {
         int grid[16];
         grid_from_corner_patch(ids.data(), grid);
+        // Store the grid in the base-aligned frame (aligned point (x, y) is own point
+        // (xs, ys)), so that B-spline tiles need no rotation of their derivatives.
         std::array<Vec3, 16> cp;
-        for (int r = 0; r < 16; ++r) cp[r] = P[grid[r]];
+        std::array<Vec3, 16> own;
+        for (int r = 0; r < 16; ++r) own[r] = P[grid[r]];
+        align_grid(node.rot, own.data(), cp.data());
+        node.rot = 0;
         node.kind = NodeKind::BSpline;
         node.data = static_cast<int>(bspline.size());
         bspline.push_back(cp);
@@ -85,6 +113,7 @@ struct LimitEvaluator::Impl {
         node.kind = NodeKind::Stam;
         node.data = static_cast<int>(stam.size());
         stam.push_back(make_stam_patch(stam_eigen(N), C0));
+        align_cached(stam.back(), node.rot);
         ++stats.stam_tiles;
         stats.max_valence = std::max(stats.max_valence, N);
       }
@@ -322,22 +351,8 @@ void LimitEvaluator::evaluate(int f, const double* uv, int count, LimitPoint* ou
       I.iterated->evaluate(f, u, v, p);
       continue;
     }
-    if (node->kind == NodeKind::BSpline && node->rot == 0 && node->level == 0) {  // regular face
-      const PatchValue pv = eval_bspline_patch(I.bspline[node->data].data(), u, v);
-      p.P = pv.P;
-      p.du = p.Du = pv.Du;
-      p.dv = p.Dv = pv.Dv;
-      p.duu = p.Duu = pv.Duu;
-      p.duv = p.Duv = pv.Duv;
-      p.dvv = p.Dvv = pv.Dvv;
-      p.duu_c = pv.Duu;
-      p.duv_c = pv.Duv;
-      p.dvv_c = pv.Dvv;
-      p.depth = p.level = 0;
-      p.exact = true;
-      p.error_bound = 0;
-      p.at_ev = p.overflow = false;
-      p.normal_at_ev = Vec3(0, 0, 0);
+    if (node->kind == NodeKind::BSpline && node->level == 0) {  // regular face
+      bspline_point(I.bspline[node->data].data(), u, v, 0, p);
       continue;
     }
     if (node->kind == NodeKind::SplitSub) {  // Bfr's sub-face choice (convertCoordToSubFace)
@@ -359,10 +374,11 @@ void LimitEvaluator::evaluate(int f, const double* uv, int count, LimitPoint* ou
     double s, t;
     to_own(node->rot, a, b, s, t);
     Local L;
-    if (node->kind == NodeKind::BSpline) {
-      L = from_patch(eval_bspline_patch(I.bspline[node->data].data(), s, t));
-      rotate_to_aligned(L, node->rot);
+    if (node->kind == NodeKind::BSpline) {  // stored aligned (rot 0): (s, t) = (a, b)
+      bspline_point(I.bspline[node->data].data(), s, t, node->level, p);
+      continue;
     } else {
+      if (cached_point(I.stam[node->data], s, t, node->level, p)) continue;
       L = eval_stam(I.stam[node->data], s, t, node->rot);
     }
     L.exp += node->level;

@@ -45,6 +45,49 @@ StamPatch make_stam_patch(const StamEigen& E, const std::vector<Vec3>& C0) {
   return sp;
 }
 
+void align_cached(StamPatch& sp, int rot) {
+  sp.aligned_rot = rot;
+  sp.cp_aligned.resize(sp.cp.size());
+  for (int n = 1; n <= kCachedLevels; ++n)
+    for (int k = 1; k <= 3; ++k) {
+      const size_t at = ((n - 1) * 3 + (k - 1)) * 16;
+      align_grid((k + rot) % 4, &sp.cp[at], &sp.cp_aligned[at]);
+    }
+}
+
+bool cached_point(const StamPatch& sp, double s, double t, int level, LimitPoint& p) {
+  if (sp.cp_aligned.empty() || (s == 0 && t == 0)) return false;
+  int e = 0;
+  std::frexp(std::max(s, t), &e);
+  const int n = std::max(1, 1 - e);
+  if (n > kCachedLevels) return false;
+  const double a = s * pow2(n - 1), b = t * pow2(n - 1);
+  const int qa = a >= 0.5, qb = b >= 0.5;
+  const int k = qa ? (qb ? 2 : 1) : 3;
+  double x, y, xa, ya;
+  to_own(k, 2 * a - qa, 2 * b - qb, x, y);
+  from_own((k + sp.aligned_rot) % 4, x, y, xa, ya);
+  const PatchValue pv = eval_bspline_patch(&sp.cp_aligned[((n - 1) * 3 + (k - 1)) * 16], xa, ya);
+  const double f1 = pow2(level + n), f2 = f1 * f1;
+  p.P = pv.P;
+  p.du = pv.Du;
+  p.dv = pv.Dv;
+  p.duu = p.duu_c = pv.Duu;
+  p.duv = p.duv_c = pv.Duv;
+  p.dvv = p.dvv_c = pv.Dvv;
+  p.Du = f1 * pv.Du;
+  p.Dv = f1 * pv.Dv;
+  p.Duu = f2 * pv.Duu;
+  p.Duv = f2 * pv.Duv;
+  p.Dvv = f2 * pv.Dvv;
+  p.depth = p.level = level + n;
+  p.exact = true;
+  p.error_bound = 0;
+  p.at_ev = p.overflow = false;
+  p.normal_at_ev = Vec3(0, 0, 0);
+  return true;
+}
+
 // Stam's evaluation in the patch frame (EV at (0,0)); derivatives are returned rotated by
 // a further `rot` quarter turns (the patch frame's rotation relative to the caller's).
 Local eval_stam(const StamPatch& sp, double s, double t, int rot) {

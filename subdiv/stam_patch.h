@@ -40,6 +40,26 @@ inline void to_own(int r, double a, double b, double& s, double& t) {
   t = F.tx * da + F.ty * db;
 }
 
+// Inverse of to_own: own (s, t) of frame r -> aligned (a, b) in the same unit square.
+inline void from_own(int r, double s, double t, double& a, double& b) {
+  const Frame& F = kFrames[r];
+  a = F.cx + F.sx * s + F.tx * t;
+  b = F.cy + F.sy * s + F.ty * t;
+}
+
+// A 4x4 B-spline grid given in frame r, re-indexed to the aligned frame (the same patch:
+// eval(aligned, a, b) == eval(own, to_own(r, a, b))).
+template <class T>
+inline void align_grid(int r, const T* own, T* aligned) {
+  const Frame& F = kFrames[r];
+  for (int y = 0; y < 4; ++y)
+    for (int x = 0; x < 4; ++x) {
+      const int xs = 1 + F.sx * (x - 1 - F.cx) + F.sy * (y - 1 - F.cy);
+      const int ys = 1 + F.tx * (x - 1 - F.cx) + F.ty * (y - 1 - F.cy);
+      aligned[4 * y + x] = own[4 * ys + xs];
+    }
+}
+
 // Value and derivatives in some local frame; true derivative = d * 2^exp (first), 4^exp (second).
 struct Local {
   Vec3 P{0, 0, 0};
@@ -103,11 +123,22 @@ struct StamPatch {
   const StamEigen* E = nullptr;
   std::vector<Vec3> coef;  // per expansion term
   std::vector<Vec3> cp;    // [level 1..kCachedLevels][sub-patch 1..3][16]
+  std::vector<Vec3> cp_aligned;  // the same grids in the caller's aligned frame (align_cached)
+  int aligned_rot = 0;           // the patch frame's rotation relative to that frame
   double orientation = 1;  // sign making (t_cos, orientation * t_sin) follow du x dv
 };
 
 // Expansion coefficients and cached control points of a patch (2N+8 points, stam_eigen order).
 StamPatch make_stam_patch(const StamEigen& E, const std::vector<Vec3>& C0);
+
+// Store the cached sub-patch grids re-indexed to the frame the patch frame is rotated by
+// `rot` quarter turns from (the evaluator's base-aligned frame), for cached_point().
+void align_cached(StamPatch& sp, int rot);
+
+// Fast path for levels 1..kCachedLevels: the B-spline sub-patch containing own (s, t),
+// evaluated in the aligned frame. Returns false (p untouched) at (0,0), deeper levels or
+// without align_cached. `level` is the patch's own tile level (added to the sub-patch's).
+bool cached_point(const StamPatch& sp, double s, double t, int level, LimitPoint& p);
 
 // Stam's evaluation in the patch frame (EV at (0,0)); derivatives are returned rotated by
 // a further `rot` quarter turns (the patch frame's rotation relative to the caller's).

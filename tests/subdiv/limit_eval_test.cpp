@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 #include "test_mesh.h"
+#include "eval_test_meshes.h"
 
 #include <cmath>
 #include <random>
@@ -287,4 +288,47 @@ TEST(LimitEval, CurvatureNearEVFollowsTheEigenvalueRate) {
       EXPECT_NEAR(std::abs(r), expected, 0.02 * expected) << "level " << k;
     }
   }
+}
+
+// Every evaluation path (regular faces, B-spline tiles of locally refined faces, Stam's
+// cached sub-patches and its eigen expansion, each in its rotated frame) returns the
+// derivatives of its own positions: central differences of P give Du, Dv, and of Du, Dv
+// give Duu, Duv, Dvv (random points at least 1e-3 from the sub-face borders).
+TEST(LimitEval, DerivativesMatchCentralDifferences) {
+  std::vector<std::pair<Mesh, const char*>> meshes;
+  meshes.emplace_back(subdiv::test::quad_sphere(4, 0.02), "quad sphere 96");
+  meshes.emplace_back(subdiv::test::prism(5), "prism 5");
+  meshes.emplace_back(subdiv::test::quad_sphere(1, 0.05), "cube (four EVs a face)");
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U(1e-3, 0.5 - 1e-3);
+  double worst1 = 0, worst2 = 0;
+  for (auto& [m, what] : meshes) {
+    SCOPED_TRACE(what);
+    const LimitEvaluator eval(m);
+    for (int f = 0; f < eval.n_faces(); ++f) {
+      const int n = eval.face_size(f);
+      for (int i = 0; i < 40; ++i) {
+        double u = 2 * U(rng), v = 2 * U(rng);  // quads: [0.002, 0.998]
+        if (n != 4) {                           // a random sub-face square of side 0.5
+          const int udim = n < 10 ? 2 + (n > 4) : 1 + static_cast<int>(std::sqrt(n - 1.0));
+          const int k = static_cast<int>(rng() % n);
+          u = k % udim + U(rng);
+          v = k / udim + U(rng);
+        }
+        const double h = 1e-5;
+        const LimitPoint p = eval.evaluate(f, u, v);
+        const LimitPoint pu0 = eval.evaluate(f, u - h, v), pu1 = eval.evaluate(f, u + h, v);
+        const LimitPoint pv0 = eval.evaluate(f, u, v - h), pv1 = eval.evaluate(f, u, v + h);
+        auto rel = [](const Vec3& fd, const Vec3& d) { return (fd - d).norm() / std::max(1.0, d.norm()); };
+        const double e1 = std::max(rel((pu1.P - pu0.P) / (2 * h), p.Du), rel((pv1.P - pv0.P) / (2 * h), p.Dv));
+        const double e2 = std::max({rel((pu1.Du - pu0.Du) / (2 * h), p.Duu), rel((pv1.Du - pv0.Du) / (2 * h), p.Duv),
+                                    rel((pv1.Dv - pv0.Dv) / (2 * h), p.Dvv)});
+        worst1 = std::max(worst1, e1);
+        worst2 = std::max(worst2, e2);
+        EXPECT_LT(e1, 1e-6) << "face " << f << " (" << u << ", " << v << ")";
+        EXPECT_LT(e2, 1e-4) << "face " << f << " (" << u << ", " << v << ")";
+      }
+    }
+  }
+  std::printf("central differences vs derivatives: first %.2g, second %.2g (relative)\n", worst1, worst2);
 }
