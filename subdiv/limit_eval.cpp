@@ -31,27 +31,9 @@ LimitPoint evaluate_ev_patch(int valence, const Vec3* points, double u, double v
 
 namespace {
 
-// A point of a B-spline tile stored in the base-aligned frame, at tile level `level` (side
-// 2^-level, so D = d 2^level, exactly; levels stay small here).
+// A point of a B-spline tile stored in the base-aligned frame, at tile level `level`.
 inline void bspline_point(const Vec3* cp, double s, double t, int level, LimitPoint& p) {
-  const PatchValue pv = eval_bspline_patch(cp, s, t);
-  const double f1 = pow2(level), f2 = f1 * f1;
-  p.P = pv.P;
-  p.du = pv.Du;
-  p.dv = pv.Dv;
-  p.duu = p.duu_c = pv.Duu;
-  p.duv = p.duv_c = pv.Duv;
-  p.dvv = p.dvv_c = pv.Dvv;
-  p.Du = f1 * pv.Du;
-  p.Dv = f1 * pv.Dv;
-  p.Duu = f2 * pv.Duu;
-  p.Duv = f2 * pv.Duv;
-  p.Dvv = f2 * pv.Dvv;
-  p.depth = p.level = level;
-  p.exact = true;
-  p.error_bound = 0;
-  p.at_ev = p.overflow = false;
-  p.normal_at_ev = Vec3(0, 0, 0);
+  fill_bspline_point(eval_bspline_patch(cp, s, t), level, p);
 }
 
 enum class NodeKind : std::uint8_t { BSpline, Stam, Split4, SplitSub, Iterate };

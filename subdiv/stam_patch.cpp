@@ -67,24 +67,7 @@ bool cached_point(const StamPatch& sp, double s, double t, int level, LimitPoint
   double x, y, xa, ya;
   to_own(k, 2 * a - qa, 2 * b - qb, x, y);
   from_own((k + sp.aligned_rot) % 4, x, y, xa, ya);
-  const PatchValue pv = eval_bspline_patch(&sp.cp_aligned[((n - 1) * 3 + (k - 1)) * 16], xa, ya);
-  const double f1 = pow2(level + n), f2 = f1 * f1;
-  p.P = pv.P;
-  p.du = pv.Du;
-  p.dv = pv.Dv;
-  p.duu = p.duu_c = pv.Duu;
-  p.duv = p.duv_c = pv.Duv;
-  p.dvv = p.dvv_c = pv.Dvv;
-  p.Du = f1 * pv.Du;
-  p.Dv = f1 * pv.Dv;
-  p.Duu = f2 * pv.Duu;
-  p.Duv = f2 * pv.Duv;
-  p.Dvv = f2 * pv.Dvv;
-  p.depth = p.level = level + n;
-  p.exact = true;
-  p.error_bound = 0;
-  p.at_ev = p.overflow = false;
-  p.normal_at_ev = Vec3(0, 0, 0);
+  fill_bspline_point(eval_bspline_patch(&sp.cp_aligned[((n - 1) * 3 + (k - 1)) * 16], xa, ya), level + n, p);
   return true;
 }
 

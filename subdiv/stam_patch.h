@@ -131,6 +131,28 @@ struct StamPatch {
 // Expansion coefficients and cached control points of a patch (2N+8 points, stam_eigen order).
 StamPatch make_stam_patch(const StamEigen& E, const std::vector<Vec3>& C0);
 
+// A LimitPoint from a B-spline value in the base-aligned frame of a tile at `level` (side
+// 2^-level: D = d 2^level exactly; levels are small wherever this is used).
+inline void fill_bspline_point(const PatchValue& pv, int level, LimitPoint& p) {
+  const double f1 = pow2(level), f2 = f1 * f1;
+  p.P = pv.P;
+  p.du = pv.Du;
+  p.dv = pv.Dv;
+  p.duu = p.duu_c = pv.Duu;
+  p.duv = p.duv_c = pv.Duv;
+  p.dvv = p.dvv_c = pv.Dvv;
+  p.Du = f1 * pv.Du;
+  p.Dv = f1 * pv.Dv;
+  p.Duu = f2 * pv.Duu;
+  p.Duv = f2 * pv.Duv;
+  p.Dvv = f2 * pv.Dvv;
+  p.depth = p.level = level;
+  p.exact = true;
+  p.error_bound = 0;
+  p.at_ev = p.overflow = false;
+  p.normal_at_ev = Vec3(0, 0, 0);
+}
+
 // Store the cached sub-patch grids re-indexed to the frame the patch frame is rotated by
 // `rot` quarter turns from (the evaluator's base-aligned frame), for cached_point().
 void align_cached(StamPatch& sp, int rot);
