@@ -25,10 +25,12 @@ Mesh make_quad_sphere(int k) {
             c[(axis + 2) % 3] = b;
             return vid(c[0], c[1], c[2]);
           };
-          if (side)
-            m.poly.add_face(P(i, j), P(i + 1, j), P(i + 1, j + 1), P(i, j + 1));
-          else
-            m.poly.add_face(P(i, j), P(i, j + 1), P(i + 1, j + 1), P(i + 1, j));
+          // Braced lists run P left to right, so vertices are numbered in the order they
+          // first appear here, whatever order a compiler gives function arguments.
+          using Quad = std::array<PolyMesh::VertexHandle, 4>;
+          const Quad q = side ? Quad{P(i, j), P(i + 1, j), P(i + 1, j + 1), P(i, j + 1)}
+                              : Quad{P(i, j), P(i, j + 1), P(i + 1, j + 1), P(i + 1, j)};
+          m.poly.add_face(q.data(), q.size());
         }
   m.sync_tags();
   return m;

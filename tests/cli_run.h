@@ -1,13 +1,17 @@
-// Running the `subdiv` CLI from tests: find the binary, run it through popen, capture
-// stdout (and stderr when asked) and the exit status.
+// Running the `subdiv` CLI (or any shell command) from tests: find the binary, run it
+// through popen, capture stdout (and stderr when asked) and the exit status.
 #pragma once
 
 #include "test_paths.h"
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace subdiv::test {
 
@@ -24,22 +28,48 @@ inline std::string subdiv_binary() {
 struct CliRun {
   int status = -1;  // exit status, -1 when the process did not exit normally
   std::string out;
+  std::string err;  // stderr, filled only with Stderr::Capture
 };
 
-enum class Stderr { Discard, Merge };
+// Where the command's stderr goes: dropped, appended to out (2>&1), or into err on its own
+// (through a temporary file outside the test's directories, removed afterwards).
+enum class Stderr { Discard, Merge, Capture };
 
-// Run `subdiv ARGS` (ARGS already quoted for the shell).
-inline CliRun run_subdiv(const std::string& args, Stderr err = Stderr::Discard) {
-  std::string cmd = "'" + subdiv_binary() + "' " + args + (err == Stderr::Merge ? " 2>&1" : " 2>/dev/null");
+// Run the shell command CMD, in directory CWD when one is given.
+inline CliRun run_shell(const std::string& cmd, Stderr err = Stderr::Discard,
+                        const std::filesystem::path& cwd = {}) {
   CliRun r;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  int raw = ::pclose(p);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  std::string err_file;
+  if (err == Stderr::Capture) {
+    err_file = (std::filesystem::temp_directory_path() / "subdiv_cli_stderr_XXXXXX").string();
+    const int fd = ::mkstemp(err_file.data());
+    if (fd < 0) return r;
+    ::close(fd);
+  }
+  const std::string redirect = err == Stderr::Merge     ? " 2>&1"
+                               : err == Stderr::Capture ? " 2>'" + err_file + "'"
+                                                        : " 2>/dev/null";
+  const std::string full = (cwd.empty() ? "" : "cd '" + cwd.string() + "' && ") + cmd + redirect;
+  if (FILE* p = ::popen(full.c_str(), "r")) {
+    char buf[4096];
+    size_t n;
+    while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+    const int raw = ::pclose(p);
+    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  }
+  if (!err_file.empty()) {
+    std::ifstream e(err_file);
+    r.err.assign(std::istreambuf_iterator<char>(e), std::istreambuf_iterator<char>());
+    e.close();
+    std::remove(err_file.c_str());
+  }
   return r;
+}
+
+// Run `subdiv ARGS` (ARGS already quoted for the shell), in directory CWD when one is given.
+inline CliRun run_subdiv(const std::string& args, Stderr err = Stderr::Discard,
+                         const std::filesystem::path& cwd = {}) {
+  return run_shell("'" + subdiv_binary() + "' " + args, err, cwd);
 }
 
 }  // namespace subdiv::test

@@ -2,9 +2,7 @@
 // control mesh at a subdivision level, with the shading, shadows, environment, overlays
 // and camera chosen on the command line; `--turntable N` writes N frames around the model.
 #include "apps/cli/commands.h"
-#include "mesh/mesh_io.h"
-#include "render/env_map.h"
-#include "render/gl_context.h"
+#include "apps/cli/render_options.h"
 #include "render/renderer.h"
 #include "render/scene_geometry.h"
 #include "render/shading_choice.h"
@@ -62,7 +60,7 @@ std::string frame_path(const std::string& out, int i) {
 
 int run_render(const RenderArgs& a) {
   using namespace subdiv::render;
-  if (lower_extension(a.output) != ".png") throw CliError("-o: the output must be a .png file, got '" + a.output + "'");
+  require_png_output(a.output);
   if (a.tolerance < 0.0 || (a.tolerance > 0.0 && !(a.tolerance < 1.0)))
     throw CliError("--tolerance: expected 0 < T < 1 (relative to the bounding-box diagonal)");
   if (a.level < 0 || a.level > 8) throw CliError("--level: expected 0..8, got " + std::to_string(a.level));
@@ -89,16 +87,7 @@ int run_render(const RenderArgs& a) {
   }
   if (a.shadow_map < 16 || a.shadow_map > 16384) throw CliError("--shadow-map: expected 16..16384 texels");
 
-  Mesh mesh = read_mesh(a.input);
-  EnvMap env;
-  if (!a.env.empty()) env = load_env_map(a.env);
-
-  std::unique_ptr<HeadlessContext> ctx;
-  try {
-    ctx = std::make_unique<HeadlessContext>();
-  } catch (const GlContextError& e) {
-    throw CliError(e.what());
-  }
+  const RenderInputs in = load_render_inputs(a.input, a.env);
   SceneOptions so;
   so.level = a.level;
   so.limit = a.limit;
@@ -106,12 +95,12 @@ int run_render(const RenderArgs& a) {
   so.field = choice.field;
   so.grid = a.grid;
   so.tolerance = a.tolerance;
-  SceneGeometry scene = build_scene(mesh, so);
+  SceneGeometry scene = build_scene(in.mesh, so);
   Renderer renderer;
   renderer.set_surface(scene.surface);
   renderer.set_cage(scene.cage);
   renderer.set_wire(scene.wire);
-  if (!a.env.empty()) renderer.set_environment(env);
+  if (!a.env.empty()) renderer.set_environment(in.env);
 
   s.width = width, s.height = height;
   s.samples = a.samples;
@@ -158,8 +147,7 @@ int run_render(const RenderArgs& a) {
 
 SUBDIV_REGISTER_COMMAND(render, "render", "Render a mesh to PNG headlessly (OpenGL through EGL)", [](CLI::App& sub) {
   auto args = std::make_shared<RenderArgs>();
-  sub.add_option("input", args->input, "Input mesh (.obj, .off)")->required();
-  sub.add_option("-o,--output", args->output, "Output image (.png); with --turntable, OUT_000.png ...")->required();
+  add_render_io_options(sub, args->input, args->output, "Output image (.png); with --turntable, OUT_000.png ...");
   sub.add_option("--size", args->size, "Image size WxH (default 512x512)");
   auto* level = sub.add_option("--level", args->level, "Subdivision level K (default 2)");
   sub.add_option("--tolerance", args->tolerance,

@@ -2,9 +2,7 @@
 // control cage, subdivision levels 1-3 with their wireframes, the limit surface coloured
 // by mean curvature (with its colour bar) and a lit presentation render.
 #include "apps/cli/commands.h"
-#include "mesh/mesh_io.h"
-#include "render/env_map.h"
-#include "render/gl_context.h"
+#include "apps/cli/render_options.h"
 #include "render/renderer.h"
 #include "render/scene_geometry.h"
 
@@ -21,20 +19,13 @@ struct SheetArgs {
 
 int run_sheet(const SheetArgs& a) {
   using namespace subdiv::render;
-  if (lower_extension(a.output) != ".png") throw CliError("-o: the output must be a .png file, got '" + a.output + "'");
+  require_png_output(a.output);
   if (a.tile < 32 || a.tile > 4096) throw CliError("--tile: expected 32..4096 pixels, got " + std::to_string(a.tile));
   float az = 35, el = 20;
   if (!a.camera.empty() && std::sscanf(a.camera.c_str(), "%f,%f", &az, &el) != 2)
     throw CliError("--camera: expected AZ,EL in degrees, got '" + a.camera + "'");
-  Mesh mesh = read_mesh(a.input);
-  EnvMap env;
-  if (!a.env.empty()) env = load_env_map(a.env);
-  std::unique_ptr<HeadlessContext> ctx;
-  try {
-    ctx = std::make_unique<HeadlessContext>();
-  } catch (const GlContextError& e) {
-    throw CliError(e.what());
-  }
+  const RenderInputs in = load_render_inputs(a.input, a.env);
+  const Mesh& mesh = in.mesh;
 
   const int cols = 3, rows = 2;
   Image sheet(cols * a.tile, rows * a.tile);
@@ -45,7 +36,7 @@ int run_sheet(const SheetArgs& a) {
   Camera camera = Camera::framed(frame, az, el, 1.0f);
 
   Renderer r;  // one renderer: shaders compile once, the environment is prefiltered once
-  if (!a.env.empty()) r.set_environment(env);
+  if (!a.env.empty()) r.set_environment(in.env);
   auto panel = [&](int index, const SceneGeometry& g, RenderSettings s, bool cage_lines) {
     r.set_surface(g.surface);
     r.set_wire(g.wire);
@@ -98,8 +89,7 @@ int run_sheet(const SheetArgs& a) {
 
 SUBDIV_REGISTER_COMMAND(sheet, "sheet", "Contact sheet: cage, levels 1-3, limit curvature, lit render", [](CLI::App& sub) {
   auto args = std::make_shared<SheetArgs>();
-  sub.add_option("input", args->input, "Input mesh (.obj, .off)")->required();
-  sub.add_option("-o,--output", args->output, "Output image (.png)")->required();
+  add_render_io_options(sub, args->input, args->output, "Output image (.png)");
   sub.add_option("--tile", args->tile, "Panel size in pixels (default 320; the sheet is 3 x 2 panels)");
   sub.add_option("--env", args->env, "Environment map (.hdr) for the presentation panel");
   sub.add_option("--camera", args->camera, "Camera azimuth,elevation in degrees (default 35,20)");

@@ -2,6 +2,7 @@
 // (against matplotlib's own viridis table), the legend's bar ends show the colours and
 // numbers of the range used, statistics match the written values, undefined values at EVs
 // are neutral, bad options fail with exit 1 and leave no file.
+#include "cli_run.h"
 #include "test_paths.h"
 
 #include <gtest/gtest.h>
@@ -14,35 +15,13 @@
 #include <fstream>
 #include <map>
 #include <sstream>
-#include <sys/wait.h>
 
 namespace {
 
-std::string subdiv_binary() {
-  for (const std::string& dir : {subdiv::test::bin_dir(), std::string("../bin")}) {
-    std::filesystem::path p = std::filesystem::path(dir) / "subdiv";
-    if (std::filesystem::exists(p)) return std::filesystem::absolute(p).string();
-  }
-  return {};
-}
+using subdiv::test::CliRun;
+using subdiv::test::subdiv_binary;
 
-struct CliRun {
-  int status = -1;
-  std::string out;
-};
-
-CliRun run_cmd(const std::string& cmd) {
-  CliRun r;
-  FILE* p = ::popen((cmd + " 2>/dev/null").c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int raw = ::pclose(p);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return r;
-}
-CliRun subdiv(const std::string& args) { return run_cmd("'" + subdiv_binary() + "' " + args); }
+CliRun subdiv(const std::string& args) { return subdiv::test::run_subdiv(args); }
 
 std::filesystem::path temp_dir(const std::string& name) {
   auto d = std::filesystem::temp_directory_path() / ("subdiv_cli_curv_" + name + "_" + std::to_string(::getpid()));
@@ -104,7 +83,7 @@ PyOut python_reference(const std::string& png, int x, const std::vector<int>& ro
          << "im = mi.imread('" << png << "')\n";
   for (int r : rows) script << "print(*[int(round(v * 255)) for v in im[" << r << ", " << x << ", :3]])\n";
   std::ofstream("/tmp/subdiv_curv_ref_" + std::to_string(::getpid()) + ".py") << script.str();
-  CliRun r = run_cmd("/usr/bin/python3 /tmp/subdiv_curv_ref_" + std::to_string(::getpid()) + ".py");
+  CliRun r = subdiv::test::run_shell("/usr/bin/python3 /tmp/subdiv_curv_ref_" + std::to_string(::getpid()) + ".py");
   PyOut o;
   std::istringstream in(r.out);
   std::array<int, 3> c;

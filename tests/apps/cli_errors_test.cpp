@@ -1,5 +1,6 @@
 // Through the `subdiv` binary: every bad input exits 1 with one line "PATH:LINE: ..." on
 // stderr and leaves no output file (nor a temporary) behind.
+#include "cli_run.h"
 #include "test_paths.h"
 
 #include <gtest/gtest.h>
@@ -8,58 +9,26 @@
 #include <fstream>
 #include <map>
 #include <sstream>
-#include <sys/wait.h>
 #include <unistd.h>
 
 namespace fs = std::filesystem;
 
-// The `subdiv` binary: SUBDIV_BIN_DIR, else ../bin from the test's working directory
-// (build/tests under CTest). Empty when neither has it.
-inline std::string subdiv_binary() {
-  for (const std::string& dir : {subdiv::test::bin_dir(), std::string("../bin")}) {
-    std::filesystem::path p = std::filesystem::path(dir) / "subdiv";
-    if (std::filesystem::exists(p)) return std::filesystem::absolute(p).string();
-  }
-  return {};
-}
-
 namespace {
 
-struct CliRun {
-  int status = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using subdiv::test::CliRun;
 
 class CliErrors : public ::testing::Test {
  protected:
   void SetUp() override {
     work = fs::temp_directory_path() / ("subdiv_cli_errors_" + std::to_string(::getpid()));
     fs::create_directories(work);
-    bin = subdiv_binary();
-    ASSERT_FALSE(bin.empty()) << "the subdiv CLI is not built (target subdiv_cli)";
+    ASSERT_FALSE(subdiv::test::subdiv_binary().empty()) << "the subdiv CLI is not built (target subdiv_cli)";
   }
   void TearDown() override { fs::remove_all(work); }
 
-  CliRun run(const std::string& args) {
-    const fs::path out = work / "stdout.txt", err = work / "stderr.txt";
-    std::string cmd = "'" + bin + "' " + args + " > '" + out.string() + "' 2> '" + err.string() + "'";
-    int raw = std::system(cmd.c_str());
-    CliRun r;
-    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    fs::remove(out);
-    fs::remove(err);
-    return r;
-  }
-  // Files in the work directory other than the captured streams.
+  // stdout and stderr apart; neither passes through the work directory.
+  CliRun run(const std::string& args) { return subdiv::test::run_subdiv(args, subdiv::test::Stderr::Capture); }
+  // Files in the work directory (the captured streams are not there).
   std::vector<std::string> leftovers() {
     std::vector<std::string> names;
     for (auto& e : fs::directory_iterator(work)) names.push_back(e.path().filename().string());
@@ -67,7 +36,6 @@ class CliErrors : public ::testing::Test {
   }
 
   fs::path work;
-  std::string bin;
 };
 
 std::map<std::string, int> expected_lines() {

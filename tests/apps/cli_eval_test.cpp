@@ -1,6 +1,7 @@
 // `subdiv eval`: the CSV equals the library's evaluation (a regular face of a torus also
 // against a direct B-spline formula is in tests/subdiv), bad sample rows are one-line
 // errors naming the row, with exit 1 and no output file.
+#include "cli_run.h"
 #include "mesh/mesh_io.h"
 #include "subdiv/limit_eval.h"
 #include "test_paths.h"
@@ -11,7 +12,6 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <sys/wait.h>
 #include <unistd.h>
 
 namespace fs = std::filesystem;
@@ -19,41 +19,24 @@ using namespace subdiv;
 
 namespace {
 
-std::string subdiv_binary() {
-  for (const std::string& dir : {subdiv::test::bin_dir(), std::string("../bin")}) {
-    fs::path p = fs::path(dir) / "subdiv";
-    if (fs::exists(p)) return fs::absolute(p).string();
-  }
-  return {};
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 class CliEval : public ::testing::Test {
  protected:
   void SetUp() override {
     work = fs::temp_directory_path() / ("subdiv_cli_eval_" + std::to_string(::getpid()));
     fs::create_directories(work);
-    bin = subdiv_binary();
-    ASSERT_FALSE(bin.empty()) << "the subdiv CLI is not built (target subdiv_cli)";
+    ASSERT_FALSE(test::subdiv_binary().empty()) << "the subdiv CLI is not built (target subdiv_cli)";
     // A cube (8 valence-3 EVs): every face a Stam patch.
     std::ofstream(work / "cube.obj") << "v -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\nv 1 -1 1\nv 1 1 1\nv -1 1 1\n"
                                         "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n";
   }
   void TearDown() override { fs::remove_all(work); }
+  // Exit status of `subdiv ARGS` run in the work directory; its stderr into *err when asked.
   int run(const std::string& args, std::string* err = nullptr) {
-    const std::string cmd = "cd '" + work.string() + "' && '" + bin + "' " + args + " > out.txt 2> err.txt";
-    const int raw = std::system(cmd.c_str());
-    if (err) *err = slurp(work / "err.txt");
-    return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+    const test::CliRun r = test::run_subdiv(args, test::Stderr::Capture, work);
+    if (err) *err = r.err;
+    return r.status;
   }
   fs::path work;
-  std::string bin;
 };
 
 std::vector<std::vector<double>> read_csv(const fs::path& p, std::string& header) {

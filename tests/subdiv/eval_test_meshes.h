@@ -3,6 +3,7 @@
 
 #include "test_mesh.h"
 #include "mesh/mesh.h"
+#include "mesh/primitives.h"
 
 #include <opensubdiv/far/primvarRefiner.h>
 #include <opensubdiv/far/topologyDescriptor.h>
@@ -15,45 +16,17 @@
 
 namespace subdiv::test {
 
-// Cube with each face split k x k, projected to the unit sphere (EVs of valence 3 at the
-// 8 cube corners), with a little deterministic jitter.
+// mesh/primitives' quad sphere (the cube with each face split k x k, projected to the unit
+// sphere; EVs of valence 3 at the 8 cube corners), each vertex then moved by a little
+// deterministic jitter in [-jitter, jitter]^3, in vertex order, when jitter > 0.
 inline Mesh quad_sphere(int k, double jitter = 0.0) {
-  std::vector<Vec3> pts;
-  std::vector<std::vector<int>> faces;
-  std::vector<std::vector<int>> grid;
-  auto key = [&](int x, int y, int z) { return (x * (k + 1) + y) * (k + 1) + z; };
-  std::vector<int> index((k + 1) * (k + 1) * (k + 1), -1);
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<double> J(-jitter, jitter);
-  auto vid = [&](int x, int y, int z) {
-    int& id = index[key(x, y, z)];
-    if (id < 0) {
-      Vec3 p(2.0 * x / k - 1, 2.0 * y / k - 1, 2.0 * z / k - 1);
-      p.normalize();
-      if (jitter > 0) p += Vec3(J(rng), J(rng), J(rng));
-      id = static_cast<int>(pts.size());
-      pts.push_back(p);
-    }
-    return id;
-  };
-  // Six faces, counter-clockwise seen from outside.
-  for (int axis = 0; axis < 3; ++axis)
-    for (int side = 0; side < 2; ++side)
-      for (int i = 0; i < k; ++i)
-        for (int j = 0; j < k; ++j) {
-          auto P = [&](int a, int b) {
-            int c[3];
-            c[axis] = side ? k : 0;
-            c[(axis + 1) % 3] = a;
-            c[(axis + 2) % 3] = b;
-            return vid(c[0], c[1], c[2]);
-          };
-          if (side)
-            faces.push_back({P(i, j), P(i + 1, j), P(i + 1, j + 1), P(i, j + 1)});
-          else
-            faces.push_back({P(i, j), P(i, j + 1), P(i + 1, j + 1), P(i + 1, j)});
-        }
-  return make_mesh(pts, faces);
+  Mesh m = make_quad_sphere(k);
+  if (jitter > 0) {
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> J(-jitter, jitter);
+    for (auto v : m.poly.vertices()) m.poly.point(v) += Vec3(J(rng), J(rng), J(rng));
+  }
+  return m;
 }
 
 // N-gonal prism: N side quads and two N-gon caps (EVs after one step), jittered.

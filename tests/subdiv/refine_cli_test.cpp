@@ -1,42 +1,13 @@
 // `subdiv refine`: files it writes equal refine_uniform's result (which the other refine_*
 // tests check against OpenSubdiv), --limit, -l 0 --limit, formats, and one-line errors
 // with exit status 1 and no output file.
+#include "cli_run.h"
 #include "subdiv/osd_oracle.h"
-
-#include <cstdio>
-#include <sys/wait.h>
 
 namespace subdiv::test {
 namespace {
 
-std::string subdiv_binary() {
-  for (const std::string& dir : {bin_dir(), std::string("../bin")}) {
-    std::filesystem::path p = std::filesystem::path(dir) / "subdiv";
-    if (std::filesystem::exists(p)) return std::filesystem::absolute(p).string();
-  }
-  return {};
-}
-
-struct CliRun {
-  int status = -1;
-  std::string out, err;
-};
-
-CliRun run(const std::string& args, const std::filesystem::path& dir) {
-  const auto err_file = dir / "stderr.txt";
-  const std::string cmd = "'" + subdiv_binary() + "' " + args + " 2>'" + err_file.string() + "'";
-  CliRun r;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int raw = ::pclose(p);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  std::ifstream e(err_file);
-  r.err.assign(std::istreambuf_iterator<char>(e), std::istreambuf_iterator<char>());
-  return r;
-}
+CliRun run(const std::string& args) { return run_subdiv(args, Stderr::Capture); }
 
 class RefineCli : public ::testing::Test {
  protected:
@@ -74,7 +45,7 @@ void expect_same_points(const Polygons& file, const Polygons& ref) {
 
 TEST_F(RefineCli, WritesTheRefinedMesh) {
   const std::string out = (dir_ / "sub" / "cube2.obj").string();
-  CliRun r = run("refine '" + input_ + "' -l 2 -o '" + out + "'", dir_);
+  CliRun r = run("refine '" + input_ + "' -l 2 -o '" + out + "'");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("wrote"), std::string::npos);
   EXPECT_NE(r.out.find("96 faces"), std::string::npos) << r.out;
@@ -86,7 +57,7 @@ TEST_F(RefineCli, WritesTheRefinedMesh) {
 TEST_F(RefineCli, LimitAndLevelZeroLimit) {
   for (int K : {0, 1, 3}) {
     const std::string out = (dir_ / ("limit" + std::to_string(K) + ".off")).string();
-    CliRun r = run("refine '" + input_ + "' -l " + std::to_string(K) + " --limit -o '" + out + "'", dir_);
+    CliRun r = run("refine '" + input_ + "' -l " + std::to_string(K) + " --limit -o '" + out + "'");
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_NE(r.out.find("limit"), std::string::npos);
     RefineOptions o;
@@ -97,7 +68,7 @@ TEST_F(RefineCli, LimitAndLevelZeroLimit) {
 
 TEST_F(RefineCli, PlyOutput) {
   const std::string out = (dir_ / "c.ply").string();
-  CliRun r = run("refine '" + input_ + "' -l 1 -o '" + out + "'", dir_);
+  CliRun r = run("refine '" + input_ + "' -l 1 -o '" + out + "'");
   ASSERT_EQ(r.status, 0) << r.err;
   std::ifstream in(out);
   std::string magic;
@@ -117,7 +88,7 @@ TEST_F(RefineCli, BadInputGivesOneLineAndNoFile) {
       {"refine '" + input_ + "' -l 17 -o '" + out + "'", "level 17"},
   };
   for (const auto& c : cases) {
-    CliRun r = run(c.args, dir_);
+    CliRun r = run(c.args);
     EXPECT_EQ(r.status, 1) << c.args;
     EXPECT_NE(r.err.find(c.needle), std::string::npos) << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
@@ -136,12 +107,12 @@ TEST_F(RefineCli, NonManifoldNeedsSplit) {
   const std::string in = (dir_ / "fin.obj").string();
   write_polygons(p, in);
   const std::string out = (dir_ / "fin2.obj").string();
-  CliRun bad = run("refine '" + in + "' -l 1 -o '" + out + "'", dir_);
+  CliRun bad = run("refine '" + in + "' -l 1 -o '" + out + "'");
   EXPECT_EQ(bad.status, 1);
   EXPECT_NE(bad.err.find("fin.obj"), std::string::npos) << bad.err;
   EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
   EXPECT_FALSE(std::filesystem::exists(out));
-  CliRun ok = run("refine '" + in + "' -l 1 -o '" + out + "' --split-nonmanifold", dir_);
+  CliRun ok = run("refine '" + in + "' -l 1 -o '" + out + "' --split-nonmanifold");
   ASSERT_EQ(ok.status, 0) << ok.err;
   EXPECT_NE(ok.err.find("warning"), std::string::npos);  // says what changed
   // The repaired mesh refines like Far refines it.
