@@ -17,7 +17,15 @@ void EnvLighting::load(const EnvMap& map, const EnvLightingOptions& o) {
   po.supersample = o.supersample;
   prefiltered_ = prefilter_phong(map, po);
   sh_ = project_sh9(map);
-  sh_matrices_ = pack_irradiance_matrices(sh_);
+  // E(n) = sum_i k_i P_i(n) over the polynomials 1, y, z, x, xy, yz, 3z^2 - 1, xz, x^2 - y^2:
+  // k_i = A_l (cosine lobe, R&H eq. 8) * basis constant * L_i. The same E as eq. 12's
+  // matrices in 24 multiply-adds a pixel instead of 60.
+  const double A[3] = {M_PI, 2.0 * M_PI / 3.0, M_PI / 4.0};
+  const double k[9] = {A[0] * 0.282095, A[1] * 0.488603, A[1] * 0.488603, A[1] * 0.488603, A[2] * 1.092548,
+                       A[2] * 1.092548, A[2] * 0.315392, A[2] * 1.092548, A[2] * 0.546274};
+  for (int i = 0; i < 9; ++i)
+    sh_poly_[size_t(i)] = glm::vec3(float(k[i] * sh_.c[size_t(i)][0]), float(k[i] * sh_.c[size_t(i)][1]),
+                                    float(k[i] * sh_.c[size_t(i)][2]));
 
   if (cube_) glDeleteTextures(1, &cube_);
   glGenTextures(1, &cube_);
@@ -56,7 +64,7 @@ void EnvLighting::bind(ShaderProgram& p, int unit, float rotation, float intensi
   glBindSampler(GLuint(unit), 0);
   p.set("u_env_cube", unit);
   p.set("u_env_levels", int(prefiltered_.levels.size()));
-  p.set_mat4_array("u_sh_irradiance", sh_matrices_.data(), 3);
+  p.set_array("u_sh", sh_poly_.data(), 9);
 }
 
 std::string EnvLighting::glsl() {
@@ -66,7 +74,7 @@ uniform float u_env_intensity;
 uniform mat3 u_env_from_world;
 uniform samplerCube u_env_cube;
 uniform int u_env_levels;
-uniform mat4 u_sh_irradiance[3];
+uniform vec3 u_sh[9];  // irradiance polynomial coefficients (EnvLighting::load)
 
 // Without a map: a soft sky over a darker floor, about 1 near the horizon.
 vec3 default_sky(vec3 d) {
@@ -80,9 +88,16 @@ vec3 env_radiance(vec3 d) {
 
 vec3 env_irradiance(vec3 n) {
   if (u_env_loaded == 0) return 3.14159265 * default_sky(n) * u_env_intensity;
-  vec4 n4 = vec4(u_env_from_world * n, 1.0);
-  vec3 E = vec3(dot(n4, u_sh_irradiance[0] * n4), dot(n4, u_sh_irradiance[1] * n4), dot(n4, u_sh_irradiance[2] * n4));
+  vec3 d = u_env_from_world * n;
+  vec3 E = u_sh[0] + u_sh[1] * d.y + u_sh[2] * d.z + u_sh[3] * d.x + u_sh[4] * (d.x * d.y) + u_sh[5] * (d.y * d.z) +
+           u_sh[6] * (3.0 * d.z * d.z - 1.0) + u_sh[7] * (d.x * d.z) + u_sh[8] * (d.x * d.x - d.y * d.y);
   return max(E, vec3(0.0)) * u_env_intensity;
+}
+
+// The same for n = +y (the ground): the environment turns about +y, so no rotation.
+vec3 env_irradiance_up() {
+  if (u_env_loaded == 0) return 3.14159265 * default_sky(vec3(0.0, 1.0, 0.0)) * u_env_intensity;
+  return max(u_sh[0] + u_sh[1] - u_sh[6] - u_sh[8], vec3(0.0)) * u_env_intensity;
 }
 
 // Roughness -> Phong exponent -> mip level, as documented in env_prefilter.h.

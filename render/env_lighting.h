@@ -5,7 +5,7 @@
 // irradiance coefficients (Ramamoorthi & Hanrahan 2001); this uploads them. The shader side
 // (glsl()) offers, in world space with the environment rotated about +y by a uniform:
 //   env_radiance(d)          radiance arriving from d (mip 0: background, mirror)
-//   env_irradiance(n)        irradiance from the SH coefficients
+//   env_irradiance(n)        irradiance from the SH coefficients (env_irradiance_up(): n = +y)
 //   env_glossy(r, roughness) prefiltered radiance around r (mip level from the exponent)
 // Without a map the same functions return a soft sky so every shading mode still works.
 #pragma once
@@ -14,6 +14,9 @@
 #include "render/shader_program.h"
 #include "render/sh_irradiance.h"
 
+#include <glm/glm.hpp>
+
+#include <array>
 #include <string>
 
 namespace subdiv::render {
@@ -45,7 +48,7 @@ class EnvLighting {
   unsigned cube_ = 0;
   PrefilteredEnvMap prefiltered_;
   ShCoefficients sh_;
-  std::vector<float> sh_matrices_;
+  std::array<glm::vec3, 9> sh_poly_{};
   int loads_ = 0;
 };
 

@@ -2,6 +2,8 @@
 
 #include <epoxy/gl.h>
 
+#include <algorithm>
+
 namespace subdiv::render {
 
 GpuMesh::~GpuMesh() { release(); }
@@ -59,10 +61,13 @@ void GpuMesh::upload(const LineSet& l) {
   mode_ = GL_LINES;
 }
 
-void GpuMesh::draw() const {
-  if (!count_) return;
+void GpuMesh::draw() const { draw_range(0, count_); }
+
+void GpuMesh::draw_range(size_t first, size_t count) const {
+  if (!count_ || first >= count_) return;
+  count = std::min(count, count_ - first);
   glBindVertexArray(vao_);
-  glDrawElements(mode_, GLsizei(count_), GL_UNSIGNED_INT, nullptr);
+  glDrawElements(mode_, GLsizei(count), GL_UNSIGNED_INT, reinterpret_cast<const void*>(first * 4));
   glBindVertexArray(0);
 }
 

@@ -16,6 +16,7 @@ class GpuMesh {
   void upload(const SurfaceMesh& m);
   void upload(const LineSet& l);
   void draw() const;  // triangles or lines, whichever was uploaded; nothing when empty
+  void draw_range(size_t first_index, size_t count) const;  // part of the index buffer
   bool empty() const { return count_ == 0; }
   size_t index_count() const { return count_; }
 

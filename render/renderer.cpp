@@ -29,13 +29,17 @@ struct Renderer::Targets {
   GLuint resolve_fbo = 0, resolve_tex = 0;
   GLuint ldr_fbo = 0, ldr_tex = 0;
   GLuint probe_fbo = 0, probe_tex = 0, probe_depth = 0;
+  // Deferred object shading, single-sample: G-buffer (position + field, normal) and, with
+  // MSAA, its own depth and the per-pixel object colour the coverage pass copies.
+  GLuint gbuf_fbo = 0, gbuf_pos = 0, gbuf_normal = 0, gbuf_depth = 0;
+  GLuint object_fbo = 0, object_tex = 0;
   ~Targets() {
-    GLuint fbos[] = {msaa_fbo, resolve_fbo, ldr_fbo, probe_fbo};
-    GLuint rbs[] = {msaa_color, msaa_depth, probe_depth};
-    GLuint texs[] = {resolve_tex, ldr_tex, probe_tex};
-    glDeleteFramebuffers(4, fbos);
-    glDeleteRenderbuffers(3, rbs);
-    glDeleteTextures(3, texs);
+    GLuint fbos[] = {msaa_fbo, resolve_fbo, ldr_fbo, probe_fbo, gbuf_fbo, object_fbo};
+    GLuint rbs[] = {msaa_color, msaa_depth, probe_depth, gbuf_depth};
+    GLuint texs[] = {resolve_tex, ldr_tex, probe_tex, gbuf_pos, gbuf_normal, object_tex};
+    glDeleteFramebuffers(6, fbos);
+    glDeleteRenderbuffers(4, rbs);
+    glDeleteTextures(6, texs);
   }
 };
 
@@ -46,9 +50,11 @@ static void require_complete(GLuint fbo, const char* what) {
 
 Renderer::Renderer()
     : overlay_(std::make_unique<Overlay>()),
-      background_("background", background_vertex_glsl(), background_fragment_glsl()),
+      background_("background", sky_vertex_glsl(), background_fragment_glsl()),
       lines_("lines", line_vertex_glsl(), line_fragment_glsl()),
-      probe_("shadow probe", surface_vertex_glsl(), shadow_probe_fragment_glsl()) {
+      probe_("shadow probe", surface_vertex_glsl(), shadow_probe_fragment_glsl()),
+      gbuffer_("G-buffer", surface_vertex_glsl(), gbuffer_fragment_glsl()),
+      coverage_copy_("MSAA coverage copy", surface_vertex_glsl(), coverage_copy_fragment_glsl()) {
   glCreateVertexArrays(1, &empty_vao_);
 }
 
@@ -59,6 +65,7 @@ void Renderer::set_surface(const SurfaceMesh& surface) {
   if (surface_.normals.size() != surface_.positions.size()) compute_vertex_normals(surface_);
   bounds_ = surface_.bounds();
   surface_gpu_.upload(surface_);
+  closed_ = closed_orientation(surface_);
   ++surface_version_;
   place_ground(bounds_);
 }
@@ -68,12 +75,25 @@ void Renderer::place_ground(const Bounds& b) {
   float r = std::max(b.radius(), 1e-6f);
   ground_center_ = glm::vec3(b.center().x, b.min.y - 1e-3f * r, b.center().z);
   ground_radius_ = 4.0f * r;
+  // The disc in two parts: a polygon inside radius 0.55 R, where the rim fade has not
+  // begun (opaque: drawn before the background, which then skips it), and the ring from
+  // there to a polygon around radius R, where the fade reaches 0 (blended over it).
+  const int n = 48;
+  float inner = 0.55f * ground_radius_, outer = ground_radius_ / std::cos(float(M_PI) / n);
   SurfaceMesh g;
-  for (int i = 0; i < 4; ++i)
-    g.positions.push_back(ground_center_ + glm::vec3((i & 1) ? ground_radius_ : -ground_radius_, 0.0f,
-                                                     (i & 2) ? ground_radius_ : -ground_radius_));
-  g.normals.assign(4, glm::vec3(0, 1, 0));
-  g.triangles = {0, 2, 3, 0, 3, 1};
+  g.positions.push_back(ground_center_);
+  for (int i = 0; i < n; ++i) {
+    float a = 2.0f * float(M_PI) * float(i) / float(n);
+    glm::vec3 d(std::cos(a), 0.0f, std::sin(a));
+    g.positions.push_back(ground_center_ + inner * d);
+    g.positions.push_back(ground_center_ + outer * d);
+  }
+  g.normals.assign(g.positions.size(), glm::vec3(0, 1, 0));
+  auto in = [&](int i) { return std::uint32_t(1 + 2 * (i % n)); };
+  for (int i = 0; i < n; ++i) g.triangles.insert(g.triangles.end(), {0u, in(i), in(i + 1)});
+  for (int i = 0; i < n; ++i)
+    g.triangles.insert(g.triangles.end(), {in(i), in(i) + 1, in(i + 1) + 1, in(i), in(i + 1) + 1, in(i + 1)});
+  ground_inner_indices_ = 3 * n;
   ground_gpu_.upload(g);
 }
 
@@ -109,15 +129,15 @@ ShadingModule& Renderer::module_for(Shading s) {
   return *(modules_[s] = std::move(m));
 }
 
-ShaderProgram& Renderer::program_for(Shading s, int surface_kind, int shadow_mode, int env_loaded) {
-  int key = ((int(s) * 2 + surface_kind) * 4 + shadow_mode) * 2 + env_loaded;
+ShaderProgram& Renderer::program_for(Shading s, const SurfaceVariant& v) {
+  int key = ((((int(s) * 2 + v.surface_kind) * 4 + v.shadow_mode) * 2 + v.env_loaded) * 2 + v.ground_baked) * 2 +
+            v.deferred;
   auto it = programs_.find(key);
   if (it != programs_.end()) return it->second;
   ShadingModule& m = module_for(s);
-  SurfaceVariant v;
-  v.surface_kind = surface_kind, v.shadow_mode = shadow_mode, v.env_loaded = env_loaded;
-  ShaderProgram p(m.name() + (surface_kind == 1 ? " (ground)" : ""), surface_vertex_glsl(),
-                  surface_fragment_glsl(m, v));
+  // The deferred pass draws a full-screen triangle (depth 1: passes where the object is).
+  ShaderProgram p(m.name() + (v.surface_kind == 1 ? " (ground)" : v.deferred ? " (deferred)" : ""),
+                  v.deferred ? background_vertex_glsl() : surface_vertex_glsl(), surface_fragment_glsl(m, v));
   return programs_.emplace(key, std::move(p)).first->second;
 }
 
@@ -150,19 +170,58 @@ void Renderer::ensure_targets(int w, int h, int samples) {
   };
   color_target(t.resolve_fbo, t.resolve_tex, GL_RGBA16F);
   require_complete(t.resolve_fbo, "HDR resolve");
-  color_target(t.ldr_fbo, t.ldr_tex, GL_RGBA8);
+  color_target(t.ldr_fbo, t.ldr_tex, GL_SRGB8_ALPHA8);  // 8-bit sRGB (tone_map.h)
   require_complete(t.ldr_fbo, "8-bit output");
   color_target(t.probe_fbo, t.probe_tex, GL_RGBA32F);
   glCreateRenderbuffers(1, &t.probe_depth);
   glNamedRenderbufferStorage(t.probe_depth, GL_DEPTH_COMPONENT24, w, h);
   glNamedFramebufferRenderbuffer(t.probe_fbo, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, t.probe_depth);
   require_complete(t.probe_fbo, "shadow probe");
+
+  auto texture = [&](GLuint& tex, GLenum format) {
+    glCreateTextures(GL_TEXTURE_2D, 1, &tex);
+    glTextureStorage2D(tex, 1, format, w, h);
+    glTextureParameteri(tex, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTextureParameteri(tex, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  };
+  texture(t.gbuf_pos, GL_RGBA32F);
+  texture(t.gbuf_normal, GL_RGBA16F);
+  glCreateFramebuffers(1, &t.gbuf_fbo);
+  glNamedFramebufferTexture(t.gbuf_fbo, GL_COLOR_ATTACHMENT0, t.gbuf_pos, 0);
+  glNamedFramebufferTexture(t.gbuf_fbo, GL_COLOR_ATTACHMENT1, t.gbuf_normal, 0);
+  const GLenum both[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+  glNamedFramebufferDrawBuffers(t.gbuf_fbo, 2, both);
+  GLuint depth = t.msaa_depth;  // single-sample: the HDR pass tests against the G-buffer's depth
+  if (samples > 1) {
+    glCreateRenderbuffers(1, &t.gbuf_depth);
+    glNamedRenderbufferStorage(t.gbuf_depth, GL_DEPTH_COMPONENT24, w, h);
+    depth = t.gbuf_depth;
+    texture(t.object_tex, GL_RGBA16F);
+    glCreateFramebuffers(1, &t.object_fbo);
+    glNamedFramebufferTexture(t.object_fbo, GL_COLOR_ATTACHMENT0, t.object_tex, 0);
+    glNamedFramebufferRenderbuffer(t.object_fbo, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
+    require_complete(t.object_fbo, "object colour");
+  }
+  glNamedFramebufferRenderbuffer(t.gbuf_fbo, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
+  require_complete(t.gbuf_fbo, "G-buffer");
 }
 
 void Renderer::update_shadow_map(const RenderSettings& s) {
   // Before any pass is set up: drawing the map changes the bound framebuffer and program.
   if (s.shadows.mode != ShadowMode::None && !surface_gpu_.empty())
-    shadow_.update(surface_gpu_, surface_version_, bounds_, ground_bounds(), s.to_light(), s.shadows);
+    shadow_.update(surface_gpu_, surface_version_, bounds_, ground_bounds(), s.to_light(), s.shadows, closed_);
+}
+
+bool Renderer::update_ground_bake(const RenderSettings& s, bool map_redrawn) {
+  bool moving = map_redrawn && map_redrawn_last_frame_;
+  map_redrawn_last_frame_ = map_redrawn;
+  if (s.shadows.mode == ShadowMode::None || surface_gpu_.empty() || !s.show_ground || s.ground_bake_size <= 0)
+    return false;
+  // While the light moves frame after frame, filtering the visible ground per pixel costs
+  // less than re-baking the whole texture every frame; the first still frame bakes.
+  if (moving) return false;
+  ground_bake_.update(shadow_, s.shadows, bounds_, s.to_light(), ground_center_, ground_radius_, s.ground_bake_size);
+  return true;
 }
 
 void Renderer::set_common(ShaderProgram& p, const Camera& camera, const RenderSettings& s, float aspect) {
@@ -185,6 +244,82 @@ void Renderer::set_common(ShaderProgram& p, const Camera& camera, const RenderSe
   p.set("u_shadow_raw", 1);
 }
 
+void Renderer::draw_object(ShaderProgram& surf, const Camera& camera, const RenderSettings& s, float aspect,
+                           bool offset) {
+  Targets& t = *targets_;
+  auto polygon_offset = [&](bool on) {
+    if (!on) return glDisable(GL_POLYGON_OFFSET_FILL);
+    glEnable(GL_POLYGON_OFFSET_FILL);  // keeps wireframe and cage lines on top
+    glPolygonOffset(1.0f, 1.0f);
+  };
+  auto shade_uniforms = [&]() {
+    surf.use();
+    set_common(surf, camera, s, aspect);
+    env_.bind(surf, 2, glm::radians(s.env_rotation_deg), s.env_intensity);
+    modules_[s.shading]->set_uniforms(surf);
+  };
+  // A closed mesh seen from outside its box: back faces are hidden, skip them (llvmpipe
+  // rasterises and, with MSAA, shades every fragment of them otherwise).
+  glm::vec3 e = camera.eye(), pad = 1e-3f * (bounds_.max - bounds_.min);
+  bool outside = glm::any(glm::lessThan(e, bounds_.min - pad)) || glm::any(glm::greaterThan(e, bounds_.max + pad));
+  auto draw_surface = [&]() {
+    if (closed_ != 0 && outside) {
+      glEnable(GL_CULL_FACE);
+      glCullFace(closed_ > 0 ? GL_BACK : GL_FRONT);
+    }
+    polygon_offset(offset);
+    surface_gpu_.draw();
+    polygon_offset(false);
+    glDisable(GL_CULL_FACE);
+  };
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LEQUAL);
+  glDepthMask(GL_TRUE);
+  if (!s.deferred_shading) {
+    shade_uniforms();
+    draw_surface();
+    return;
+  }
+  // 1. G-buffer, single-sample. Only the MSAA coverage copy reads it where the object is
+  // not: there it must say so (a far-away point); the shading pass reads object pixels only.
+  glBindFramebuffer(GL_FRAMEBUFFER, t.gbuf_fbo);
+  if (t.samples > 1) {
+    const float far_point[4] = {1e30f, 1e30f, 1e30f, 0.0f};
+    glClearBufferfv(GL_COLOR, 0, far_point);
+    glClear(GL_DEPTH_BUFFER_BIT);  // else shared with the HDR target, cleared
+  }
+  gbuffer_.use();
+  gbuffer_.set("u_view_proj", camera.projection(aspect) * camera.view());
+  draw_surface();
+  // 2. Shade once per pixel where the G-buffer has the object (depth < 1).
+  glBindFramebuffer(GL_FRAMEBUFFER, t.samples > 1 ? t.object_fbo : t.msaa_fbo);
+  glDepthFunc(GL_GREATER);
+  glDepthMask(GL_FALSE);
+  shade_uniforms();
+  glBindTextureUnit(3, t.gbuf_pos);
+  glBindSampler(3, 0);
+  glBindTextureUnit(4, t.gbuf_normal);
+  glBindSampler(4, 0);
+  surf.set("u_gbuf_pos", 3);
+  surf.set("u_gbuf_normal", 4);
+  glBindVertexArray(empty_vao_);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glBindVertexArray(0);
+  glDepthFunc(GL_LEQUAL);
+  glDepthMask(GL_TRUE);
+  if (t.samples == 1) return;
+  // 3. MSAA: rasterise the object again for its sample coverage, copying per-pixel colours.
+  glBindFramebuffer(GL_FRAMEBUFFER, t.msaa_fbo);
+  coverage_copy_.use();
+  coverage_copy_.set("u_view_proj", camera.projection(aspect) * camera.view());
+  coverage_copy_.set("u_eye", camera.eye());
+  glBindTextureUnit(7, t.object_tex);
+  glBindSampler(7, 0);
+  coverage_copy_.set("u_gbuf_pos", 3);
+  coverage_copy_.set("u_object_color", 7);
+  draw_surface();
+}
+
 void Renderer::render(const Camera& camera, const RenderSettings& s) {
   ensure_targets(s.width, s.height, s.samples);
   Targets& t = *targets_;
@@ -194,10 +329,14 @@ void Renderer::render(const Camera& camera, const RenderSettings& s) {
 
   // Before binding: may compile. Shadow mode as set_common() binds it.
   int shadow_mode = s.shadows.mode != ShadowMode::None && !surface_gpu_.empty() ? int(s.shadows.mode) : 0;
-  int env_loaded = env_.loaded() ? 1 : 0;
-  ShaderProgram& surf = program_for(s.shading, 0, shadow_mode, env_loaded);
-  ShaderProgram* ground = s.show_ground ? &program_for(s.shading, 1, shadow_mode, env_loaded) : nullptr;
+  SurfaceVariant ov;
+  ov.shadow_mode = shadow_mode, ov.env_loaded = env_.loaded() ? 1 : 0, ov.deferred = s.deferred_shading ? 1 : 0;
+  int redraws = shadow_.redraw_count();
   update_shadow_map(s);
+  SurfaceVariant gv = ov;
+  gv.surface_kind = 1, gv.deferred = 0, gv.ground_baked = update_ground_bake(s, shadow_.redraw_count() != redraws);
+  ShaderProgram& surf = program_for(s.shading, ov);
+  ShaderProgram* ground = s.show_ground ? &program_for(s.shading, gv) : nullptr;
   glBindFramebuffer(GL_FRAMEBUFFER, t.msaa_fbo);
   glViewport(0, 0, s.width, s.height);
   glDepthMask(GL_TRUE);
@@ -206,8 +345,31 @@ void Renderer::render(const Camera& camera, const RenderSettings& s) {
   glDisable(GL_CULL_FACE);
   if (t.samples > 1) glEnable(GL_MULTISAMPLE);
 
-  // Background.
-  glDisable(GL_DEPTH_TEST);
+  // Object, the ground's opaque middle, the background where neither is (at 1 sample a
+  // pixel the depth test skips its shading there), the ground's fading ring, overlay lines.
+  if (s.shading == Shading::Curvature) {
+    auto* c = static_cast<CurvatureShading*>(&module_for(s.shading));
+    if (c->map() != s.color_map) c->set_map(s.color_map);
+    c->range = s.field_range.min == s.field_range.max ? auto_field_range() : s.field_range;
+  }
+  bool lines = (s.show_wire && !wire_gpu_.empty()) || (s.show_cage && !cage_gpu_.empty());
+  draw_object(surf, camera, s, aspect, lines);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LEQUAL);
+  glDepthMask(GL_TRUE);
+  if (lines) {
+    glEnable(GL_POLYGON_OFFSET_FILL);
+    glPolygonOffset(1.0f, 1.0f);
+  }
+  if (ground) {
+    ground->use();
+    set_common(*ground, camera, s, aspect);
+    env_.bind(*ground, 2, env_rot, s.env_intensity);
+    modules_[s.shading]->set_uniforms(*ground);
+    if (gv.ground_baked) ground_bake_.bind(*ground, 5);
+    ground_gpu_.draw_range(0, ground_inner_indices_);
+  }
+  glDisable(GL_POLYGON_OFFSET_FILL);
   glDepthMask(GL_FALSE);
   background_.use();
   bool show_env = env_.loaded() && s.show_background_env && s.shading != Shading::Curvature;
@@ -217,38 +379,15 @@ void Renderer::render(const Camera& camera, const RenderSettings& s) {
   background_.set("u_eye", camera.eye());
   env_.bind(background_, 2, env_rot, s.env_intensity);
   glBindVertexArray(empty_vao_);
-  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glDrawArrays(GL_TRIANGLES, 0, 3);  // at depth 1: only where nothing was drawn
   glBindVertexArray(0);
-
-  // Object, then the ground (blended rim), then overlay lines.
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LEQUAL);
   glDepthMask(GL_TRUE);
-  surf.use();
-  set_common(surf, camera, s, aspect);
-  env_.bind(surf, 2, env_rot, s.env_intensity);
-  if (s.shading == Shading::Curvature) {
-    auto* c = static_cast<CurvatureShading*>(modules_[s.shading].get());
-    if (c->map() != s.color_map) c->set_map(s.color_map);
-    c->range = s.field_range.min == s.field_range.max ? auto_field_range() : s.field_range;
-  }
-  modules_[s.shading]->set_uniforms(surf);
-  surf.set("u_surface_kind", 0);
-  bool lines = (s.show_wire && !wire_gpu_.empty()) || (s.show_cage && !cage_gpu_.empty());
-  if (lines) {
-    glEnable(GL_POLYGON_OFFSET_FILL);
-    glPolygonOffset(1.0f, 1.0f);
-  }
-  surface_gpu_.draw();
   if (ground) {
     ground->use();
-    set_common(*ground, camera, s, aspect);
-    env_.bind(*ground, 2, env_rot, s.env_intensity);
-    modules_[s.shading]->set_uniforms(*ground);
-    ground->set("u_surface_kind", 1);
+    if (lines) glEnable(GL_POLYGON_OFFSET_FILL);
     glEnable(GL_BLEND);
     glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-    ground_gpu_.draw();
+    ground_gpu_.draw_range(ground_inner_indices_, ground_gpu_.index_count());
     glDisable(GL_BLEND);
   }
   glDisable(GL_POLYGON_OFFSET_FILL);

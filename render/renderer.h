@@ -5,15 +5,25 @@
 // front end (read_image) and GLFW windows (blit_to). Needs a current OpenGL 4.5 context.
 //
 // Work is only redone when its inputs change: the shadow map when light, geometry or map
-// size change; the environment's cube map, prefiltering and SH only in set_environment().
+// size change; the ground's shadow visibility (GroundBake) with the shadow map or its
+// settings; the environment's cube map, prefiltering and SH only in set_environment().
+//
+// The object is shaded deferred by default: a cheap pass writes the interpolated surface
+// point into a single-sample G-buffer, then the shading module runs once per pixel. Under
+// llvmpipe the forward shader ran for every 4x4 block a small triangle touched and, with
+// MSAA (no early depth test there), for hidden fragments too. With MSAA the object is then
+// rasterised again into the multisampled target with a shader that only copies the pixel's
+// colour, so edges keep their sample coverage (shading is per pixel, not per sample).
 #pragma once
 
 #include "render/camera.h"
 #include "render/colormap.h"
 #include "render/env_lighting.h"
+#include "render/ground_bake.h"
 #include "render/image.h"
 #include "render/shadow_map.h"
 #include "render/surface_mesh.h"
+#include "render/surface_shader.h"
 #include "render/tone_map.h"
 
 #include <glm/glm.hpp>
@@ -37,6 +47,10 @@ struct RenderSettings {
   ShadowSettings shadows;
   bool show_cage = false, show_wire = false, show_ground = true;
   bool show_background_env = true;  // env background when a map is loaded (not for curvature)
+  // false: shade the object forward at every fragment (the pre-deferred path, slower).
+  bool deferred_shading = true;
+  // Ground shadows from a size x size baked visibility texture; 0: filter per pixel.
+  int ground_bake_size = 1024;
   // Key light: direction from azimuth / elevation (degrees, same convention as Camera).
   float light_azimuth_deg = -35.0f, light_elevation_deg = 55.0f;
   float light_intensity = 2.5f;  // irradiance at normal incidence (linear)
@@ -92,6 +106,7 @@ class Renderer {
   const SurfaceMesh& surface() const { return surface_; }
   FieldRange auto_field_range() const;  // robust symmetric range of the surface's field
   int shadow_map_redraws() const { return shadow_.redraw_count(); }
+  int ground_bakes() const { return ground_bake_.redraw_count(); }
   int environment_loads() const { return env_.load_count(); }
   size_t n_triangles() const { return surface_.n_triangles(); }
 
@@ -99,10 +114,14 @@ class Renderer {
   struct Targets;
   ShadingModule& module_for(Shading s);
   // Surface program specialised for one draw (see SurfaceVariant in surface_shader.h).
-  ShaderProgram& program_for(Shading s, int surface_kind, int shadow_mode, int env_loaded);
+  ShaderProgram& program_for(Shading s, const SurfaceVariant& v);
   void ensure_targets(int w, int h, int samples);
   void update_shadow_map(const RenderSettings& s);
+  // Re-bakes the ground's visibility if needed; false: filter per pixel this frame.
+  bool update_ground_bake(const RenderSettings& s, bool map_redrawn);
   void set_common(ShaderProgram& p, const Camera& camera, const RenderSettings& s, float aspect);
+  // Shades the object into the HDR target (forward or deferred, see the header comment).
+  void draw_object(ShaderProgram& surf, const Camera& camera, const RenderSettings& s, float aspect, bool offset);
   Bounds ground_bounds() const;
   void place_ground(const Bounds& b);
 
@@ -110,15 +129,19 @@ class Renderer {
   Bounds bounds_, frame_bounds_;
   GpuMesh surface_gpu_, ground_gpu_, cage_gpu_, wire_gpu_;
   unsigned surface_version_ = 0;
+  int closed_ = 0;
+  bool map_redrawn_last_frame_ = false;  // closed_orientation(surface_): back faces may be culled
   glm::vec3 ground_center_{0.0f};
   float ground_radius_ = 1.0f;
+  size_t ground_inner_indices_ = 0;  // ground_gpu_: opaque inner disc first, then the fading ring
   ShadowMap shadow_;
+  GroundBake ground_bake_;
   EnvLighting env_;
   ToneMapPass tone_map_;
   std::unique_ptr<Overlay> overlay_;
   std::map<Shading, std::unique_ptr<ShadingModule>> modules_;
   std::map<int, ShaderProgram> programs_;  // key: see program_for
-  ShaderProgram background_, lines_, probe_;
+  ShaderProgram background_, lines_, probe_, gbuffer_, coverage_copy_;
   unsigned empty_vao_ = 0;
   std::unique_ptr<Targets> targets_;
 };

@@ -57,7 +57,7 @@ void ShadowMap::allocate(int size) {
 }
 
 void ShadowMap::update(const GpuMesh& casters, unsigned version, const Bounds& cb, const Bounds& rb,
-                       const glm::vec3& to_light_in, const ShadowSettings& s) {
+                       const glm::vec3& to_light_in, const ShadowSettings& s, int closed) {
   glm::vec3 to_light = glm::normalize(to_light_in);
   if (s.map_size != size_) {
     allocate(s.map_size);
@@ -105,10 +105,17 @@ void ShadowMap::update(const GpuMesh& casters, unsigned version, const Bounds& c
   glDepthFunc(GL_LESS);
   glDisable(GL_CULL_FACE);
   glEnable(GL_POLYGON_OFFSET_FILL);
-  glPolygonOffset(s.slope_bias, 1.0f);  // slope-scaled bias
+  // Slope-scaled bias; faces turned away from the light (closed casters) need none: lit
+  // surfaces lie a whole thickness in front of them.
+  glPolygonOffset(closed != 0 ? 0.0f : s.slope_bias, 1.0f);
   depth_program_.use();
   depth_program_.set("u_mvp", proj * view);
+  if (closed != 0) {
+    glEnable(GL_CULL_FACE);
+    glCullFace(closed > 0 ? GL_FRONT : GL_BACK);
+  }
   casters.draw();
+  glDisable(GL_CULL_FACE);
   glDisable(GL_POLYGON_OFFSET_FILL);
   glBindFramebuffer(GL_FRAMEBUFFER, GLuint(prev_fbo));
   glViewport(vp[0], vp[1], vp[2], vp[3]);

@@ -40,9 +40,12 @@ class ShadowMap {
   ShadowMap& operator=(const ShadowMap&) = delete;
 
   // Redraws the map when needed. `to_light` points towards the light. `casters_version`
-  // must change whenever the caster geometry changes.
+  // must change whenever the caster geometry changes. `closed` (closed_orientation() of the
+  // casters, +-1 or 0): a closed mesh draws only its faces turned away from the light, half
+  // the triangles for the same silhouette (the light is outside: it is directional).
   void update(const GpuMesh& casters, unsigned casters_version, const Bounds& casters_bounds,
-              const Bounds& receivers_bounds, const glm::vec3& to_light, const ShadowSettings& s);
+              const Bounds& receivers_bounds, const glm::vec3& to_light, const ShadowSettings& s,
+              int closed = 0);
   // Binds the depth texture to units `unit` (comparison sampler) and `unit + 1` (raw
   // depth) and sets the lookup uniforms of glsl().
   void bind(ShaderProgram& p, int unit, const ShadowSettings& s) const;

@@ -80,4 +80,25 @@ LineSet polygon_edges(const Polygons& polys) {
   return ls;
 }
 
+int closed_orientation(const SurfaceMesh& m) {
+  size_t n = m.n_triangles();
+  if (n == 0) return 0;
+  // Directed edges (a, b) as a << 32 | b: each must occur once, and so must its reverse.
+  std::vector<std::uint64_t> edges(3 * n);
+  double volume = 0.0;
+  for (size_t t = 0; t < n; ++t) {
+    const std::uint32_t* v = &m.triangles[3 * t];
+    for (int k = 0; k < 3; ++k) edges[3 * t + k] = std::uint64_t(v[k]) << 32 | v[(k + 1) % 3];
+    glm::dvec3 a(m.positions[v[0]]), b(m.positions[v[1]]), c(m.positions[v[2]]);
+    volume += glm::dot(a, glm::cross(b, c));
+  }
+  std::sort(edges.begin(), edges.end());
+  for (size_t i = 0; i < edges.size(); ++i) {
+    if (i + 1 < edges.size() && edges[i + 1] == edges[i]) return 0;
+    std::uint64_t rev = (edges[i] << 32) | (edges[i] >> 32);
+    if (!std::binary_search(edges.begin(), edges.end(), rev)) return 0;
+  }
+  return volume > 0.0 ? 1 : volume < 0.0 ? -1 : 0;
+}
+
 }  // namespace subdiv::render

@@ -34,6 +34,11 @@ struct LineSet {
 SurfaceMesh triangulate(const Polygons& polys);
 // Recompute smooth area-weighted vertex normals of `m` from its triangles.
 void compute_vertex_normals(SurfaceMesh& m);
+// +1 when the triangles form closed surfaces, every edge shared by exactly two triangles
+// with opposite orientation and the enclosed volume positive (counter-clockwise seen from
+// outside); -1 the same turned inside out; 0 otherwise (open, non-manifold, inconsistent).
+// Back faces of such a mesh are hidden from any eye outside its bounding box.
+int closed_orientation(const SurfaceMesh& m);
 // Every edge of every (non-hole) polygon once.
 LineSet polygon_edges(const Polygons& polys);
 

@@ -26,13 +26,9 @@ uniform sampler2D u_hdr;
 uniform float u_exposure;
 uniform int u_curve;  // 0 filmic, 1 linear
 vec3 aces(vec3 x) { return clamp(x * (2.51 * x + 0.03) / (x * (2.43 * x + 0.59) + 0.14), 0.0, 1.0); }
-vec3 to_srgb(vec3 c) {
-  c = clamp(c, 0.0, 1.0);
-  return mix(12.92 * c, 1.055 * pow(c, vec3(1.0 / 2.4)) - 0.055, step(0.0031308, c));
-}
 void main() {
   vec3 c = max(texelFetch(u_hdr, ivec2(gl_FragCoord.xy), 0).rgb, vec3(0.0)) * u_exposure;
-  frag_color = vec4(to_srgb(u_curve == 0 ? aces(c) : c), 1.0);
+  frag_color = vec4(clamp(u_curve == 0 ? aces(c) : c, 0.0, 1.0), 1.0);  // sRGB-encoded by the target
 }
 )";
 
@@ -51,9 +47,14 @@ void ToneMapPass::draw(unsigned hdr_texture, const ToneMapSettings& s) {
   program_.set("u_hdr", 0);
   program_.set("u_exposure", s.exposure);
   program_.set("u_curve", s.curve == ToneMapCurve::Filmic ? 0 : 1);
+  // The target is GL_SRGB8_ALPHA8: the driver encodes (cheaper than pow() per pixel under
+  // llvmpipe: 7 against 10.5 CPU-ms at 1024^2). Off again afterwards, so overlays, reads
+  // and blits see the stored bytes.
+  glEnable(GL_FRAMEBUFFER_SRGB);
   glBindVertexArray(vao_);
   glDrawArrays(GL_TRIANGLES, 0, 3);
   glBindVertexArray(0);
+  glDisable(GL_FRAMEBUFFER_SRGB);
 }
 
 }  // namespace subdiv::render

@@ -1,6 +1,7 @@
 // tone_map: HDR linear radiance -> display pixels. Exposure (a factor, 2^stops), then
 // either the filmic ACES curve fitted by Narkowicz (2015, "ACES Filmic Tone Mapping Curve")
-// or a linear clamp, then the sRGB transfer function (IEC 61966-2-1).
+// or a linear clamp, then the sRGB transfer function (IEC 61966-2-1). The pass draws into an
+// sRGB-encoded target (GL_SRGB8_ALPHA8) and lets the driver apply the transfer function.
 #pragma once
 
 #include "render/shader_program.h"
