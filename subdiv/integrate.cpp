@@ -60,6 +60,10 @@ namespace {
 
 constexpr int kOrders[] = {4, 6, 8, 12, 16, 20, 24, 32};
 
+// Absolute resolution of patch parameters near an EV: a few ulps of numbers in [1, 4)
+// (n-gon sub-faces map to face coordinates up to about 3, at half scale).
+constexpr double kParamResolution = 16 * std::numeric_limits<double>::epsilon();
+
 struct Accum {
   IntegralValues value{}, error{};
   long evaluations = 0;
@@ -118,9 +122,18 @@ class PatchIntegrator {
     return sum;
   }
 
-  // p-adaptive, then h-adaptive integration of a square with no EV on it.
+  // p-adaptive, then h-adaptive integration of a square with no EV on it. `near_ev`: the
+  // square is a ring tile (or part of one) next to an EV; see kParamResolution.
   void regular_square(int patch, double u0, double v0, double s, const IntegralValues& budget, int split,
-                      Accum& acc) const {
+                      Accum& acc, bool near_ev = false) const {
+    // Parameter rounding: the quadrature nodes are only placed to within kParamResolution
+    // (absolute, in patch coordinates), i.e. to a relative kParamResolution / s of the
+    // square, and the integrand is off by about that much relative to int |f|. Near an EV
+    // at a patch corner other than (0,0) (or an n-gon centre, at face coordinates 0.5,
+    // 1, 1.5, ...) the nodes are 1 - delta, and deep rings have s ~ 1e-7: the orders then
+    // disagree by ~1e-9 relative however often the square is split. Such differences are
+    // rounding, not quadrature error: accept them (and count them in the error).
+    const double noise = near_ev ? kParamResolution / s : 0.0;
     IntegralValues absval, prev = quad(patch, u0, v0, s, rules_[0], absval, acc);
     for (size_t k = 1; k < rules_.size(); ++k) {
       IntegralValues cur = quad(patch, u0, v0, s, rules_[k], absval, acc), err;
@@ -135,7 +148,7 @@ class PatchIntegrator {
       for (int i = 0; i < kIntegrandCount; ++i) {
         err[i] = std::abs(cur[i] - prev[i]);
         // Rounding floor: differences at the level of eps * int |f| are noise.
-        ok = ok && err[i] <= std::max(budget[i], 1e-14 * absval[i]);
+        ok = ok && err[i] <= std::max({budget[i], 1e-14 * absval[i], noise * absval[i]});
       }
       if (ok) {
         acc.add(cur, err);
@@ -150,7 +163,8 @@ class PatchIntegrator {
     }
     const double h = s / 2;
     const IntegralValues child = scaled(budget, 0.25);
-    for (int q = 0; q < 4; ++q) regular_square(patch, u0 + h * (q & 1), v0 + h * (q >> 1), h, child, split + 1, acc);
+    for (int q = 0; q < 4; ++q)
+      regular_square(patch, u0 + h * (q & 1), v0 + h * (q >> 1), h, child, split + 1, acc, near_ev);
   }
 
   // A square with the EV at its corner `corner` (0: (u0,v0), 1: (u0+s,v0), 2: (u0+s,v0+s),
@@ -176,7 +190,7 @@ class PatchIntegrator {
         const double tu = flip_u ? u0 + s - t[0] - h : u0 + t[0];
         const double tv = flip_v ? v0 + s - t[1] - h : v0 + t[1];
         // Half the budget for the rings (ring n gets 2^-n of it), half for the tail.
-        regular_square(patch, tu, tv, h, scaled(budget, std::ldexp(1.0, -n - 1) / 3), 0, ring);
+        regular_square(patch, tu, tv, h, scaled(budget, std::ldexp(1.0, -n - 1) / 3), 0, ring, true);
       }
       acc.evaluations += ring.evaluations;
       acc.converged = acc.converged && ring.converged;

@@ -14,7 +14,9 @@
 // mu^2/lambda^2 that the product terms give). The tail after ring n is summed as the
 // geometric series c_n r/(1-r) and added; rings are added until its error (the tail itself,
 // or, once the measured ratios c_n/c_(n-1) agree with r, the difference between the tails
-// from the measured and the eigenvalue ratio) is below the tolerance.
+// from the measured and the eigenvalue ratio) is below the tolerance. A ring tile next to
+// an EV away from the parameter origin has nodes 1 - delta, placed only to an ulp of 1: order
+// differences below that relative resolution count as converged (and go into the error).
 #pragma once
 
 #include "mesh/mesh.h"

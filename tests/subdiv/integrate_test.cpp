@@ -179,6 +179,31 @@ TEST(Integrate, RingsResolveIntegrableCornerSingularity) {
   EXPECT_GT(std::abs(res[Integrand::Area] - r * r * singular_cap_solid_angle(0.5)), 1e-8);
 }
 
+// The same cap with its singular corner at (1,1): the ring nodes are then 1 - delta, placed
+// only to within an ulp of 1 (relative 1e-9 of the tile at ring 20), so the quadrature orders
+// of deep tiles never agree to better than that. The rings must still converge (the rounding
+// floor accepts such differences) at about the cost of the unflipped cap.
+TEST(Integrate, RingsConvergeWithSingularCornerAwayFromOrigin) {
+  const double r = 0.8, g = 0.5;
+  PatchSurface plain = singular_cap(r, g), flipped = plain;
+  flipped.evaluate = [plain](int p, double u, double v) {
+    LimitPoint lp = plain.evaluate(p, 1 - u, 1 - v);  // d/du = -d/du', second derivatives unchanged
+    lp.du = lp.Du = -lp.du;
+    lp.dv = lp.Dv = -lp.dv;
+    return lp;
+  };
+  const EvCorner ev = plain.corners(0)[0];
+  flipped.corners = [ev](int) { return std::array<EvCorner, 4>{EvCorner{}, EvCorner{}, ev, EvCorner{}}; };
+  const double omega = singular_cap_solid_angle(g);
+  auto a = subdiv::integrate_surface(plain, {1e-13}), b = subdiv::integrate_surface(flipped, {1e-13});
+  EXPECT_TRUE(a.converged);
+  EXPECT_TRUE(b.converged);
+  EXPECT_NEAR(b[Integrand::Area], r * r * omega, 1e-10);
+  EXPECT_NEAR(b[Integrand::K], omega, 1e-10);
+  EXPECT_GT(b.deepest_ring, 18);  // deep enough for the rounding to matter
+  EXPECT_LT(b.evaluations, 3 * a.evaluations) << a.evaluations;
+}
+
 // ---- the exact limit surface: Gauss-Bonnet, int K dA = 2 pi chi on closed smooth meshes ----
 
 namespace {
@@ -221,12 +246,12 @@ TEST(GaussBonnet, RepoModels) {
   gauss_bonnet(subdiv::test::model("genus2.obj"), -2);
 }
 
-// Spot (80 EVs of valence 3, 5, 6, 16 pentagons, 4 triangles). NOT at the 1e-9 target:
-// tol 1e-9 (2.9 M points, about 5 s) gives a residual of 3.7e-9; tol 2e-10 gave 1.09e-9
-// after 122 M points (194 s) with some patch not converging, so this test asserts 1e-8.
+// Spot (80 EVs of valence 3, 5, 6, 16 pentagons, 4 triangles). tol is relative to
+// int |K| dA (well above 1 here: tol 1e-9 estimates the int K error at 1.3e-8), so the 1e-9
+// target needs tol ~ 1e-11: residual about 7e-11 with 3.1 M points (about 1.5 s on 2 cores).
 TEST(GaussBonnet, Spot) {
   SUBDIV_REQUIRE_SHARED();
-  gauss_bonnet(subdiv::test::shared_dir() + "/models/meshes/spot_control_mesh.obj", 2, 1e-9, 1e-8);
+  gauss_bonnet(subdiv::test::shared_dir() + "/models/meshes/spot_control_mesh.obj", 2, 1e-11, 1e-9);
 }
 
 // Every closed shape of ../shared/models/opensubdiv without creases or corners (all faces
