@@ -297,6 +297,6 @@ TEST(GaussBonnet, ClosedUncreasedOpenSubdivShapes) {
 TEST(GaussBonnet, LargeClosedUncreasedOpenSubdivShapes) {
   SUBDIV_REQUIRE_SHARED();
   const char* env = std::getenv("SUBDIV_LONG_TESTS");
-  if (!env || std::string(env) != "1") GTEST_SKIP() << "set SUBDIV_LONG_TESTS=1 (about 30 s)";
+  if (!env || std::string(env) != "1") GTEST_SKIP() << "set SUBDIV_LONG_TESTS=1 (about 2 minutes)";
   gauss_bonnet_opensubdiv_shapes(true);
 }
