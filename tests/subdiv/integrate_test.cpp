@@ -256,7 +256,7 @@ TEST(GaussBonnet, Spot) {
 
 // Every closed shape of ../shared/models/opensubdiv without creases or corners (all faces
 // are evaluated exactly), but the two above. The large ones (more than 50 faces: catmark_righthanded,
-// catmark_smoothtris0/1, 7-10 s each) run only with SUBDIV_LONG_TESTS=1.
+// catmark_smoothtris0/1, 30-40 s each) run only with SUBDIV_LONG_TESTS=1.
 void gauss_bonnet_opensubdiv_shapes(bool large) {
   const std::string dir = subdiv::test::shared_dir() + "/models/opensubdiv";
   std::vector<std::string> paths;
