@@ -59,6 +59,14 @@ bool has_dart(const Mesh& m) {
   return false;
 }
 
+// The Far level at which Far's Limit() is exact for m (past every finite sharpness, at
+// least min_level), or -1 where it is not (darts) or that level would be too large.
+int far_exact_level(const Mesh& m, int min_level) {
+  if (has_dart(m)) return -1;
+  const int level = std::max(min_level, static_cast<int>(std::ceil(max_finite_sharpness(m))));
+  return (static_cast<long>(m.n_faces()) << (2 * level)) > 400000 ? -1 : level;
+}
+
 double diagonal(const Mesh& m) {
   Vec3 lo(1e300, 1e300, 1e300), hi(-1e300, -1e300, -1e300);
   for (auto v : m.poly.vertices()) {
@@ -123,9 +131,8 @@ TEST(LimitEvalSharp, VertexLimitsAndNormals) {
   for (const char* name : kTaggedShapes) {
     SCOPED_TRACE(name);
     const Mesh m = read_mesh(shared_dir() + "/models/opensubdiv/" + name + ".obj");
-    if (has_dart(m)) continue;
-    const int level = std::max(1, static_cast<int>(std::ceil(max_finite_sharpness(m))));
-    if ((static_cast<long>(m.n_faces()) << (2 * level)) > 400000) continue;  // Far's level too large
+    const int level = far_exact_level(m, 1);
+    if (level < 0) continue;
     LimitEvaluator ours(m);
     const FarLimit far = far_limit(m, level);
     const double diag = diagonal(m);
@@ -191,9 +198,8 @@ TEST(LimitEvalSharp, DyadicPointsEqualFarLimit) {
   for (const char* name : kTaggedShapes) {
     SCOPED_TRACE(name);
     const Mesh m = read_mesh(shared_dir() + "/models/opensubdiv/" + name + ".obj");
-    if (has_dart(m)) continue;
-    const int K = std::max(3, static_cast<int>(std::ceil(max_finite_sharpness(m))));
-    if ((static_cast<long>(m.n_faces()) << (2 * K)) > 400000) continue;  // Far's level too large
+    const int K = far_exact_level(m, 3);
+    if (K < 0) continue;
     FarLimit far = far_limit(m, K);
     std::sort(far.P.begin(), far.P.end(), [](const Vec3& a, const Vec3& b) { return a[0] < b[0]; });
     LimitEvaluator ours(m);
