@@ -1,6 +1,7 @@
 // Small closed meshes for the limit-evaluation tests, and their OpenSubdiv Far refiner.
 #pragma once
 
+#include "far_refiner.h"
 #include "test_mesh.h"
 #include "mesh/mesh.h"
 #include "mesh/primitives.h"
@@ -53,59 +54,7 @@ inline Mesh prism(int N, double jitter = 0.05) {
 
 namespace osd = OpenSubdiv;
 
-inline std::unique_ptr<osd::Far::TopologyRefiner> far_refiner(const Mesh& m) {
-  std::vector<int> counts, verts;
-  for (auto f : m.poly.faces()) {
-    int n = 0;
-    for (auto v : m.poly.fv_ccw_range(f)) {
-      verts.push_back(v.idx());
-      ++n;
-    }
-    counts.push_back(n);
-  }
-  osd::Far::TopologyDescriptor desc;
-  desc.numVertices = static_cast<int>(m.n_vertices());
-  desc.numFaces = static_cast<int>(counts.size());
-  desc.numVertsPerFace = counts.data();
-  desc.vertIndicesPerFace = verts.data();
-  // Tags: creases, corners, holes, boundary interpolation, crease method.
-  std::vector<int> crease_pairs, corner_verts, holes;
-  std::vector<float> crease_w, corner_w;
-  for (auto e : m.poly.edges())
-    if (e.idx() < static_cast<int>(m.edge_sharpness.size()) && m.edge_sharpness[e.idx()] > 0) {
-      auto h = m.poly.halfedge_handle(e, 0);
-      crease_pairs.push_back(m.poly.from_vertex_handle(h).idx());
-      crease_pairs.push_back(m.poly.to_vertex_handle(h).idx());
-      crease_w.push_back(static_cast<float>(m.edge_sharpness[e.idx()]));
-    }
-  for (size_t v = 0; v < m.vertex_sharpness.size(); ++v)
-    if (m.vertex_sharpness[v] > 0) {
-      corner_verts.push_back(static_cast<int>(v));
-      corner_w.push_back(static_cast<float>(m.vertex_sharpness[v]));
-    }
-  for (size_t f = 0; f < m.face_hole.size(); ++f)
-    if (m.face_hole[f]) holes.push_back(static_cast<int>(f));
-  desc.numCreases = static_cast<int>(crease_w.size());
-  desc.creaseVertexIndexPairs = crease_pairs.data();
-  desc.creaseWeights = crease_w.data();
-  desc.numCorners = static_cast<int>(corner_w.size());
-  desc.cornerVertexIndices = corner_verts.data();
-  desc.cornerWeights = corner_w.data();
-  desc.numHoles = static_cast<int>(holes.size());
-  desc.holeIndices = holes.data();
-  osd::Sdc::Options sdc;
-  sdc.SetVtxBoundaryInterpolation(m.boundary == BoundaryInterpolation::None ? osd::Sdc::Options::VTX_BOUNDARY_NONE
-                                  : m.boundary == BoundaryInterpolation::EdgeAndCorner
-                                      ? osd::Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER
-                                      : osd::Sdc::Options::VTX_BOUNDARY_EDGE_ONLY);
-  sdc.SetCreasingMethod(m.crease_method == CreaseMethod::Chaikin ? osd::Sdc::Options::CREASE_CHAIKIN
-                                                                 : osd::Sdc::Options::CREASE_UNIFORM);
-  sdc.SetTriangleSubdivision(m.triangle_subdivision == TriangleSubdivision::Smooth ? osd::Sdc::Options::TRI_SUB_SMOOTH
-                                                                                   : osd::Sdc::Options::TRI_SUB_CATMARK);
-  using Factory = osd::Far::TopologyRefinerFactory<osd::Far::TopologyDescriptor>;
-  return std::unique_ptr<osd::Far::TopologyRefiner>(
-      Factory::Create(desc, Factory::Options(osd::Sdc::SCHEME_CATMARK, sdc)));
-}
+inline std::unique_ptr<osd::Far::TopologyRefiner> far_refiner(const Mesh& m) { return far_base_refiner(m); }
 
 struct FarPoint {
   double p[3];

@@ -6,6 +6,7 @@
 // interpolated with PrimvarRefinerReal<double>.
 #pragma once
 
+#include "far_refiner.h"
 #include "test_mesh.h"
 #include "mesh/mesh.h"
 #include "mesh/mesh_io.h"
@@ -43,65 +44,9 @@ struct OsdPoint {
   }
 };
 
-inline sdc::Options osd_options(const Mesh& mesh) {
-  sdc::Options o;
-  switch (mesh.boundary) {
-    case BoundaryInterpolation::None: o.SetVtxBoundaryInterpolation(sdc::Options::VTX_BOUNDARY_NONE); break;
-    case BoundaryInterpolation::EdgeOnly: o.SetVtxBoundaryInterpolation(sdc::Options::VTX_BOUNDARY_EDGE_ONLY); break;
-    case BoundaryInterpolation::EdgeAndCorner:
-      o.SetVtxBoundaryInterpolation(sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER);
-      break;
-  }
-  o.SetCreasingMethod(mesh.crease_method == CreaseMethod::Chaikin ? sdc::Options::CREASE_CHAIKIN
-                                                                  : sdc::Options::CREASE_UNIFORM);
-  o.SetTriangleSubdivision(mesh.triangle_subdivision == TriangleSubdivision::Smooth ? sdc::Options::TRI_SUB_SMOOTH
-                                                                                    : sdc::Options::TRI_SUB_CATMARK);
-  return o;
-}
-
 // A Far refiner for `mesh`, uniformly refined `levels` times (full topology kept).
 inline std::unique_ptr<osd::TopologyRefiner> osd_refiner(const Mesh& mesh, int levels) {
-  const PolyMesh& m = mesh.poly;
-  std::vector<int> counts, verts, crease_pairs, corner_verts, holes;
-  std::vector<float> crease_w, corner_w;
-  for (auto f : m.faces()) {
-    int n = 0;
-    for (auto v : m.fv_ccw_range(f)) { verts.push_back(v.idx()); ++n; }
-    counts.push_back(n);
-  }
-  for (auto e : m.edges()) {
-    const double s = e.idx() < static_cast<int>(mesh.edge_sharpness.size()) ? mesh.edge_sharpness[e.idx()] : 0.0;
-    if (s <= 0) continue;
-    auto h = m.halfedge_handle(e, 0);
-    crease_pairs.push_back(m.from_vertex_handle(h).idx());
-    crease_pairs.push_back(m.to_vertex_handle(h).idx());
-    crease_w.push_back(static_cast<float>(s));
-  }
-  for (size_t v = 0; v < mesh.vertex_sharpness.size(); ++v)
-    if (mesh.vertex_sharpness[v] > 0) {
-      corner_verts.push_back(static_cast<int>(v));
-      corner_w.push_back(static_cast<float>(mesh.vertex_sharpness[v]));
-    }
-  for (size_t f = 0; f < mesh.face_hole.size(); ++f)
-    if (mesh.face_hole[f]) holes.push_back(static_cast<int>(f));
-
-  osd::TopologyDescriptor desc;
-  desc.numVertices = static_cast<int>(m.n_vertices());
-  desc.numFaces = static_cast<int>(counts.size());
-  desc.numVertsPerFace = counts.data();
-  desc.vertIndicesPerFace = verts.data();
-  desc.numCreases = static_cast<int>(crease_w.size());
-  desc.creaseVertexIndexPairs = crease_pairs.data();
-  desc.creaseWeights = crease_w.data();
-  desc.numCorners = static_cast<int>(corner_w.size());
-  desc.cornerVertexIndices = corner_verts.data();
-  desc.cornerWeights = corner_w.data();
-  desc.numHoles = static_cast<int>(holes.size());
-  desc.holeIndices = holes.data();
-  using Factory = osd::TopologyRefinerFactory<osd::TopologyDescriptor>;
-  std::unique_ptr<osd::TopologyRefiner> r(
-      Factory::Create(desc, Factory::Options(sdc::SCHEME_CATMARK, osd_options(mesh))));
-  if (!r) throw std::runtime_error("OpenSubdiv rejected the mesh");
+  std::unique_ptr<osd::TopologyRefiner> r = far_base_refiner(mesh);
   osd::TopologyRefiner::UniformOptions uo(levels);
   uo.fullTopologyInLastLevel = true;
   r->RefineUniform(uo);
