@@ -1,6 +1,10 @@
 # apps: the `subdiv` CLI (one file per subcommand in cli/) and the `subdiv-view` viewer.
 file(GLOB CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+if(NOT SUBDIV_BUILD_RENDER)  # the rendering commands need the renderer
+  list(FILTER CLI_SOURCES EXCLUDE REGEX "/(cmd_render|cmd_sheet|render_options)\\.cpp$")
+endif()
 add_executable(subdiv_cli ${CLI_SOURCES})
+target_compile_definitions(subdiv_cli PRIVATE SUBDIV_VERSION="${PROJECT_VERSION}")
 set_target_properties(subdiv_cli PROPERTIES OUTPUT_NAME subdiv RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_link_libraries(subdiv_cli PRIVATE mesh subdiv optimize nlohmann_json::nlohmann_json)
 if(TARGET CLI11::CLI11)

@@ -53,6 +53,14 @@ double LineReader::to_double(std::string_view t, const char* what) const {
   return v;
 }
 
+double LineReader::to_coordinate(std::string_view t) const {
+  const double v = to_double(t, "coordinate");
+  if (std::abs(v) > kMaxCoordinate)
+    fail("coordinate '" + std::string(t) + "' is larger than 1e100 in magnitude (areas, volumes and curvature "
+         "integrals would overflow)");
+  return v;
+}
+
 long long LineReader::to_int(std::string_view t, const char* what) const {
   long long v = 0;
   const char* b = t.data();

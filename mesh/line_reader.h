@@ -31,6 +31,8 @@ class LineReader {
   // Finite double / int from a whole token, or fail() naming `what`.
   double to_double(std::string_view token, const char* what) const;
   long long to_int(std::string_view token, const char* what) const;
+  // A vertex coordinate: finite and at most kMaxCoordinate in magnitude (mesh_io.h).
+  double to_coordinate(std::string_view token) const;
 
  private:
   std::istream& in_;

@@ -10,6 +10,7 @@
 #include <charconv>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -75,17 +76,35 @@ void check_writable(const Polygons& p, const std::string& name) {
 
 Polygons read_polygons(const std::string& path, const ReadOptions& opts) {
   std::string ext = lower_ext(path);
-  if (ext != ".obj" && ext != ".off")
-    throw MeshError(path + ": unknown mesh format '" + ext + "' (expected .obj or .off)");
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw MeshError(path + ": is a directory, not a mesh file");
+  if (ext != ".obj" && ext != ".off")
+    throw MeshError(path + ": unknown mesh format '" + ext + "' (expected .obj or .off)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw MeshError(path + ": cannot open: " + std::strerror(errno));
   return ext == ".obj" ? read_obj_polygons(in, path, opts) : read_off_polygons(in, path, opts);
 }
 
 Mesh read_mesh(const std::string& path, const ReadOptions& opts) {
-  return build_mesh(read_polygons(path, opts), path, opts);
+  const Polygons p = read_polygons(path, opts);
+  // The extent of the vertices the faces use (isolated vertices do not make a surface).
+  std::vector<char> used(p.points.size(), 0);
+  for (int v : p.face_vertices) used[v] = 1;
+  double lo[3] = {HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi[3] = {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+  for (size_t v = 0; v < p.points.size(); ++v)
+    if (used[v])
+      for (int c = 0; c < 3; ++c) lo[c] = std::min(lo[c], p.points[v][c]), hi[c] = std::max(hi[c], p.points[v][c]);
+  const double extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+  char buf[128];
+  if (extent == 0) {
+    std::snprintf(buf, sizeof buf, "(%.17g, %.17g, %.17g)", lo[0], lo[1], lo[2]);
+    throw MeshError(path + ": all vertices of the faces are at one point " + buf + ": there is no surface");
+  }
+  if (extent < kMinExtent) {
+    std::snprintf(buf, sizeof buf, "%g", extent);
+    throw MeshError(path + ": the mesh is " + buf + " across, less than 1e-100 (its curvature would overflow)");
+  }
+  return build_mesh(p, path, opts);
 }
 
 void write_polygons(const Polygons& p, const std::string& path, const WriteOptions& opts) {

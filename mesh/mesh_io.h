@@ -23,6 +23,12 @@ class MeshError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Vertex coordinates larger than this in magnitude are refused by the readers (their cubes,
+// volumes, must stay finite); read_mesh also refuses meshes whose extent is 0 (all vertices at
+// one point) or below kMinExtent (curvature, 1/length, would overflow its squares).
+inline constexpr double kMaxCoordinate = 1e100;
+inline constexpr double kMinExtent = 1e-100;
+
 struct ReadOptions {
   // Non-manifold edges/vertices and faces repeating a vertex are errors by default.
   // With split_nonmanifold they are made manifold by duplicating vertices; each change

@@ -139,8 +139,8 @@ Polygons read_obj_polygons(std::istream& in, const std::string& name, const Read
     if (key == "v") {
       if (t.size() < 4) r.fail("vertex needs 3 coordinates, got " + std::to_string(t.size() - 1));
       // A 4th value is the rational weight w, 3 more are a colour (common extension): ignored.
-      p.points.push_back({r.to_double(t[1], "coordinate"), r.to_double(t[2], "coordinate"),
-                          r.to_double(t[3], "coordinate")});
+      p.points.push_back({r.to_coordinate(t[1]), r.to_coordinate(t[2]),
+                          r.to_coordinate(t[3])});
     } else if (key == "f") {
       if (t.size() < 4) r.fail("face needs at least 3 vertices, got " + std::to_string(t.size() - 1));
       face.clear();

@@ -81,7 +81,7 @@ Polygons read_off_polygons(std::istream& in, const std::string& name, const Read
   for (long long i = 0; i < nv; ++i) {
     if (!next_nonempty()) ends_early("vertices", i, nv);
     if (t.size() < 3) r.fail("vertex needs 3 coordinates, got " + std::to_string(t.size()));
-    p.points.push_back({r.to_double(t[0], "coordinate"), r.to_double(t[1], "coordinate"), r.to_double(t[2], "coordinate")});
+    p.points.push_back({r.to_coordinate(t[0]), r.to_coordinate(t[1]), r.to_coordinate(t[2])});
   }
   std::vector<int> face;
   for (long long f = 0; f < nf; ++f) {

@@ -5,6 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <stdexcept>
 
 namespace subdiv::render {
@@ -13,16 +16,23 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 }
 
-EnvMap load_env_map(const std::string& path) {
-  if (!stbi_is_hdr(path.c_str()))
-    throw std::runtime_error("load_env_map: '" + path +
-                             "' is missing or not a Radiance .hdr image");
+EnvMap load_env_map_from_memory(const unsigned char* bytes, size_t size, const std::string& name) {
+  if (size == 0 || size > static_cast<size_t>(INT32_MAX))
+    throw std::runtime_error("load_env_map: '" + name + "' is empty or larger than 2 GiB");
+  const int n = static_cast<int>(size);
+  if (!stbi_is_hdr_from_memory(bytes, n))
+    throw std::runtime_error("load_env_map: '" + name + "' is missing or not a Radiance .hdr image");
   int w = 0, h = 0, channels = 0;
-  float* data = stbi_loadf(path.c_str(), &w, &h, &channels, 3);
+  if (!stbi_info_from_memory(bytes, n, &w, &h, &channels) || w < 1 || h < 1)
+    throw std::runtime_error("load_env_map: cannot read '" + name + "': bad header");
+  // Checked before decoding: the header alone could ask for terabytes.
+  if (static_cast<long long>(w) * h > kMaxEnvTexels)
+    throw std::runtime_error("load_env_map: '" + name + "' is " + std::to_string(w) + " x " + std::to_string(h) +
+                             " texels, more than the " + std::to_string(kMaxEnvTexels) + " an environment map may have");
+  float* data = stbi_loadf_from_memory(bytes, n, &w, &h, &channels, 3);
   if (!data) {
     const char* why = stbi_failure_reason();
-    throw std::runtime_error("load_env_map: cannot read '" + path +
-                             "': " + (why ? why : "unknown error"));
+    throw std::runtime_error("load_env_map: cannot read '" + name + "': " + (why ? why : "unknown error"));
   }
   EnvMap map;
   map.width = w;
@@ -30,8 +40,21 @@ EnvMap load_env_map(const std::string& path) {
   map.rgb.assign(data, data + static_cast<size_t>(w) * h * 3);
   stbi_image_free(data);
   if (w < 2 || h < 1)
-    throw std::runtime_error("load_env_map: '" + path + "' is too small to be an environment map");
+    throw std::runtime_error("load_env_map: '" + name + "' is too small to be an environment map");
+  for (float x : map.rgb)
+    if (!std::isfinite(x) || x < 0)
+      throw std::runtime_error("load_env_map: '" + name + "' has a texel that is negative or not finite");
   return map;
+}
+
+EnvMap load_env_map(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw std::runtime_error("load_env_map: '" + path + "' is a directory, not a Radiance .hdr image");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("load_env_map: '" + path + "' is missing or not a Radiance .hdr image");
+  const std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return load_env_map_from_memory(bytes.data(), bytes.size(), path);
 }
 
 Eigen::Vector3d equirect_direction(double u, double v) {

@@ -53,7 +53,11 @@ struct EnvMap {
 
 // Loads a Radiance .hdr (RGBE) file with stb_image. Throws std::runtime_error naming the file
 // when it is missing, unreadable or not a 3-channel float image.
+// Maps larger than kMaxEnvTexels (8192 x 4096) are refused from the header, before decoding.
+inline constexpr long long kMaxEnvTexels = 8192LL * 4096;
 EnvMap load_env_map(const std::string& path);
+// The same from the bytes of a file (NAME is used in messages); fuzzed by fuzz/fuzz_hdr.cpp.
+EnvMap load_env_map_from_memory(const unsigned char* bytes, size_t size, const std::string& name);
 
 // Direction of equirect coordinates (u, v) in [0,1]^2 and back (see conventions above).
 Eigen::Vector3d equirect_direction(double u, double v);

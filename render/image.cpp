@@ -1,5 +1,8 @@
 #include "render/image.h"
 
+#include "mesh/atomic_file.h"
+#include "mesh/mesh_io.h"
+
 #include <stb_image.h>
 #include <stb_image_write.h>
 
@@ -24,20 +27,20 @@ void Image::paste(const Image& src, int x0, int y0) {
 
 void write_png(const Image& img, const std::string& path) {
   if (img.width <= 0 || img.height <= 0) throw ImageError(path + ": empty image");
-  namespace fs = std::filesystem;
-  fs::path target(path);
-  fs::path tmp = target;
-  tmp += ".tmp" + std::to_string(::getpid());
-  if (!stbi_write_png(tmp.c_str(), img.width, img.height, 4, img.rgba.data(), img.width * 4)) {
-    std::error_code ec;
-    fs::remove(tmp, ec);
+  // Encoded in memory, then written through AtomicFile: an interrupt leaves no temporary.
+  std::vector<unsigned char> png;
+  auto sink = [](void* ctx, void* data, int size) {
+    auto* out = static_cast<std::vector<unsigned char>*>(ctx);
+    out->insert(out->end(), static_cast<unsigned char*>(data), static_cast<unsigned char*>(data) + size);
+  };
+  if (!stbi_write_png_to_func(sink, &png, img.width, img.height, 4, img.rgba.data(), img.width * 4) || png.empty())
     throw ImageError(path + ": cannot write PNG");
-  }
-  std::error_code ec;
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    throw ImageError(path + ": cannot rename temporary file: " + ec.message());
+  try {
+    AtomicFile f(path, true);
+    f.stream().write(reinterpret_cast<const char*>(png.data()), std::streamsize(png.size()));
+    f.commit();
+  } catch (const MeshError& e) {
+    throw ImageError(e.what());
   }
 }
 

@@ -19,12 +19,13 @@ LevelCounts level_counts(const Level& base, int levels) {
   c.edges = base.n_edges();
   c.faces = base.n_faces();
   c.face_vertices = static_cast<std::int64_t>(base.face_verts.size());
-  for (int k = 0; k < levels; ++k) {
+  // Saturating (kSizeCap): from about level 30 the counts would overflow 64 bits.
+  for (int k = 0; k < levels && c.face_vertices < kSizeCap; ++k) {
     LevelCounts n;
-    n.vertices = c.vertices + c.edges + c.faces;
-    n.edges = 2 * c.edges + c.face_vertices;
+    n.vertices = sat_add(sat_add(c.vertices, c.edges), c.faces);
+    n.edges = sat_add(sat_mul(2, c.edges), c.face_vertices);
     n.faces = c.face_vertices;
-    n.face_vertices = 4 * c.face_vertices;
+    n.face_vertices = sat_mul(4, c.face_vertices);
     c = n;
   }
   return c;
@@ -34,13 +35,12 @@ namespace {
 
 // Bytes of one level with `c` elements in our CSR form plus its points.
 std::int64_t level_bytes(const LevelCounts& c, bool sharp, bool holes) {
-  std::int64_t b = 0;
-  b += c.face_vertices * 2 * 4;                  // face_verts, face_edges
-  b += c.edges * (2 * 4 + 1);                    // edge_verts, edge_n_faces
-  b += c.vertices * (2 * 4);                     // vertex_n_edges, vertex_n_faces
-  b += c.vertices * static_cast<std::int64_t>(sizeof(Vec3));  // points
-  if (sharp) b += c.edges * 4 + c.vertices * (4 + static_cast<std::int64_t>(sizeof(RefineScratch::VertexCrease)));
-  if (holes) b += c.faces;
+  const std::int64_t vec3 = sizeof(Vec3), crease = sizeof(RefineScratch::VertexCrease);
+  std::int64_t b = sat_mul(c.face_vertices, 2 * 4);  // face_verts, face_edges
+  b = sat_add(b, sat_mul(c.edges, 2 * 4 + 1));        // edge_verts, edge_n_faces
+  b = sat_add(b, sat_mul(c.vertices, 2 * 4 + vec3));  // vertex_n_edges, vertex_n_faces, points
+  if (sharp) b = sat_add(b, sat_add(sat_mul(c.edges, 4), sat_mul(c.vertices, 4 + crease)));
+  if (holes) b = sat_add(b, c.faces);
   return b;
 }
 
@@ -50,45 +50,33 @@ std::int64_t refine_bytes_estimate(const Level& base, int levels) {
   const bool sharp = base.has_sharpness(), holes = !base.face_hole.empty();
   const LevelCounts last = level_counts(base, levels);
   const LevelCounts prev = level_counts(base, levels > 0 ? levels - 1 : 0);
-  std::int64_t b = level_bytes(last, sharp, holes) + (levels > 0 ? level_bytes(prev, sharp, holes) : 0);
+  std::int64_t b = sat_add(level_bytes(last, sharp, holes), levels > 0 ? level_bytes(prev, sharp, holes) : 0);
   // Output Polygons (points, face offsets and vertices) and the limit pass's sums.
-  b += last.vertices * 24 + last.faces * 4 + last.face_vertices * 4;
-  b += last.vertices * (3 * 24 + 8);
+  b = sat_add(b, sat_add(sat_mul(last.vertices, 24 + 3 * 24 + 8), sat_mul(sat_add(last.faces, last.face_vertices), 4)));
   return b;
 }
 
-std::int64_t available_memory_bytes() {
-  std::ifstream in("/proc/meminfo");
-  std::string key;
-  std::int64_t value = 0;
-  std::string unit;
-  while (in >> key >> value) {
-    std::getline(in, unit);
-    if (key == "MemAvailable:") return value * 1024;
-  }
-  return -1;
-}
-
 void check_refine_memory(const Level& base, int levels) {
-  check_refine_memory(base, levels, available_memory_bytes());
+  check_refine_memory(base, levels, memory_budget(), memory_budget_source());
 }
 
 void check_refine_memory(const Level& base, int levels, std::int64_t avail) {
+  check_refine_memory(base, levels, avail, "MemAvailable");
+}
+
+void check_refine_memory(const Level& base, int levels, std::int64_t avail, const std::string& source) {
   const LevelCounts c = level_counts(base, levels);
-  auto gib = [](std::int64_t b) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.2f GiB", static_cast<double>(b) / (1024.0 * 1024.0 * 1024.0));
-    return std::string(buf);
-  };
   if (c.vertices > INT_MAX || c.face_vertices > INT_MAX || 2 * c.edges > INT_MAX) {
     throw std::runtime_error("refine: level " + std::to_string(levels) + " would have " +
-                             std::to_string(c.faces) + " faces, more than 32-bit indices address");
+                             (c.faces >= kSizeCap ? std::string("more than 2^60") : std::to_string(c.faces)) +
+                             " faces (" + about_bytes(refine_bytes_estimate(base, levels)) +
+                             "), more than 32-bit indices address");
   }
   const std::int64_t need = refine_bytes_estimate(base, levels);
   if (avail >= 0 && need > avail) {
     throw std::runtime_error("refine: level " + std::to_string(levels) + " (" + std::to_string(c.faces) +
-                             " faces) needs about " + gib(need) + " but only " + gib(avail) +
-                             " is available (MemAvailable)");
+                             " faces) needs " + about_bytes(need) + " but only " +
+                             format_bytes(avail) + " is available (" + source + ")");
   }
 }
 

@@ -9,6 +9,7 @@
 #pragma once
 
 #include "mesh/mesh.h"
+#include "mesh/resource.h"
 #include "subdiv/refine_level.h"
 #include "subdiv/topology.h"
 
@@ -35,12 +36,13 @@ LevelCounts level_counts(const Level& base, int levels);
 // Bytes refine_uniform needs at its peak for `levels`: the last two levels with their
 // points, the output Polygons and the limit pass (an estimate made before allocating).
 std::int64_t refine_bytes_estimate(const Level& base, int levels);
-// MemAvailable from /proc/meminfo in bytes (-1 if unknown).
-std::int64_t available_memory_bytes();
 // Throws std::runtime_error (one line) when refining `base` `levels` times needs more than
-// `available_bytes` (MemAvailable when omitted) or exceeds the 32-bit index range.
+// `available_bytes` (memory_budget() when omitted: --max-memory or MemAvailable, see
+// mesh/resource.h) or exceeds the 32-bit index range. The counts saturate, so any level is
+// refused before anything is allocated.
 void check_refine_memory(const Level& base, int levels);
 void check_refine_memory(const Level& base, int levels, std::int64_t available_bytes);
+void check_refine_memory(const Level& base, int levels, std::int64_t available_bytes, const std::string& source);
 
 // The refinement engine with reusable buffers (what the benchmark times): refine a base
 // level `levels` times; level()/points() are the last level (the base itself for 0).

@@ -10,6 +10,8 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <vector>
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -70,6 +72,28 @@ inline CliRun run_shell(const std::string& cmd, Stderr err = Stderr::Discard,
 inline CliRun run_subdiv(const std::string& args, Stderr err = Stderr::Discard,
                          const std::filesystem::path& cwd = {}) {
   return run_shell("'" + subdiv_binary() + "' " + args, err, cwd);
+}
+
+// Start `subdiv ARGS...` (unquoted, one string each) in directory CWD without waiting, stdout
+// and stderr to /dev/null; returns its pid (-1 on failure). Pair with wait_exit().
+inline pid_t spawn_subdiv(const std::vector<std::string>& args, const std::filesystem::path& cwd) {
+  const std::string bin = subdiv_binary(), dir = cwd.string();
+  std::vector<char*> argv{const_cast<char*>(bin.c_str())};  // built before fork: no allocation after
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid != 0) return pid;
+  if (!dir.empty() && ::chdir(dir.c_str()) != 0) ::_exit(127);
+  const int null = ::open("/dev/null", O_WRONLY);
+  ::dup2(null, 1), ::dup2(null, 2);
+  ::execv(bin.c_str(), argv.data());
+  ::_exit(127);
+}
+
+// Wait for PID; the raw waitpid status (WIFSIGNALED ...), -1 on failure.
+inline int wait_exit(pid_t pid) {
+  int status = 0;
+  return ::waitpid(pid, &status, 0) == pid ? status : -1;
 }
 
 }  // namespace subdiv::test

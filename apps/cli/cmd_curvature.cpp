@@ -3,6 +3,8 @@
 // a limit tessellation coloured by a curvature field (PLY vertex colours, any mesh viewer),
 // its legend OUT-legend.png, and a summary of the field (where its extremes are).
 #include "apps/cli/commands.h"
+#include "apps/cli/guards.h"
+#include "apps/cli/point_flags.h"
 #include "mesh/mesh_io.h"
 #include "render/colorbar_image.h"
 #include "subdiv/curvature_field.h"
@@ -21,7 +23,7 @@ namespace subdiv::cli {
 // cmd_tessellate.cpp
 TessellateOptions tessellate_options(double tolerance, int grid, bool quads, int max_level, int order);
 EvalOptions eval_options_for(const Mesh& mesh, const TessellateOptions& o);
-std::vector<PlyScalar> tessellation_fields(const Tessellation& t);
+std::vector<PlyScalar> tessellation_fields(const Tessellation& t, FlagCounts* counts = nullptr);
 
 namespace {
 
@@ -80,6 +82,7 @@ int run_curvature(const CurvArgs& a) {
 
   const Mesh mesh = read_mesh(a.input);
   const TessellateOptions o = tessellate_options(a.tolerance, a.grid, false, 14, 4);
+  if (o.mode == TessMode::Uniform) check_tessellate_grid(mesh, o.grid, a.output, true);
   const LimitEvaluator eval(mesh, eval_options_for(mesh, o));
   const Tessellation t = tessellate(mesh, eval, o);
   const std::vector<double> values = curvature_values(t, kind);
@@ -150,13 +153,14 @@ SUBDIV_REGISTER_COMMAND(curvature, "curvature", "Colour the limit surface by a c
                           auto a = std::make_shared<CurvArgs>();
                           sub.add_option("input", a->input, "Input mesh (.obj, .off)")->required();
                           sub.add_option("--field", a->field, "mean, gauss, k1, k2, maxabs or willmore")->required();
-                          auto* tol = sub.add_option("--tolerance", a->tolerance, "Tessellation tolerance (relative, default 1e-3)");
-                          auto* grid = sub.add_option("--grid", a->grid, "Uniform N x N grid per face instead")
-                                           ->check(CLI::PositiveNumber);
+                          auto* tol = sub.add_option("--tolerance", a->tolerance, "Tessellation tolerance, relative, in (0, 1) (default 1e-3)")
+                                          ->check(CLI::Range(1e-12, 0.999));
+                          auto* grid = sub.add_option("--grid", a->grid, "Uniform N x N grid per face instead, 1..100000")
+                                           ->check(CLI::Range(1, 100000));
                           tol->excludes(grid);
                           auto* range = sub.add_option("--range", a->range, "Colour range LO:HI");
                           auto* pct = sub.add_option("--percentile", a->percentile,
-                                                     "Colour range from the [P, 100-P] percentiles (default 1)");
+                                                     "Colour range from the [P, 100-P] percentiles, 0 <= P < 50 (default 1)");
                           range->excludes(pct);
                           sub.add_option("--map", a->map, "coolwarm (default for signed fields), viridis (default for magnitudes), magma");
                           sub.add_flag("--log", a->log, "Logarithmic scale (symmetric log for signed fields)");

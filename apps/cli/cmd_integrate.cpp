@@ -82,7 +82,7 @@ SUBDIV_REGISTER_COMMAND(integrate, "integrate",
                           auto a = std::make_shared<IntegrateArgs>();
                           sub.add_option("input", a->input, "control mesh (.obj, .off)")->required();
                           sub.add_option("--tol", a->tol,
-                                         "target error of each integral, relative to max(1, int |f| dA)")
+                                         "target error of each integral, relative to max(1, int |f| dA); any number > 0")
                               ->check(CLI::Validator(
                                   [](std::string& s) -> std::string {
                                     char* end = nullptr;

@@ -5,8 +5,10 @@
 // format (.obj keeps the remaining crease/corner tags; .off/.ply drop them). Hole faces
 // are not written; vertices keep Far's numbering, so vertices only holes used remain.
 #include "apps/cli/commands.h"
+#include "apps/cli/guards.h"
 #include "mesh/mesh_io.h"
 #include "subdiv/refine.h"
+#include "subdiv/topology.h"
 
 #include <iostream>
 #include <memory>
@@ -32,6 +34,9 @@ int run_refine(const RefineArgs& a) {
   ro.warn = [&](const std::string& w) { repairs.push_back(w); };
   Mesh mesh = read_mesh(a.input, ro);
   for (const auto& w : repairs) std::cerr << "warning: " << w << "\n";
+  // Memory (counts saturate, so -l 99 is refused too) and output size, before any refinement.
+  check_refine_memory(level_from_mesh(mesh), a.level);
+  check_refine_output(mesh, a.level, a.output, ext == ".ply" && a.binary);
   RefineOptions opts;
   opts.limit = a.limit;
   const Polygons out = refine_uniform(mesh, a.level, opts);
@@ -56,7 +61,8 @@ SUBDIV_REGISTER_COMMAND(refine, "refine", "Uniform Catmull-Clark refinement (opt
                         [](CLI::App& sub) {
   auto a = std::make_shared<RefineArgs>();
   sub.add_option("input", a->input, "Input mesh (.obj, .off)")->required();
-  sub.add_option("-l,--level", a->level, "Refinement level K >= 0 (default 1)");
+  sub.add_option("-l,--level", a->level, "Refinement level K, 0..64 (default 1; refused when it cannot fit in memory)")
+      ->check(CLI::Range(0, 64));
   sub.add_option("-o,--output", a->output, "Output mesh (.obj, .off, .ply)")->required();
   sub.add_flag("--limit", a->limit, "Move the last level's vertices to their exact limit positions");
   sub.add_flag("--binary", a->binary, "Binary PLY");

@@ -149,29 +149,36 @@ SUBDIV_REGISTER_COMMAND(render, "render", "Render a mesh to PNG headlessly (Open
   auto args = std::make_shared<RenderArgs>();
   add_render_io_options(sub, args->input, args->output, "Output image (.png); with --turntable, OUT_000.png ...");
   sub.add_option("--size", args->size, "Image size WxH (default 512x512)");
-  auto* level = sub.add_option("--level", args->level, "Subdivision level K (default 2)");
+  auto* level = sub.add_option("--level", args->level, "Subdivision level K, 0..8 (default 2)")->check(CLI::Range(0, 8));
   sub.add_option("--tolerance", args->tolerance,
                  "Adaptive limit tessellation to this deviation (relative to the bbox diagonal) instead of --level")
       ->excludes(level);
   sub.add_flag("--limit", args->limit, "Move the level's vertices to the limit surface");
   sub.add_option("--shading", args->shading, "phong | curvature[:mean|gaussian|k1|k2] | env | mirror | prt");
   sub.add_option("--shadows", args->shadows, "none | hard | pcf | pcss (default pcf)");
-  sub.add_option("--shadow-map", args->shadow_map, "Shadow map size in texels (default 2048)");
-  sub.add_option("--light-size", args->light_size, "PCSS light size: tangent of its angular radius (default 0.04)");
+  sub.add_option("--shadow-map", args->shadow_map, "Shadow map size in texels, 16..16384 (default 2048)")
+      ->check(CLI::Range(16, 16384));
+  sub.add_option("--light-size", args->light_size, "PCSS light size: tangent of its angular radius, 0..1 (default 0.04)")
+      ->check(CLI::Range(0.0, 1.0));
   sub.add_option("--light", args->light, "Key light azimuth,elevation in degrees (default -35,55)");
-  sub.add_option("--light-intensity", args->light_intensity, "Key light irradiance (default 2.5)");
+  sub.add_option("--light-intensity", args->light_intensity, "Key light irradiance, 0..1e6 (default 2.5)")
+      ->check(CLI::Range(0.0, 1e6));
   sub.add_option("--env", args->env, "Environment map (.hdr, equirectangular)");
-  sub.add_option("--env-rotation", args->env_rotation, "Rotate the environment about +y (degrees)");
-  sub.add_option("--exposure", args->exposure, "Exposure factor before tone mapping (default 1)");
+  sub.add_option("--env-rotation", args->env_rotation, "Rotate the environment about +y, -3600..3600 degrees")
+      ->check(CLI::Range(-3600.0, 3600.0));
+  sub.add_option("--exposure", args->exposure, "Exposure factor before tone mapping, 1e-6..1e6 (default 1)")
+      ->check(CLI::Range(1e-6, 1e6));
   sub.add_flag("--linear", args->linear, "Linear tone curve instead of filmic");
   sub.add_option("--range", args->range, "Curvature colour range MIN,MAX (default: robust auto range)");
-  sub.add_option("--grid", args->grid, "Curvature: limit samples per face edge (default max(8, 2^level))");
+  sub.add_option("--grid", args->grid, "Curvature: limit samples per face edge, 1..1024 (default max(8, 2^level))")
+      ->check(CLI::Range(1, 1024));
   sub.add_flag("--cage", args->cage, "Overlay the control cage");
   sub.add_flag("--wire", args->wire, "Overlay the wireframe of the drawn polygons");
   sub.add_flag("--no-ground", args->no_ground, "No ground plane");
   sub.add_option("--camera", args->camera, "Camera azimuth,elevation,distance (degrees, relative; default 35,20,1)");
-  sub.add_option("--samples", args->samples, "MSAA samples (default 4)");
-  sub.add_option("--turntable", args->turntable, "Write N frames around the model (and an MP4 with ffmpeg)");
+  sub.add_option("--samples", args->samples, "MSAA samples, 1..32 (default 4)")->check(CLI::Range(1, 32));
+  sub.add_option("--turntable", args->turntable, "Write N frames around the model (and an MP4 with ffmpeg), 1..3600")
+      ->check(CLI::Range(1, 3600));
   return [args]() { return run_render(*args); };
 });
 

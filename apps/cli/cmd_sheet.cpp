@@ -90,7 +90,8 @@ int run_sheet(const SheetArgs& a) {
 SUBDIV_REGISTER_COMMAND(sheet, "sheet", "Contact sheet: cage, levels 1-3, limit curvature, lit render", [](CLI::App& sub) {
   auto args = std::make_shared<SheetArgs>();
   add_render_io_options(sub, args->input, args->output, "Output image (.png)");
-  sub.add_option("--tile", args->tile, "Panel size in pixels (default 320; the sheet is 3 x 2 panels)");
+  sub.add_option("--tile", args->tile, "Panel size in pixels, 32..4096 (default 320; the sheet is 3 x 2 panels)")
+      ->check(CLI::Range(32, 4096));
   sub.add_option("--env", args->env, "Environment map (.hdr) for the presentation panel");
   sub.add_option("--camera", args->camera, "Camera azimuth,elevation in degrees (default 35,20)");
   return [args]() { return run_sheet(*args); };

@@ -1,8 +1,11 @@
 // `subdiv tessellate IN (--tolerance T | --grid N) -o OUT.ply|.obj|.off`: a tessellation of
 // the exact limit surface (subdiv/tessellate.h). PLY output carries per-vertex fields:
-// nx ny nz K H k1 k2, principal directions d1x..d2z, and face u v (where each vertex was
-// evaluated). Prints triangles produced and the measured maximum deviation.
+// nx ny nz (always unit) K H k1 k2, principal directions d1x..d2z, face u v (where each vertex
+// was evaluated) and flags (apps/cli/point_flags.h: nan curvature at EVs, degenerate normals,
+// overflow, approximate points are marked). Prints triangles produced and the measured maximum deviation.
 #include "apps/cli/commands.h"
+#include "apps/cli/guards.h"
+#include "apps/cli/point_flags.h"
 #include "mesh/mesh_io.h"
 #include "subdiv/limit_eval.h"
 #include "subdiv/tessellate.h"
@@ -40,8 +43,40 @@ TessellateOptions tessellate_options(double tolerance, int grid, bool quads, int
 // Evaluator options for a tessellation (every face is evaluated exactly, see limit_eval.h).
 EvalOptions eval_options_for(const Mesh&, const TessellateOptions&) { return EvalOptions{}; }
 
-std::vector<PlyScalar> tessellation_fields(const Tessellation& t) {
-  auto clamp_f = [](double x) {  // overflowed curvature: to the float range; NaN (at EVs) kept
+// Unit normals: the evaluated one, or where it is not a unit vector (degenerate control
+// geometry) the area-weighted normal of the polygons around the vertex, else +z.
+std::vector<Vec3> unit_normals(const Tessellation& t, std::vector<char>& degenerate) {
+  const size_t n = t.n_vertices();
+  std::vector<Vec3> normal(t.normal.begin(), t.normal.end());
+  degenerate.assign(n, 0);
+  bool any = false;
+  for (size_t i = 0; i < n; ++i)
+    if (!(std::abs(normal[i].norm() - 1) < 1e-6)) degenerate[i] = 1, any = true;
+  if (!any) return normal;
+  const Polygons& P = t.polygons;
+  std::vector<Vec3> sum(n, Vec3(0, 0, 0));
+  for (size_t f = 0; f < P.n_faces(); ++f) {
+    const int b = P.face_offsets[f], m = P.face_size(f);
+    const auto& o = P.points[P.face_vertices[b]];
+    Vec3 area(0, 0, 0);
+    for (int k = 1; k + 1 < m; ++k) {
+      const auto& p = P.points[P.face_vertices[b + k]];
+      const auto& q = P.points[P.face_vertices[b + k + 1]];
+      area += OpenMesh::cross(Vec3(p[0] - o[0], p[1] - o[1], p[2] - o[2]), Vec3(q[0] - o[0], q[1] - o[1], q[2] - o[2]));
+    }
+    for (int k = 0; k < m; ++k)
+      if (degenerate[P.face_vertices[b + k]]) sum[P.face_vertices[b + k]] += area;
+  }
+  for (size_t i = 0; i < n; ++i)
+    if (degenerate[i]) {
+      const double len = sum[i].norm();
+      normal[i] = len > 0 && std::isfinite(len) ? sum[i] / len : Vec3(0, 0, 1);
+    }
+  return normal;
+}
+
+std::vector<PlyScalar> tessellation_fields(const Tessellation& t, FlagCounts* counts) {
+  auto clamp_f = [](double x) {  // overflowed curvature: to the float range; NaN (at EVs) kept, flagged
     const double m = std::numeric_limits<float>::max();
     return std::isnan(x) ? x : std::clamp(x, -m, m);
   };
@@ -52,7 +87,9 @@ std::vector<PlyScalar> tessellation_fields(const Tessellation& t) {
     for (size_t i = 0; i < n; ++i) p.values[i] = get(i);
     s.push_back(std::move(p));
   };
-  for (int c = 0; c < 3; ++c) add(c == 0 ? "nx" : c == 1 ? "ny" : "nz", true, [&](size_t i) { return t.normal[i][c]; });
+  std::vector<char> degenerate;
+  const std::vector<Vec3> normal = unit_normals(t, degenerate);
+  for (int c = 0; c < 3; ++c) add(c == 0 ? "nx" : c == 1 ? "ny" : "nz", true, [&](size_t i) { return normal[i][c]; });
   add("K", true, [&](size_t i) { return clamp_f(t.K[i]); });
   add("H", true, [&](size_t i) { return clamp_f(t.H[i]); });
   add("k1", true, [&](size_t i) { return clamp_f(t.k1[i]); });
@@ -64,6 +101,15 @@ std::vector<PlyScalar> tessellation_fields(const Tessellation& t) {
   add("face", false, [&](size_t i) { return double(t.face[i]); });
   add("u", false, [&](size_t i) { return t.u[i]; });
   add("v", false, [&](size_t i) { return t.v[i]; });
+  auto flag_of = [&](size_t i) {
+    const bool undefined = i < t.at_ev.size() && t.at_ev[i];
+    return (undefined || std::isnan(t.K[i]) ? kFlagEv : 0) | (degenerate[i] ? kFlagDegenerateNormal : 0) |
+           (i < t.overflow.size() && t.overflow[i] ? kFlagOverflow : 0) |
+           (i < t.approximate.size() && t.approximate[i] ? kFlagApproximate : 0);
+  };
+  add("flags", true, [&](size_t i) { return double(flag_of(i)); });
+  if (counts)
+    for (size_t i = 0; i < n; ++i) counts->add(flag_of(i));
   return s;
 }
 
@@ -82,6 +128,7 @@ int run_tessellate(const TessArgs& a) {
   if (ext != ".ply" && ext != ".obj" && ext != ".off") throw CliError(a.output + ": output must be .ply, .obj or .off");
   const Mesh mesh = read_mesh(a.input);
   const TessellateOptions o = tessellate_options(a.tolerance, a.grid, a.quads, a.max_level, a.order);
+  if (o.mode == TessMode::Uniform) check_tessellate_grid(mesh, o.grid, a.output, ext == ".ply");
   const auto t0 = std::chrono::steady_clock::now();
   const LimitEvaluator eval(mesh, eval_options_for(mesh, o));
   const Tessellation t = tessellate(mesh, eval, o);
@@ -89,7 +136,8 @@ int run_tessellate(const TessArgs& a) {
   ensure_parent_dir(a.output);
   WriteOptions w;
   w.binary = a.binary;
-  if (ext == ".ply") w.vertex_scalars = tessellation_fields(t);
+  FlagCounts flagged;
+  if (ext == ".ply") w.vertex_scalars = tessellation_fields(t, &flagged);
   write_polygons(t.polygons, a.output, w);
 
   const auto& d = t.max_deviation;
@@ -137,6 +185,7 @@ int run_tessellate(const TessArgs& a) {
   else
     std::cout << " (finest cells: R 2^L segments per base edge, root grid R = " << t.root_grid << ")\n";
   std::cout << "approximate vertices: " << t.approximate_vertices << "\n";
+  if (!flagged.summary().empty()) std::cout << "flagged vertices: " << flagged.summary() << " (PLY flags field)\n";
   std::cout << "time: " << secs << " s\n";
   return 0;
 }
@@ -144,15 +193,19 @@ int run_tessellate(const TessArgs& a) {
 std::function<int()> setup_tessellate(CLI::App& sub) {
   auto a = std::make_shared<TessArgs>();
   sub.add_option("input", a->input, "Input mesh (.obj, .off)")->required();
-  auto* tol = sub.add_option("--tolerance", a->tolerance, "Max deviation from the limit surface, relative to the bbox diagonal");
-  auto* grid = sub.add_option("--grid", a->grid, "Uniform N x N grid per face (per n-gon sub-face)")->check(CLI::PositiveNumber);
+  auto* tol = sub.add_option("--tolerance", a->tolerance, "Max deviation from the limit surface, relative to the bbox diagonal, in (0, 1)")
+                  ->check(CLI::Range(1e-12, 0.999));
+  auto* grid = sub.add_option("--grid", a->grid, "Uniform N x N grid per face (per n-gon sub-face), 1..100000 (refused when it cannot fit)")
+                    ->check(CLI::Range(1, 100000));
   tol->excludes(grid);
   sub.add_option("-o,--output", a->output, "Output mesh (.ply with fields, .obj, .off)")->required();
   sub.add_flag("--quads", a->quads, "Keep regular cells as quads (transition cells are triangles)");
   sub.add_flag("--binary", a->binary, "Binary PLY");
   sub.add_flag("--json", a->json, "Print a JSON summary");
-  sub.add_option("--max-level", a->max_level, "Adaptive: cells at most 2^L times finer than the root grid (1..14, default 14)");
-  sub.add_option("--measure-order", a->order, "Barycentric sample order of the deviation check (2..16)");
+  sub.add_option("--max-level", a->max_level, "Adaptive: cells at most 2^L times finer than the root grid (1..14, default 14)")
+      ->check(CLI::Range(1, 14));
+  sub.add_option("--measure-order", a->order, "Barycentric sample order of the deviation check (2..16, default 4)")
+      ->check(CLI::Range(2, 16));
   return [a, tol, grid]() {
     if (tol->count() + grid->count() != 1) throw CliError("give one of --tolerance T or --grid N");
     return run_tessellate(*a);

@@ -41,6 +41,12 @@ struct CommandRegistrar {
 #define SUBDIV_REGISTER_COMMAND(ident, name, description, setup) \
   static ::subdiv::cli::CommandRegistrar ident##_registrar(name, description, setup)
 
+// Adds every registered command to APP (sorted by name, plus --version) and returns each
+// subcommand with its action; main() and the option-parsing fuzzer (fuzz/fuzz_cli.cpp) share it.
+using CommandActions = std::vector<std::pair<CLI::App*, std::function<int()>>>;
+CommandActions add_registered_commands(CLI::App& app);
+std::string parse_error_message(const CLI::ParseError& e, int argc, char** argv);
+
 // Helpers shared by commands.
 std::string lower_extension(const std::string& path);  // ".obj", ".ply", ... lower case
 void ensure_parent_dir(const std::string& path);      // create missing parent directories

@@ -2,6 +2,7 @@
 // (see commands.h); this file only parses, dispatches and turns errors into one line.
 #include "apps/cli/commands.h"
 #include "mesh/mesh_io.h"
+#include "mesh/resource.h"
 
 #include <algorithm>
 #include <cctype>
@@ -33,26 +34,69 @@ void ensure_parent_dir(const std::string& path) {
 
 }  // namespace subdiv::cli
 
-int main(int argc, char** argv) {
-  using namespace subdiv::cli;
-  CLI::App app{"subdiv: Catmull-Clark subdivision and exact limit-surface workbench"};
+namespace subdiv::cli {
+
+CommandActions add_registered_commands(CLI::App& app) {
   app.require_subcommand(1);
+#ifdef SUBDIV_VERSION
+  app.set_version_flag("--version", std::string("subdiv ") + SUBDIV_VERSION);
+#endif
+  // Before or after the command's name (fallthrough).
+  app.fallthrough();
+  const CLI::Validator byte_size(
+      [](std::string& s) {
+        return subdiv::parse_byte_size(s) < 0 ? "expected a size from 1M to 1024T such as 512M or 2G, got '" + s + "'"
+                                              : std::string();
+      },
+      "SIZE");
+  app.add_option_function<std::string>(
+         "--max-memory", [](const std::string& s) { subdiv::set_memory_budget(subdiv::parse_byte_size(s)); },
+         "Memory a run may use, 1M..1024T, e.g. 2G (default: MemAvailable, lowered to a cgroup limit)")
+      ->check(byte_size);
   auto& registry = command_registry();
   std::sort(registry.begin(), registry.end(),
             [](const CommandInfo& a, const CommandInfo& b) { return a.name < b.name; });
-  std::vector<std::pair<CLI::App*, std::function<int()>>> actions;
+  CommandActions actions;
   for (auto& cmd : registry) {
     CLI::App* sub = app.add_subcommand(cmd.name, cmd.description);
     actions.emplace_back(sub, cmd.setup(*sub));
   }
+  return actions;
+}
+
+std::string command_list() {
+  std::string names;
+  for (const auto& cmd : command_registry()) names += (names.empty() ? "" : ", ") + cmd.name;
+  return names;
+}
+
+// CLI11's own message, or for a missing or unknown command one that names it and lists the commands.
+std::string parse_error_message(const CLI::ParseError& e, int argc, char** argv) {
+  if (argc < 2) return "no command given; commands: " + command_list() + " (see subdiv --help)";
+  const std::string first = argv[1];
+  const auto& reg = command_registry();
+  const bool known = std::any_of(reg.begin(), reg.end(), [&](const CommandInfo& c) { return c.name == first; });
+  if (!known && !first.empty() && first[0] != '-')
+    return "unknown command '" + first + "'; commands: " + command_list() + " (see subdiv --help)";
+  return e.what();
+}
+
+}  // namespace subdiv::cli
+
+int main(int argc, char** argv) {
+  using namespace subdiv::cli;
+  CLI::App app{"subdiv: Catmull-Clark subdivision and exact limit-surface workbench"};
+  const CommandActions actions = add_registered_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "subdiv: " << e.what() << "\n";
+    std::cerr << "subdiv: " << parse_error_message(e, argc, argv) << "\n";
     return e.get_exit_code() == 0 ? 0 : 1;
   }
   try {

@@ -118,8 +118,10 @@ struct Viewer {
     }
   }
 
+  bool geometry_failed = false;  // the last rebuild threw (e.g. a level that cannot fit in memory)
   void rebuild() {
     if (!have_mesh || !dirty_geometry) return;
+    geometry_failed = false;
     SceneOptions o;
     o.level = level;
     o.curvature = settings.shading == Shading::Curvature;
@@ -134,6 +136,7 @@ struct Viewer {
       if (auto_range && o.curvature) settings.field_range = renderer->auto_field_range();
     } catch (const std::exception& e) {
       status = e.what();
+      geometry_failed = true;
       settings.shading = Shading::Phong;
     }
     if (!camera_framed) camera = Camera::framed(renderer->bounds()), camera_framed = true;
@@ -272,13 +275,14 @@ int main(int argc, char** argv) {
   std::string shading = "phong";
   app.add_option("input", input, "Mesh to open (.obj, .off)");
   app.add_option("--env", env_path, "Environment map (.hdr)");
-  app.add_option("--level", level, "Initial subdivision level (default 2)");
+  app.add_option("--level", level, "Initial subdivision level, 0..6 as in the panel (default 2)")->check(CLI::Range(0, 6));
   app.add_option("--shading", shading, "Initial shading (phong, curvature[:FIELD], env, mirror)");
   app.add_option("--size", size, "Window size WxH (default 1024x768)");
   app.add_option("--keys", keys, "Scripted keys, one a frame (e.g. \"+wcq\")");
-  app.add_option("--frames", frames, "Quit after N frames (0: run until closed)");
+  app.add_option("--frames", frames, "Quit after N frames, 0..10^7 (0: run until closed)")->check(CLI::Range(0, 10000000));
   app.add_option("--screenshot", screenshot, "Save the last frame to this PNG");
-  app.add_option("--samples", samples, "MSAA samples of a refined (still) frame (default 4; moving frames use 1)");
+  app.add_option("--samples", samples, "MSAA samples of a refined (still) frame, 1..32 (default 4; moving frames use 1)")
+      ->check(CLI::Range(1, 32));
   app.add_flag("--stats", stats, "On exit, print how many frames rendered the scene at 1 sample, at full MSAA, or not");
   CLI11_PARSE(app, argc, argv);
 
@@ -319,6 +323,11 @@ int main(int argc, char** argv) {
     if (!input.empty()) {
       v.open(input);
       if (!v.have_mesh) return 1;
+      v.rebuild();  // the initial level is refused here, with the estimate, not shown as a blank frame
+      if (v.geometry_failed) {
+        std::cerr << "subdiv-view: " << v.status << "\n";
+        return 1;
+      }
     }
     glfwSetKeyCallback(window.handle(), on_key);
     glfwSetDropCallback(window.handle(), on_drop);

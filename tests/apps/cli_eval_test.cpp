@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -63,12 +64,13 @@ TEST_F(CliEval, SamplesEqualLibrary) {
   const auto rows = read_csv(work / "out.csv", header);
   EXPECT_EQ(header,
             "face,u,v,x,y,z,du_x,du_y,du_z,dv_x,dv_y,dv_z,duu_x,duu_y,duu_z,duv_x,duv_y,duv_z,dvv_x,dvv_y,dvv_z,"
-            "nx,ny,nz,K,H,k1,k2,exact");
+            "nx,ny,nz,K,H,k1,k2,exact,flags");
   ASSERT_EQ(rows.size(), 4u);
   const Mesh m = read_mesh((work / "cube.obj").string());
   const LimitEvaluator eval(m);
+  int ev_rows = 0;
   for (const auto& r : rows) {
-    ASSERT_EQ(r.size(), 29u);
+    ASSERT_EQ(r.size(), 30u);
     const LimitPoint p = eval.evaluate(static_cast<int>(r[0]), r[1], r[2]);
     for (int c = 0; c < 3; ++c) {
       EXPECT_EQ(r[3 + c], p.P[c]);
@@ -79,7 +81,14 @@ TEST_F(CliEval, SamplesEqualLibrary) {
     EXPECT_EQ(r[28], 1.0);
     // Unit normal everywhere, the EV corner included.
     EXPECT_NEAR(r[21] * r[21] + r[22] * r[22] + r[23] * r[23], 1.0, 1e-12);
+    // flags: 1 exactly at the EV corner (its nan curvature is flagged), 0 elsewhere on the cube.
+    EXPECT_EQ(r[29], p.at_ev ? 1.0 : 0.0);
+    ev_rows += p.at_ev;
+    if (!p.at_ev) {
+      EXPECT_TRUE(std::isfinite(r[24]) && std::isfinite(r[25])) << "unflagged row with non-finite K or H";
+    }
   }
+  EXPECT_EQ(ev_rows, 1);  // sample "2,0,0" is a cube corner
 }
 
 TEST_F(CliEval, GridCountsPoints) {

@@ -1,0 +1,70 @@
+#!/usr/bin/env bash
+# Build the libFuzzer targets (clang, ASan + UBSan) in build-fuzz/ and run each of them.
+# Usage: scripts/fuzz.sh [SECONDS_PER_TARGET (default 30)] [TARGET...]
+#   FUZZ_RUNS=N      run N executions per target instead of a time bound (local long runs)
+#   FUZZ_JOBS=N      parallel fuzzing processes per target (libFuzzer -fork; default 1)
+# Each target first replays its regression inputs (fuzz/regressions/<target>/), then fuzzes
+# from a corpus seeded with models/, tests/data/ and fuzz/seeds/<target>/. Any crash, leak,
+# timeout (> 10 s for one input), allocation over 1 GiB or RSS over 2.5 GiB fails the script;
+# the offending input is left in build-fuzz/artifacts/. Figures: docs/ROBUSTNESS.md.
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+seconds="${1:-30}"
+shift || true
+targets=("$@")
+((${#targets[@]})) || targets=(fuzz_obj fuzz_off fuzz_ply fuzz_hdr fuzz_samples fuzz_cli)
+build="$root/build-fuzz"
+jobs="${JOBS:-$(nproc)}"
+
+cmake -S "$root" -B "$build" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang \
+  -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE=-O2 -DSUBDIV_BUILD_FUZZ=ON \
+  -DSUBDIV_BUILD_TESTS=OFF -DSUBDIV_BUILD_BENCH=OFF -DSUBDIV_BUILD_RENDER=OFF >/dev/null
+cmake --build "$build" -j "$jobs" --target "${targets[@]}"
+
+seed_dirs() {  # the seed folders of target $1
+  case "$1" in
+    fuzz_obj) echo "$root/models" "$root/tests/data/bad" ;;
+    fuzz_off) echo "$root/models" "$root/tests/data/bad" ;;
+    *) ;;
+  esac
+}
+seed_filter() {  # file name pattern of target $1's seeds from the shared folders
+  case "$1" in
+    fuzz_obj) echo "*.obj" ;;
+    fuzz_off) echo "*.off" ;;
+    *) echo "*" ;;
+  esac
+}
+
+export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}"
+export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+mkdir -p "$build/artifacts"
+for t in "${targets[@]}"; do
+  bin="$build/fuzz/$t"
+  corpus="$build/corpus/$t"
+  mkdir -p "$corpus"
+  for d in $(seed_dirs "$t") "$root/fuzz/seeds/${t#fuzz_}"; do
+    [[ -d "$d" ]] && find "$d" -maxdepth 1 -type f -name "$(seed_filter "$t")" -exec cp {} "$corpus/" \;
+  done
+  regress="$root/fuzz/regressions/${t#fuzz_}"
+  if [[ -d "$regress" ]] && [[ -n "$(ls -A "$regress")" ]]; then
+    echo "fuzz: $t: replaying $(ls "$regress" | wc -l) regression inputs"
+    "$bin" -rss_limit_mb=2560 -malloc_limit_mb=1024 -timeout=10 "$regress"/* >"$build/artifacts/$t-regress.log" 2>&1 ||
+      { tail -n 40 "$build/artifacts/$t-regress.log"; echo "fuzz: $t: a regression input fails"; exit 1; }
+  fi
+  bound=(-max_total_time="$seconds")
+  [[ -n "${FUZZ_RUNS:-}" ]] && bound=(-runs="$FUZZ_RUNS")
+  fork=()
+  [[ "${FUZZ_JOBS:-1}" -gt 1 ]] && fork=(-fork="$FUZZ_JOBS")
+  log="$build/artifacts/$t.log"
+  echo "fuzz: $t: ${FUZZ_RUNS:-$seconds s} from $(ls "$corpus" | wc -l) corpus inputs"
+  if ! "$bin" "${bound[@]}" "${fork[@]}" -rss_limit_mb=2560 -malloc_limit_mb=1024 -timeout=10 -print_final_stats=1 \
+      -artifact_prefix="$build/artifacts/$t-" "$corpus" >"$log" 2>&1; then
+    tail -n 60 "$log"
+    echo "fuzz: $t FAILED (input in $build/artifacts/)"
+    exit 1
+  fi
+  grep -E "^stat::number_of_executed_units|^stat::peak_rss_mb|^#[0-9]+ +DONE" "$log" | tr '\n' ' ' | sed "s/^/fuzz: $t: /"
+  echo "corpus $(ls "$corpus" | wc -l)"
+done
+echo "fuzz: all targets passed"
