@@ -4,17 +4,19 @@
 #include <cmath>
 #include <cstdint>
 #include <map>
+#include <vector>
 
 namespace subdiv {
 
-Mesh make_quad_sphere(int k) {
+namespace {
+Mesh quad_cube(int k, bool project) {
   Mesh m;
   std::map<std::array<int, 3>, PolyMesh::VertexHandle> verts;
   auto vid = [&](int x, int y, int z) {
     auto it = verts.find({x, y, z});
     if (it != verts.end()) return it->second;
     Vec3 p(2.0 * x / k - 1, 2.0 * y / k - 1, 2.0 * z / k - 1);
-    return verts[{x, y, z}] = m.poly.add_vertex(p.normalized());
+    return verts[{x, y, z}] = m.poly.add_vertex(project ? p.normalized() : p);
   };
   for (int axis = 0; axis < 3; ++axis)
     for (int side = 0; side < 2; ++side)
@@ -34,6 +36,46 @@ Mesh make_quad_sphere(int k) {
                               : Quad{P(i, j), P(i, j + 1), P(i + 1, j + 1), P(i + 1, j)};
           m.poly.add_face(q.data(), q.size());
         }
+  m.sync_tags();
+  return m;
+}
+}  // namespace
+
+Mesh make_quad_sphere(int k) { return quad_cube(k, true); }
+Mesh make_box_grid(int k) { return quad_cube(k, false); }
+
+Mesh make_tube(int around, int along, double radius, double half_height) {
+  Mesh m;
+  std::vector<PolyMesh::VertexHandle> vh;
+  for (int j = 0; j <= along; ++j)
+    for (int i = 0; i < around; ++i) {
+      const double a = 2 * M_PI * i / around;
+      vh.push_back(m.poly.add_vertex(
+          Vec3(radius * std::cos(a), radius * std::sin(a), -half_height + 2 * half_height * j / along)));
+    }
+  for (int j = 0; j < along; ++j)
+    for (int i = 0; i < around; ++i) {
+      const int i1 = (i + 1) % around;
+      m.poly.add_face(vh[j * around + i], vh[j * around + i1], vh[(j + 1) * around + i1], vh[(j + 1) * around + i]);
+    }
+  m.sync_tags();
+  return m;
+}
+
+Mesh make_torus(int major, int minor, double R, double r) {
+  Mesh m;
+  std::vector<PolyMesh::VertexHandle> vh;
+  for (int i = 0; i < major; ++i)
+    for (int j = 0; j < minor; ++j) {
+      const double a = 2 * M_PI * i / major, b = 2 * M_PI * j / minor;
+      const double rho = R + r * std::cos(b);
+      vh.push_back(m.poly.add_vertex(Vec3(rho * std::cos(a), rho * std::sin(a), r * std::sin(b))));
+    }
+  for (int i = 0; i < major; ++i)
+    for (int j = 0; j < minor; ++j) {
+      const int i1 = (i + 1) % major, j1 = (j + 1) % minor;
+      m.poly.add_face(vh[i * minor + j], vh[i1 * minor + j], vh[i1 * minor + j1], vh[i * minor + j1]);
+    }
   m.sync_tags();
   return m;
 }

@@ -1,6 +1,19 @@
-# optimize: Ceres-driven energy minimisation over control points (area, Willmore, thin plate).
-# No code yet: the target exists so the layer order (mesh <- subdiv <- optimize) is fixed in the build.
-file(GLOB OPTIMIZE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_library(optimize STATIC ${OPTIMIZE_SOURCES})
+# optimize: fairing by energy minimisation over control points on the exact limit surface
+# (area, Willmore, thin plate, fidelity), solved with Ceres. Depends on subdiv only.
+set(OPTIMIZE_PUBLIC_HEADERS
+  energy_density.h
+  fairing.h
+  fairing_energy.h
+  fairing_quadrature.h)
+set(OPTIMIZE_PRIVATE_HEADERS
+  internal/ceres_fairing.h)
+add_library(optimize STATIC
+  ceres_fairing.cpp
+  energy_density.cpp
+  fairing.cpp
+  fairing_energy.cpp
+  fairing_quadrature.cpp
+  fairing_spec.cpp
+  ${OPTIMIZE_PUBLIC_HEADERS} ${OPTIMIZE_PRIVATE_HEADERS})
 target_include_directories(optimize PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(optimize PUBLIC subdiv)
+target_link_libraries(optimize PUBLIC subdiv PRIVATE Ceres::ceres)

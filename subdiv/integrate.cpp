@@ -326,7 +326,7 @@ bool is_closed(const Mesh& mesh) {
   return true;
 }
 
-PatchSurface limit_patch_surface(const Mesh& mesh, const LimitEvaluator& eval) {
+std::vector<LimitPatch> limit_patches(const Mesh& mesh, const LimitEvaluator& eval) {
   SchemeOptions scheme;
   const Level level = level_from_mesh(mesh, &scheme);
   VertexFaces vf;
@@ -366,35 +366,35 @@ PatchSurface limit_patch_surface(const Mesh& mesh, const LimitEvaluator& eval) {
     }
     return c;
   };
-  struct Patch {
-    int face, sub;  // sub = -1: the whole quad; else the n-gon's quad sub-face
-    double u0, v0;  // sub-face origin in the face's parameter domain
-    std::array<EvCorner, 4> corners;
-  };
-  auto patches = std::make_shared<std::vector<Patch>>();
+  std::vector<LimitPatch> patches;
   for (int f = 0; f < level.n_faces(); ++f) {
     if (level.is_hole(f) || eval.face_method(f) == FaceMethod::Hole) continue;
     const int n = level.face_size(f);
     if (n == 4) {
-      Patch p{f, -1, 0, 0, {}};
+      LimitPatch p{f, -1, 0, 0, {}};
       for (int c = 0; c < 4; ++c) p.corners[c] = corner_of_face(f, c);
-      patches->push_back(p);
+      patches.push_back(p);
       continue;
     }
     // n-gon: sub-face k has corner 0 at vertex k and corner 2 at the face centre, an EV of
     // valence n (Ptex / Bfr QUAD_SUBFACES), udim = 1 + isqrt(n - 1) sub-faces per row.
     const int udim = 1 + static_cast<int>(std::sqrt(static_cast<double>(n - 1)) + 1e-9);
     for (int k = 0; k < n; ++k) {
-      Patch p{f, k, static_cast<double>(k % udim), static_cast<double>(k / udim), {}};
+      LimitPatch p{f, k, static_cast<double>(k % udim), static_cast<double>(k / udim), {}};
       p.corners[0] = corner_of_face(f, k);
       p.corners[2] = ev_corner(n, true);
-      patches->push_back(p);
+      patches.push_back(p);
     }
   }
+  return patches;
+}
+
+PatchSurface limit_patch_surface(const Mesh& mesh, const LimitEvaluator& eval) {
+  auto patches = std::make_shared<std::vector<LimitPatch>>(limit_patches(mesh, eval));
   PatchSurface s;
   s.n_patches = static_cast<int>(patches->size());
   s.evaluate = [patches, &eval](int i, double u, double v) {
-    const Patch& p = (*patches)[i];
+    const LimitPatch& p = (*patches)[i];
     if (p.sub < 0) return eval.evaluate(p.face, u, v);
     // Sub-face parameter (u, v) in [0,1]^2 is half the face's: D' = D/2, so depth - 1.
     LimitPoint lp = eval.evaluate(p.face, p.u0 + 0.5 * u, p.v0 + 0.5 * v);

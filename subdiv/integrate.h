@@ -85,6 +85,16 @@ bool is_closed(const Mesh& mesh);
 
 class LimitEvaluator;
 
+// One patch of the limit surface over [0,1]^2: a quad face (sub = -1) or quad sub-face `sub`
+// of an n-gon, whose patch parameter (u, v) is face parameter (u0 + u/2, v0 + v/2).
+struct LimitPatch {
+  int face = 0, sub = -1;
+  double u0 = 0, v0 = 0;
+  std::array<EvCorner, 4> corners{};
+};
+// The patches of limit_patch_surface() below, with their EV corners.
+std::vector<LimitPatch> limit_patches(const Mesh& mesh, const LimitEvaluator& eval);
+
 // The limit surface of a mesh as patches: one per quad face, n per n-gon (its quad
 // sub-faces in Bfr's layout, see limit_eval.h); hole faces are left out. EV corners come
 // from the topology (interior smooth vertices of valence != 4, n-gon centres) with the

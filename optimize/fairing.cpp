@@ -1,0 +1,148 @@
+#include "optimize/fairing.h"
+
+#include "optimize/internal/ceres_fairing.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace subdiv::optimize {
+
+namespace {
+
+using internal::now_seconds;
+
+std::vector<Vec3> points_of(const Mesh& m) {
+  std::vector<Vec3> X;
+  X.reserve(m.n_vertices());
+  for (auto v : m.poly.vertices()) X.push_back(m.poly.point(v));
+  return X;
+}
+
+void set_points(Mesh& m, const std::vector<Vec3>& X) {
+  for (auto v : m.poly.vertices()) m.poly.set_point(v, X[v.idx()]);
+}
+
+void validate(const Mesh& mesh, const std::vector<char>& fixed, const FairingOptions& o) {
+  const EnergyWeights& w = o.weights;
+  if (!(w.area > 0 || w.willmore > 0 || w.thinplate > 0 || w.fidelity > 0))
+    throw std::invalid_argument("no energy term has a positive weight");
+  if (fixed.size() != mesh.n_vertices()) throw std::invalid_argument("fixed-vertex flags do not match the mesh");
+  const long n_fixed = std::count_if(fixed.begin(), fixed.end(), [](char c) { return c != 0; });
+  if (n_fixed == static_cast<long>(fixed.size())) throw std::invalid_argument("every vertex is fixed: nothing to optimise");
+  const bool closed = is_closed(mesh);
+  if (o.keep == Keep::Volume && !closed)
+    throw std::invalid_argument("--keep volume needs a closed mesh (this one has a boundary or holes)");
+  if (closed && w.area > 0 && o.keep == Keep::None && w.fidelity == 0 && n_fixed == 0)
+    throw std::invalid_argument(
+        "a closed surface minimising area with nothing kept, fixed or held by fidelity collapses to a point: "
+        "add --keep volume, --fix or a fidelity weight");
+  if (o.max_iterations < 0) throw std::invalid_argument("max iterations must be >= 0");
+  if (!(o.tol > 0)) throw std::invalid_argument("tolerance must be > 0");
+}
+
+double kept_value(const LimitIntegrals& I, Keep k) {
+  return k == Keep::Volume ? I.integrals[Integrand::Volume] : I.integrals[Integrand::Area];
+}
+
+}  // namespace
+
+FairingResult fair(const Mesh& mesh, const std::vector<char>& fixed, const FairingOptions& opts) {
+  validate(mesh, fixed, opts);
+  FairingResult R;
+  R.mesh = mesh;
+  IntegrateOptions io;
+  io.tol = opts.integrate_tol;
+  double t = now_seconds();
+  R.before = integrate_limit_surface(mesh, io);
+  R.integrate_seconds += now_seconds() - t;
+  if (opts.keep != Keep::None) R.kept_before = kept_value(R.before, opts.keep);
+
+  QuadratureOptions qo = opts.quadrature;
+  qo.curvature = opts.weights.uses_curvature();
+  if (opts.keep == Keep::Volume) qo.order = std::max(qo.order, 5);  // P.n dA is a degree-8 polynomial per tile
+  t = now_seconds();
+  const FairingQuadrature Q = build_fairing_quadrature(mesh, qo);
+  R.stencil_seconds = now_seconds() - t;
+  R.samples = Q.n_samples();
+  R.rings = Q.rings;
+  R.stencil_colours = Q.stencils.build_stats().colours;
+  R.stencil_probes = Q.stencils.build_stats().probes;
+
+  const std::vector<Vec3> X0 = points_of(mesh);
+  const FairingEnergy E(Q, X0, opts.weights);
+  R.quadrature_before = E.evaluate(X0, nullptr);
+  std::vector<Vec3> X = X0;
+  const long n_fixed = std::count_if(fixed.begin(), fixed.end(), [](char c) { return c != 0; });
+  const bool scaling = opts.keep != Keep::None && opts.weights.scale_invariant() && n_fixed == 0;
+  R.constraint_method = opts.keep == Keep::None ? "none" : scaling ? "scaling" : "augmented-lagrangian";
+
+  const double t0 = now_seconds();
+  internal::Penalty P;
+  if (opts.keep != Keep::None && !scaling) {
+    P.kept = opts.keep == Keep::Volume ? FairingEnergy::Kept::Volume : FairingEnergy::Kept::Area;
+    const double Mq = opts.keep == Keep::Volume ? R.quadrature_before.volume : R.quadrature_before.area;
+    P.target = Mq;  // the quadrature's value of the input (its bias is corrected below)
+    P.rho = 100 * std::max(1.0, std::abs(R.quadrature_before.total));
+  }
+  int iterations = 0;
+  internal::InnerResult inner;
+  double last_c = INFINITY;
+  for (int outer = 0;; ++outer) {
+    inner = internal::solve_inner(E, fixed, P, opts, X, iterations, outer, t0, R.history);
+    iterations += inner.iterations;
+    R.solver_report += (R.solver_report.empty() ? "" : "\n") + inner.report;
+    R.outer_rounds = outer + 1;
+    if (P.kept == FairingEnergy::Kept::None) break;
+    if (inner.status != FairingStatus::Converged && inner.status != FairingStatus::MaxIterations) break;
+    // Measure with integrate; correct the quadrature's target by its bias.
+    Mesh cur = mesh;
+    set_points(cur, X);
+    t = now_seconds();
+    const double exact = kept_value(integrate_limit_surface(cur, io), opts.keep);
+    R.integrate_seconds += now_seconds() - t;
+    const EnergyTerms q = E.evaluate(X, nullptr);
+    const double Mq = P.kept == FairingEnergy::Kept::Volume ? q.volume : q.area;
+    const double c_exact = (exact - R.kept_before) / R.kept_before;
+    if (std::abs(c_exact) <= opts.keep_tol || outer >= 15 || inner.status == FairingStatus::MaxIterations) break;
+    const double c = (Mq - P.target) / P.target;
+    P.lambda += P.rho * c;
+    if (std::abs(c_exact) > 0.25 * last_c) P.rho *= 10;
+    last_c = std::abs(c_exact);
+    P.target = R.kept_before - (exact - Mq);
+  }
+  R.solve_seconds = now_seconds() - t0;
+  R.iterations = iterations;
+  R.status = inner.status;
+  R.message = inner.message;
+
+  if (scaling) {  // restore the kept quantity exactly: it is homogeneous in the points
+    Mesh cur = mesh;
+    set_points(cur, X);
+    const double now = kept_value(integrate_limit_surface(cur, io), opts.keep);
+    const double s = opts.keep == Keep::Volume ? std::cbrt(R.kept_before / now) : std::sqrt(R.kept_before / now);
+    Vec3 c(0, 0, 0);
+    for (const Vec3& x : X) c += x;
+    c /= static_cast<double>(X.size());
+    for (Vec3& x : X) x = c + s * (x - c);
+  }
+  for (size_t v = 0; v < X.size(); ++v)
+    if (fixed[v]) X[v] = X0[v];  // bit-identical (they never move; this makes it explicit)
+  set_points(R.mesh, X);
+  R.quadrature_after = E.evaluate(X, &R.gradient);
+  t = now_seconds();
+  R.after = integrate_limit_surface(R.mesh, io);
+  R.integrate_seconds += now_seconds() - t;
+  if (opts.keep != Keep::None) {
+    R.kept_after = kept_value(R.after, opts.keep);
+    if (R.status == FairingStatus::Converged && std::abs(R.kept_after - R.kept_before) > opts.keep_tol * std::abs(R.kept_before)) {
+      R.status = FairingStatus::MaxIterations;
+      R.message = std::string("the kept ") + keep_name(opts.keep) + " is off by " +
+                  std::to_string((R.kept_after - R.kept_before) / R.kept_before) + " relative";
+    }
+  }
+  if (R.message.empty()) R.message = status_name(R.status);
+  return R;
+}
+
+}  // namespace subdiv::optimize

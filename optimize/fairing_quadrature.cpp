@@ -1,0 +1,96 @@
+#include "optimize/fairing_quadrature.h"
+
+#include "subdiv/integrate.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace subdiv::optimize {
+
+namespace {
+
+struct Builder {
+  const QuadratureRule& rule;
+  std::vector<LimitSample>& samples;
+  std::vector<double>& w_area;
+  std::vector<double>& w_curv;
+
+  // Tensor rule on the tile [x0, x0 + side] x [y0, y0 + side] of patch p; tail factors fa, fc.
+  void tile(const LimitPatch& p, double x0, double y0, double side, double fa, double fc) {
+    const int e = -std::ilogb(side) + (p.sub >= 0 ? 1 : 0);  // side is a power of two
+    const size_t n = rule.nodes.size();
+    for (size_t i = 0; i < n; ++i)
+      for (size_t j = 0; j < n; ++j) {
+        const double u = x0 + side * rule.nodes[i], v = y0 + side * rule.nodes[j];
+        LimitSample s;
+        s.face = p.face;
+        s.u = p.sub < 0 ? u : p.u0 + 0.5 * u;
+        s.v = p.sub < 0 ? v : p.v0 + 0.5 * v;
+        s.chart = e;
+        samples.push_back(s);
+        const double w = rule.weights[i] * rule.weights[j];
+        w_area.push_back(w * fa);
+        w_curv.push_back(w * fc);
+      }
+  }
+
+  void square(const LimitPatch& p, double x0, double y0, double side, int split) {
+    const int k = 1 << split;
+    const double h = side / k;
+    for (int a = 0; a < k; ++a)
+      for (int b = 0; b < k; ++b) tile(p, x0 + a * h, y0 + b * h, h, 1, 1);
+  }
+};
+
+}  // namespace
+
+FairingQuadrature build_fairing_quadrature(const Mesh& mesh, const QuadratureOptions& opts) {
+  const auto t0 = std::chrono::steady_clock::now();
+  FairingQuadrature Q;
+  const LimitEvaluator eval(mesh);
+  const std::vector<LimitPatch> patches = limit_patches(mesh, eval);
+  const QuadratureRule rule = gauss_legendre(std::max(1, opts.order));
+  std::vector<LimitSample> samples;
+  Builder B{rule, samples, Q.w_area, Q.w_curv};
+  for (const LimitPatch& p : patches) {
+    bool any_ev = false;
+    for (const EvCorner& c : p.corners) any_ev = any_ev || c.is_ev;
+    if (!any_ev) {
+      B.square(p, 0, 0, 1, opts.split);
+      continue;
+    }
+    const double origin[4][2] = {{0, 0}, {0.5, 0}, {0.5, 0.5}, {0, 0.5}};
+    for (int c = 0; c < 4; ++c) {
+      const double qx = origin[c][0], qy = origin[c][1];
+      if (!p.corners[c].is_ev) {
+        B.square(p, qx, qy, 0.5, std::max(0, opts.split - 1));
+        continue;
+      }
+      ++Q.ev_quadrants;
+      const double lam = p.corners[c].lambda, mu = p.corners[c].mu;
+      const double r0 = std::clamp(lam * lam, 0.0, 0.9999);
+      const double r2 = std::clamp(std::max({mu * mu / (lam * lam), mu, lam * lam}), 0.0, 0.9999);
+      const double r = opts.curvature ? r2 : r0;
+      int R = static_cast<int>(std::ceil(std::log(opts.ring_tol * (1 - r)) / std::log(r)));
+      R = std::clamp(R, 3, opts.max_rings);
+      Q.rings = std::max(Q.rings, R);
+      const bool flip_u = c == 1 || c == 2, flip_v = c == 2 || c == 3;
+      for (int n = 1; n <= R; ++n) {
+        const double h = std::ldexp(0.5, -n);
+        const double fa = n == R ? 1 / (1 - r0) : 1, fc = n == R ? 1 / (1 - r2) : 1;
+        const double tiles[3][2] = {{h, 0}, {h, h}, {0, h}};
+        for (const auto& t : tiles) {
+          const double tu = flip_u ? qx + 0.5 - t[0] - h : qx + t[0];
+          const double tv = flip_v ? qy + 0.5 - t[1] - h : qy + t[1];
+          B.tile(p, tu, tv, h, fa, fc);
+        }
+      }
+    }
+  }
+  Q.stencils = build_limit_stencils(mesh, samples);
+  Q.build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return Q;
+}
+
+}  // namespace subdiv::optimize

@@ -1,0 +1,228 @@
+// Fairing against analytic optima: the plane, the catenoid (and its non-existence beyond the
+// critical height), the round sphere (Willmore 4 pi) and the Clifford torus (2 pi^2, R/r =
+// sqrt 2; Marques and Neves 2014). Fixed vertices are bit-identical; tags survive.
+#include "test_mesh.h"
+#include "test_paths.h"
+
+#include "mesh/mesh_io.h"
+#include "mesh/primitives.h"
+#include "optimize/fairing.h"
+#include "subdiv/limit_eval.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+
+namespace subdiv::optimize {
+namespace {
+
+// Limit-surface points: every face at an n x n grid of (u, v).
+std::vector<Vec3> limit_points(const Mesh& m, int n) {
+  const LimitEvaluator eval(m);
+  std::vector<Vec3> out;
+  for (int f = 0; f < eval.n_faces(); ++f)
+    for (int i = 0; i <= n; ++i)
+      for (int j = 0; j <= n; ++j) out.push_back(eval.evaluate(f, double(i) / n, double(j) / n).P);
+  return out;
+}
+
+FairingOptions options(double area, double willmore, Solver s = Solver::LBFGS) {
+  FairingOptions o;
+  o.weights.area = area;
+  o.weights.willmore = willmore;
+  o.solver = s;
+  o.max_iterations = 3000;
+  o.tol = 1e-9;
+  return o;
+}
+
+TEST(Fairing, AreaMinimisationFlattensALiftedPlane) {
+  // 6 x 6 quads in z = 0; the boundary and its neighbouring ring fixed, the inner 3 x 3
+  // vertices lifted by a bump.
+  const int n = 6;
+  std::vector<Vec3> pts;
+  std::vector<std::vector<int>> faces;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) pts.push_back(Vec3(i, j, 0));
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i)
+      faces.push_back({j * (n + 1) + i, j * (n + 1) + i + 1, (j + 1) * (n + 1) + i + 1, (j + 1) * (n + 1) + i});
+  Mesh m = test::make_mesh(pts, faces);
+  std::vector<char> fixed(m.n_vertices(), 1);
+  for (int j = 2; j <= n - 2; ++j)
+    for (int i = 2; i <= n - 2; ++i) {
+      fixed[j * (n + 1) + i] = 0;
+      auto v = m.poly.vertex_handle(j * (n + 1) + i);
+      m.poly.point(v)[2] = 0.4 * std::sin(i) * std::cos(0.7 * j) + 0.3;
+    }
+  FairingOptions o = options(1, 0, Solver::LevenbergMarquardt);
+  o.tol = 1e-30;  // area changes like z^2: a relative change of 1e-16 is |z| ~ 1e-8
+  const FairingResult R = fair(m, fixed, o);
+  EXPECT_EQ(R.status, FairingStatus::Converged) << R.message;
+  double zmax = 0;
+  for (const Vec3& p : limit_points(R.mesh, 6)) zmax = std::max(zmax, std::abs(p[2]));
+  std::printf("plane: max |z| %.2e after %d iterations (%s)\n", zmax, R.iterations, R.message.c_str());
+  EXPECT_LE(zmax, 1e-8);
+}
+
+// The catenoid r = a cosh(z / a) through circles of radius rb at z = +-h: the larger root a.
+double catenoid_a(double rb, double h) {
+  // a cosh(h/a) = rb has roots for h/rb below 0.6627; the stable one is the larger.
+  double lo = h / 1.1997, hi = rb;  // 1.1997 = argmin of cosh(t)/t: below it the small root
+  for (int it = 0; it < 200; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (mid * std::cosh(h / mid) > rb ? hi : lo) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+TEST(Fairing, CatenoidBetweenTwoFixedRings) {
+  const int around = 24, along = 8;
+  const double h = 0.5;
+  const Mesh m = make_tube(around, along, 1.0, h);
+  std::vector<char> fixed(m.n_vertices(), 0);
+  for (int i = 0; i < around; ++i) fixed[i] = fixed[along * around + i] = 1;
+  const FairingResult R = fair(m, fixed, options(1, 0));
+  ASSERT_EQ(R.status, FairingStatus::Converged) << R.message;
+  // The limit boundary curves: their mean radius (planar at z = +-h).
+  const LimitEvaluator eval(R.mesh);
+  double rb = 0, neck = INFINITY;
+  int nb = 0;
+  for (int i = 0; i < around; ++i)
+    for (int k = 0; k < 8; ++k) {
+      const Vec3 p = eval.evaluate(i, k / 8.0, 0).P;  // bottom ring faces 0..around-1, v = 0
+      EXPECT_NEAR(p[2], -h, 1e-12);
+      rb += std::hypot(p[0], p[1]);
+      ++nb;
+    }
+  rb /= nb;
+  for (const Vec3& p : limit_points(R.mesh, 16)) neck = std::min(neck, std::hypot(p[0], p[1]));
+  const double a = catenoid_a(rb, h);
+  const double area = M_PI * a * (2 * h + a * std::sinh(2 * h / a));
+  const double got = R.after.integrals[Integrand::Area];
+  std::printf("catenoid: boundary radius %.6f, area %.6f vs %.6f (%.3f%%), neck %.6f vs %.6f (%.3f%%), %d iterations\n",
+              rb, got, area, 100 * (got - area) / area, neck, a, 100 * (neck - a) / a, R.iterations);
+  EXPECT_NEAR(got, area, 0.002 * area);
+  EXPECT_NEAR(neck, a, 0.005 * a);
+  EXPECT_GE(got, area * (1 - 1e-6));  // the catenoid is the minimum
+}
+
+TEST(Fairing, CatenoidBeyondTheCriticalHeightReportsThePinchingNeck) {
+  const int around = 16, along = 8;
+  const Mesh m = make_tube(around, along, 1.0, 0.85);  // h / r = 0.85 > 0.6627
+  std::vector<char> fixed(m.n_vertices(), 0);
+  for (int i = 0; i < around; ++i) fixed[i] = fixed[along * around + i] = 1;
+  FairingOptions o = options(1, 0);
+  o.max_iterations = 500;
+  const FairingResult R = fair(m, fixed, o);
+  std::printf("beyond critical: %s: %s\n", status_name(R.status), R.message.c_str());
+  EXPECT_EQ(R.status, FairingStatus::Degenerate) << R.message;
+  EXPECT_NE(R.message.find("folded"), std::string::npos);
+}
+
+TEST(Fairing, WillmoreSphereFromACubeCage) {
+  const Mesh m = make_box_grid(4);  // 96 faces, 8 EVs of valence 3
+  FairingOptions o = options(0, 1);
+  o.keep = Keep::Volume;
+  const FairingResult R = fair(m, std::vector<char>(m.n_vertices(), 0), o);
+  ASSERT_EQ(R.status, FairingStatus::Converged) << R.message;
+  const double W = R.after.integrals[Integrand::H2];
+  const std::vector<Vec3> P = limit_points(R.mesh, 8);
+  Vec3 c(0, 0, 0);
+  for (const Vec3& p : P) c += p;
+  c /= double(P.size());
+  double rmin = INFINITY, rmax = 0;
+  for (const Vec3& p : P) rmin = std::min(rmin, (p - c).norm()), rmax = std::max(rmax, (p - c).norm());
+  std::printf("sphere: W %.8f vs 4 pi %.8f (%.4f%%), radius spread %.4f%%, volume %.12f vs %.12f, %d iterations, %s\n",
+              W, 4 * M_PI, 100 * (W - 4 * M_PI) / (4 * M_PI), 100 * (rmax - rmin) / rmax, R.kept_after,
+              R.kept_before, R.iterations, R.constraint_method.c_str());
+  EXPECT_NEAR(W, 4 * M_PI, 0.005 * 4 * M_PI);
+  EXPECT_GE(W, 4 * M_PI - 1e-6);
+  EXPECT_LE((rmax - rmin) / rmax, 0.01);
+  EXPECT_NEAR(R.kept_after, R.kept_before, 1e-9 * R.kept_before);
+}
+
+TEST(Fairing, WillmoreTorusBecomesTheCliffordTorus) {
+  const Mesh m = make_torus(24, 12, 3, 1);  // R / r = 3
+  const FairingResult R = fair(m, std::vector<char>(m.n_vertices(), 0), options(0, 1));
+  ASSERT_EQ(R.status, FairingStatus::Converged) << R.message;
+  const double W = R.after.integrals[Integrand::H2];
+  const std::vector<Vec3> P = limit_points(R.mesh, 8);
+  Vec3 c(0, 0, 0);
+  for (const Vec3& p : P) c += p;
+  c /= double(P.size());
+  double rho_min = INFINITY, rho_max = 0;
+  for (const Vec3& p : P) {
+    const double rho = std::hypot(p[0] - c[0], p[1] - c[1]);
+    rho_min = std::min(rho_min, rho), rho_max = std::max(rho_max, rho);
+  }
+  const double ratio = (rho_max + rho_min) / (rho_max - rho_min);
+  std::printf("torus: W %.6f vs 2 pi^2 %.6f (%.3f%%), R/r %.5f vs %.5f (%.3f%%), %d iterations\n", W,
+              2 * M_PI * M_PI, 100 * (W - 2 * M_PI * M_PI) / (2 * M_PI * M_PI), ratio, std::sqrt(2.0),
+              100 * (ratio - std::sqrt(2.0)) / std::sqrt(2.0), R.iterations);
+  EXPECT_NEAR(W, 2 * M_PI * M_PI, 0.005 * 2 * M_PI * M_PI);
+  EXPECT_NEAR(ratio, std::sqrt(2.0), 0.01 * std::sqrt(2.0));
+}
+
+TEST(Fairing, FixedVerticesAreBitIdenticalAndTagsSurvive) {
+  // Creases (semi-sharp and infinite) and a semi-sharp corner; no infinitely sharp cone
+  // corner, where int k^2 dA diverges.
+  Mesh m = read_mesh(test::model("creased_cube.obj"));
+  m.vertex_sharpness[0] = 0;
+  std::vector<char> fixed(m.n_vertices(), 0);
+  fixed[0] = fixed[3] = fixed[6] = 1;
+  FairingOptions o;
+  o.weights.thinplate = 1;
+  o.weights.fidelity = 0.1;
+  o.max_iterations = 30;
+  for (Solver s : {Solver::LevenbergMarquardt, Solver::Dogleg, Solver::LBFGS, Solver::NonlinearCG}) {
+    o.solver = s;
+    const FairingResult R = fair(m, fixed, o);
+    EXPECT_TRUE(R.status == FairingStatus::Converged || R.status == FairingStatus::MaxIterations)
+        << solver_name(s) << ": " << R.message;
+    EXPECT_LT(R.after.integrals[Integrand::ThinPlate], R.before.integrals[Integrand::ThinPlate]) << solver_name(s);
+    bool moved = false;
+    for (auto v : m.poly.vertices()) {
+      const Vec3 a = m.poly.point(v), b = R.mesh.poly.point(v);
+      if (fixed[v.idx()])
+        for (int i = 0; i < 3; ++i) EXPECT_EQ(std::memcmp(&a[i], &b[i], sizeof(double)), 0);
+      else
+        moved = moved || (a - b).norm() > 1e-6;
+    }
+    EXPECT_TRUE(moved) << solver_name(s);
+    const std::string path = std::filesystem::temp_directory_path() / "subdiv_fairing_tags.obj";
+    write_mesh(R.mesh, path);
+    const Mesh back = read_mesh(path);
+    std::filesystem::remove(path);
+    EXPECT_EQ(back.edge_sharpness, m.edge_sharpness);
+    EXPECT_EQ(back.vertex_sharpness, m.vertex_sharpness);
+    EXPECT_EQ(back.boundary, m.boundary);
+  }
+}
+
+TEST(Fairing, RefusesProblemsWithoutMeaning) {
+  const Mesh cube = read_mesh(test::model("cube.obj"));
+  const std::vector<char> none(cube.n_vertices(), 0);
+  EXPECT_THROW(fair(cube, none, options(1, 0)), std::invalid_argument);  // collapses
+  EXPECT_THROW(fair(cube, std::vector<char>(cube.n_vertices(), 1), options(0, 1)), std::invalid_argument);
+  FairingOptions keep = options(0, 1);
+  keep.keep = Keep::Volume;
+  const Mesh plane = read_mesh(test::model("plane_grid.obj"));
+  EXPECT_THROW(fair(plane, std::vector<char>(plane.n_vertices(), 0), keep), std::invalid_argument);
+  EXPECT_THROW(parse_energy_spec("area=1,bending=2"), std::invalid_argument);
+  EXPECT_THROW(parse_energy_spec("area=-1"), std::invalid_argument);
+  EXPECT_THROW(parse_energy_spec("area=x"), std::invalid_argument);
+  EXPECT_THROW(parse_vertex_selection(cube, "0,9"), std::invalid_argument);
+  EXPECT_THROW(parse_vertex_selection(cube, "5-2"), std::invalid_argument);
+  const std::vector<char> sel = parse_vertex_selection(cube, "0,2-4");
+  EXPECT_EQ(sel, (std::vector<char>{1, 0, 1, 1, 1, 0, 0, 0}));
+  const EnergyWeights w = parse_energy_spec("area=1,willmore=0.1,thinplate=0,fidelity=0.01");
+  EXPECT_EQ(w.area, 1);
+  EXPECT_EQ(w.willmore, 0.1);
+  EXPECT_EQ(w.fidelity, 0.01);
+}
+
+}  // namespace
+}  // namespace subdiv::optimize
