@@ -10,6 +10,15 @@ target_link_libraries(subdiv_cli PRIVATE mesh subdiv optimize nlohmann_json::nlo
 if(TARGET CLI11::CLI11)
   target_link_libraries(subdiv_cli PRIVATE CLI11::CLI11)
 endif()
+if(NOT SUBDIV_BUILD_RENDER)
+  # `curvature` needs only the renderer's CPU-side colour tables and PNG legend.
+  find_library(STB_LIBRARY stb REQUIRED)
+  add_library(render_colormaps STATIC ${CMAKE_SOURCE_DIR}/render/colormap_tables.cpp
+                                      ${CMAKE_SOURCE_DIR}/render/colorbar_image.cpp)
+  target_include_directories(render_colormaps PUBLIC ${CMAKE_SOURCE_DIR})
+  target_link_libraries(render_colormaps PUBLIC mesh subdiv ${STB_LIBRARY})
+  target_link_libraries(subdiv_cli PRIVATE render_colormaps)
+endif()
 if(SUBDIV_BUILD_RENDER)
   target_link_libraries(subdiv_cli PRIVATE render)
   target_compile_definitions(subdiv_cli PRIVATE SUBDIV_HAVE_RENDER=1)

@@ -1,7 +1,7 @@
 // libFuzzer target: the OBJ reader with OpenSubdiv's tag lines, then mesh validation.
 // An accepted file must survive a write/read round trip unchanged (points bit for bit, faces,
-// tags), and build_mesh (with and without the non-manifold repair) either builds a mesh or
-// refuses with one line naming the file.
+// tags), and build_mesh (with and without the non-manifold repair) either builds a mesh (losing
+// faces only with a warning) or refuses with one line naming the file.
 #include "fuzz/fuzz_check.h"
 #include "mesh/mesh_format.h"
 #include "mesh/mesh_io.h"
@@ -45,9 +45,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   for (bool split : {false, true}) {
     opts.split_nonmanifold = split;
+    int warnings = 0;
+    opts.warn = [&](const std::string&) { ++warnings; };
     try {
       const Mesh m = build_mesh(p, name, opts);
-      fuzz::check(m.n_faces() >= p.n_faces(), "faces lost while building the mesh");
+      // The repair may drop a degenerate face ("f 1 1 3"), never silently.
+      fuzz::check(m.n_faces() >= p.n_faces() || warnings > 0, "faces lost without a warning");
     } catch (const MeshError& e) {
       fuzz::check_message(e.what(), name);
     }

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <cstring>
 #include <sstream>
+#include <vector>
 
 using namespace subdiv;
 
@@ -109,13 +110,27 @@ void check_file(const Input& in, const std::string& file) {
   const std::string body = file.substr(end + 11);
   if (!in.opts.binary) {
     std::istringstream text(body);
-    for (const auto& q : p.points)
-      for (double x : q) {
-        std::string tok;
-        text >> tok;
-        fuzz::check(std::strtod(tok.c_str(), nullptr) == x, "ASCII coordinate does not read back: " + tok);
-      }
-    return;  // the ASCII scalars and faces are checked through the binary path's layout
+    std::string line;
+    for (const auto& q : p.points) {
+      fuzz::check(static_cast<bool>(std::getline(text, line)), "ASCII PLY ends before its vertices");
+      std::istringstream ls(line);
+      std::vector<std::string> tok;
+      for (std::string t; ls >> t;) tok.push_back(t);
+      fuzz::check(tok.size() == props, "ASCII vertex line has " + std::to_string(tok.size()) + " values");
+      for (int c = 0; c < 3; ++c)
+        fuzz::check(std::strtod(tok[c].c_str(), nullptr) == q[c], "ASCII coordinate does not read back: " + tok[c]);
+    }
+    for (size_t f : faces) {
+      fuzz::check(static_cast<bool>(std::getline(text, line)), "ASCII PLY ends before its faces");
+      std::istringstream ls(line);
+      int n = -1;
+      ls >> n;
+      fuzz::check(n == p.face_size(f), "ASCII face size differs");
+      for (int k = 0, v = 0; k < n; ++k)
+        fuzz::check(ls >> v && v == p.face_vertices[p.face_offsets[f] + k], "ASCII face index differs");
+    }
+    fuzz::check(!std::getline(text, line), "ASCII PLY has more lines than its header says");
+    return;
   }
   size_t at = 0;
   for (size_t v = 0; v < nv; ++v) {

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <set>
 
@@ -17,6 +18,21 @@ bool host_little_endian() {
   unsigned char b;
   std::memcpy(&b, &one, 1);
   return b == 1;
+}
+
+// NAME with bytes outside printable ASCII as \xHH, so that a message stays one line.
+std::string escaped(const std::string& name) {
+  std::string out;
+  for (unsigned char c : name) {
+    if (c >= ' ' && c < 127) {
+      out += static_cast<char>(c);
+    } else {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      out += buf;
+    }
+  }
+  return out;
 }
 
 template <class T>
@@ -31,10 +47,13 @@ void write_ply(const Polygons& p, std::ostream& out, const WriteOptions& opts, c
   std::set<std::string> names{"x", "y", "z", "red", "green", "blue"};
   for (const auto& s : opts.vertex_scalars) {
     if (s.values.size() != nv)
-      throw MeshError(name + ": vertex scalar '" + s.name + "' has " + std::to_string(s.values.size()) +
+      throw MeshError(name + ": vertex scalar '" + escaped(s.name) + "' has " + std::to_string(s.values.size()) +
                       " values for " + std::to_string(nv) + " vertices");
-    if (s.name.empty() || s.name.find_first_of(" \t\r\n") != std::string::npos || !names.insert(s.name).second)
-      throw MeshError(name + ": vertex scalar name '" + s.name + "' is empty, has spaces or is used twice");
+    // A header word: printable ASCII without spaces (a newline or NUL would break the header).
+    const bool printable = std::all_of(s.name.begin(), s.name.end(), [](unsigned char c) { return c > ' ' && c < 127; });
+    if (s.name.empty() || !printable || !names.insert(s.name).second)
+      throw MeshError(name + ": vertex scalar name '" + escaped(s.name) +
+                      "' is empty, is not printable ASCII without spaces, or is used twice");
   }
   const bool colors = !opts.vertex_colors.empty();
   if (colors && opts.vertex_colors.size() != nv)

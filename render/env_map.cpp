@@ -16,6 +16,45 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 }
 
+namespace {
+
+// stb_image's run-length decoder loops forever on a zero count or on data that ends inside a
+// scanline (it reads zeros past the end); found by fuzz/fuzz_hdr.cpp. The scanlines are walked
+// here first, as stb_image will read them, and such files refused. Returns "" or what is wrong.
+std::string check_hdr_runs(const unsigned char* bytes, size_t size, int width, int height) {
+  if (width < 8 || width >= 32768) return "";  // stored flat: stb's loops are bounded
+  size_t at = 0;
+  auto line = [&]() {  // one header line; false at the end of the data
+    const size_t start = at;
+    while (at < size && bytes[at] != '\n') ++at;
+    const bool ok = at < size;
+    ++at;
+    return ok ? at - start - 1 : std::string::npos;
+  };
+  line();                                            // #?RADIANCE
+  for (size_t n; (n = line()) != 0;)                 // header lines up to the empty one
+    if (n == std::string::npos) return "the header does not end";
+  if (line() == std::string::npos) return "no resolution line";
+  for (int j = 0; j < height; ++j) {
+    if (at + 4 > size) return "the data ends in scanline " + std::to_string(j);
+    if (bytes[at] != 2 || bytes[at + 1] != 2 || (bytes[at + 2] & 0x80)) return "";  // flat from here
+    at += 4;
+    for (int k = 0; k < 4; ++k)
+      for (int i = 0; i < width;) {
+        if (at >= size) return "the data ends in scanline " + std::to_string(j);
+        const int count = bytes[at++];
+        if (count == 0) return "a zero-length run in scanline " + std::to_string(j);
+        const int n = count > 128 ? count - 128 : count;
+        if (n > width - i) return "";  // stb reports "bad RLE data" itself
+        at += count > 128 ? 1 : static_cast<size_t>(n);
+        i += n;
+      }
+  }
+  return "";
+}
+
+}  // namespace
+
 EnvMap load_env_map_from_memory(const unsigned char* bytes, size_t size, const std::string& name) {
   if (size == 0 || size > static_cast<size_t>(INT32_MAX))
     throw std::runtime_error("load_env_map: '" + name + "' is empty or larger than 2 GiB");
@@ -29,6 +68,8 @@ EnvMap load_env_map_from_memory(const unsigned char* bytes, size_t size, const s
   if (static_cast<long long>(w) * h > kMaxEnvTexels)
     throw std::runtime_error("load_env_map: '" + name + "' is " + std::to_string(w) + " x " + std::to_string(h) +
                              " texels, more than the " + std::to_string(kMaxEnvTexels) + " an environment map may have");
+  if (const std::string why = check_hdr_runs(bytes, size, w, h); !why.empty())
+    throw std::runtime_error("load_env_map: cannot read '" + name + "': corrupt run-length data (" + why + ")");
   float* data = stbi_loadf_from_memory(bytes, n, &w, &h, &channels, 3);
   if (!data) {
     const char* why = stbi_failure_reason();
