@@ -6,3 +6,9 @@ bash "$root/scripts/install_deps.sh"
 bash "$root/scripts/build.sh"
 cd "$root/build"
 ctest --output-on-failure -j "${JOBS:-$(nproc)}" --timeout 600
+# Hardening (docs/ROBUSTNESS.md): the suite again under ASan + UBSan (build-asan/), then every
+# fuzz target for FUZZ_SECONDS each (build-fuzz/). Set SUBDIV_SKIP_HARDENING=1 to leave them out.
+if [[ "${SUBDIV_SKIP_HARDENING:-0}" != 1 ]]; then
+  bash "$root/scripts/sanitize.sh"
+  bash "$root/scripts/fuzz.sh" "${FUZZ_SECONDS:-30}"
+fi
