@@ -11,13 +11,15 @@ namespace subdiv::optimize {
 namespace {
 
 struct Builder {
-  const QuadratureRule& rule;
+  const std::vector<QuadratureRule>& rules;  // by order (index = order)
+  int order;
   std::vector<LimitSample>& samples;
   std::vector<double>& w_area;
   std::vector<double>& w_curv;
 
   // Tensor rule on the tile [x0, x0 + side] x [y0, y0 + side] of patch p; tail factors fa, fc.
-  void tile(const LimitPatch& p, double x0, double y0, double side, double fa, double fc) {
+  void tile(const LimitPatch& p, double x0, double y0, double side, double fa, double fc, int q = 0) {
+    const QuadratureRule& rule = rules[q > 0 ? q : order];
     const int e = -std::ilogb(side) + (p.sub >= 0 ? 1 : 0);  // side is a power of two
     const size_t n = rule.nodes.size();
     for (size_t i = 0; i < n; ++i)
@@ -50,9 +52,11 @@ FairingQuadrature build_fairing_quadrature(const Mesh& mesh, const QuadratureOpt
   FairingQuadrature Q;
   const LimitEvaluator eval(mesh);
   const std::vector<LimitPatch> patches = limit_patches(mesh, eval);
-  const QuadratureRule rule = gauss_legendre(std::max(1, opts.order));
+  const int order = std::max(2, opts.order);
+  std::vector<QuadratureRule> rules(order + 1);
+  for (int q = 1; q <= order; ++q) rules[q] = gauss_legendre(q);
   std::vector<LimitSample> samples;
-  Builder B{rule, samples, Q.w_area, Q.w_curv};
+  Builder B{rules, order, samples, Q.w_area, Q.w_curv};
   for (const LimitPatch& p : patches) {
     bool any_ev = false;
     for (const EvCorner& c : p.corners) any_ev = any_ev || c.is_ev;
@@ -78,12 +82,16 @@ FairingQuadrature build_fairing_quadrature(const Mesh& mesh, const QuadratureOpt
       const bool flip_u = c == 1 || c == 2, flip_v = c == 2 || c == 3;
       for (int n = 1; n <= R; ++n) {
         const double h = std::ldexp(0.5, -n);
+        // Ring n carries about r^(n-1) of the quadrant's integral: deep rings need less
+        // relative accuracy, so a lower order (Gauss order 2 errs by about 1e-3 there).
+        const double share = std::pow(r, n - 1);
+        const int q = share >= 1e-2 ? order : share >= 1e-4 ? std::max(2, order - 1) : std::min(order, 2);
         const double fa = n == R ? 1 / (1 - r0) : 1, fc = n == R ? 1 / (1 - r2) : 1;
         const double tiles[3][2] = {{h, 0}, {h, h}, {0, h}};
         for (const auto& t : tiles) {
           const double tu = flip_u ? qx + 0.5 - t[0] - h : qx + t[0];
           const double tv = flip_v ? qy + 0.5 - t[1] - h : qy + t[1];
-          B.tile(p, tu, tv, h, fa, fc);
+          B.tile(p, tu, tv, h, fa, fc, q);
         }
       }
     }

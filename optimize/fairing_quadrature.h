@@ -8,7 +8,9 @@
 // is cut into quadrants, and the EV quadrant into Stam's rings (tiles of side 2^-n of the
 // quadrant), rings n = 1..R with R the smallest ring after which the geometric tail
 // r^R / (1 - r) is below `ring_tol` (r the decay ratio of the slowest energy in use, from
-// the EV's eigenvalues, see integrate.h); the last ring's weight is multiplied by
+// the EV's eigenvalues, see integrate.h), with order `order` while a ring carries more than
+// 1% of the quadrant (r^(n-1) >= 1e-2), one less down to 1e-4 and 2 beyond; the last ring's
+// weight is multiplied by
 // 1 / (1 - r), which adds the geometric tail. Each sample's derivatives are in the chart of
 // its own tile (side 2^-chart of the face parameter), so the weights are those of the rule
 // on [0, 1]^2 and nothing overflows near an EV.

@@ -1,0 +1,322 @@
+// `subdiv optimize IN --energy area=1,willmore=0.1,thinplate=0,fidelity=0.01 [--fix ...]
+// [--keep volume|area] [--solver lm|dogleg|lbfgs|ncg] [--max-iter N] [--tol T] -o OUT
+// [--report R.json] [--gradient G.ply] [--frames DIR]` and the preset `subdiv smooth IN -o OUT
+// [--strength S]`: fairing on the exact limit surface (optimize/fairing.h).
+//
+// Exit status: 0 converged; 3 not converged within --max-iter (or the kept quantity off),
+// unless --allow-unconverged; 4 stopped on a folded patch or a non-finite energy; 130 / 143
+// interrupted by SIGINT / SIGTERM. In every one of these cases OUT holds the best iterate
+// (written atomically); 1 is bad input or options (no file written).
+#include "apps/cli/commands.h"
+#include "mesh/atomic_file.h"
+#include "mesh/mesh_io.h"
+#include "optimize/fairing.h"
+
+#include <nlohmann/json.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <map>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <unistd.h>
+
+namespace subdiv::cli {
+namespace {
+
+using namespace subdiv::optimize;
+
+struct OptimizeArgs {
+  std::string input, output, energy = "willmore=1", fix, fix_file, free, keep = "none", solver = "lbfgs";
+  std::string report, gradient, frames;
+  int max_iter = 500, frames_every = 1, order = 4;
+  double tol = 1e-9, strength = 1;
+  bool quiet = false, allow_unconverged = false, smooth = false;
+};
+
+std::atomic<bool> g_stop{false};
+std::atomic<int> g_signal{0};
+extern "C" void on_stop_signal(int sig) {
+  g_signal.store(sig);
+  g_stop.store(true);
+}
+
+// Indices from a file: numbers and ranges separated by commas, spaces or newlines; '#' comments.
+std::string read_index_file(const std::string& path, const Mesh& mesh) {
+  std::ifstream in(path);
+  if (!in) throw CliError("--fix-file " + path + ": cannot read");
+  std::string line, all;
+  for (int n = 1; std::getline(in, line); ++n) {
+    line = line.substr(0, line.find('#'));
+    std::string tokens;
+    for (char c : line) tokens += (c == ' ' || c == '\t' || c == '\r') ? ',' : c;
+    std::stringstream ss(tokens);
+    std::string tok;
+    while (std::getline(ss, tok, ',')) {
+      if (tok.empty()) continue;
+      try {
+        parse_vertex_selection(mesh, tok);
+      } catch (const std::invalid_argument& e) {
+        throw CliError("--fix-file " + path + ":" + std::to_string(n) + ": " + e.what());
+      }
+      all += (all.empty() ? "" : ",") + tok;
+    }
+  }
+  if (all.empty()) throw CliError("--fix-file " + path + ": no vertex index in the file");
+  return all;
+}
+
+std::vector<char> fixed_vertices(const OptimizeArgs& a, const Mesh& mesh) {
+  auto parse = [&](const std::string& opt, const std::string& spec) {
+    try {
+      return parse_vertex_selection(mesh, spec);
+    } catch (const std::invalid_argument& e) {
+      throw CliError(opt + " " + spec + ": " + e.what());
+    }
+  };
+  std::vector<char> fixed(mesh.n_vertices(), 0);
+  if (!a.free.empty()) {
+    const std::vector<char> free = parse("--free", a.free);
+    for (size_t v = 0; v < fixed.size(); ++v) fixed[v] = !free[v];
+  }
+  if (!a.fix.empty()) {
+    const std::vector<char> f = parse("--fix", a.fix);
+    for (size_t v = 0; v < fixed.size(); ++v) fixed[v] = fixed[v] || f[v];
+  }
+  if (!a.fix_file.empty()) {
+    const std::vector<char> f = parse_vertex_selection(mesh, read_index_file(a.fix_file, mesh));
+    for (size_t v = 0; v < fixed.size(); ++v) fixed[v] = fixed[v] || f[v];
+  }
+  return fixed;
+}
+
+nlohmann::json integrals_json(const LimitIntegrals& I) {
+  const SurfaceIntegrals& s = I.integrals;
+  nlohmann::json j;
+  j["area"] = s[Integrand::Area];
+  if (I.closed) j["volume"] = s[Integrand::Volume];
+  j["willmore"] = s[Integrand::H2];
+  j["thinplate"] = s[Integrand::ThinPlate];
+  j["K"] = s[Integrand::K];
+  j["converged"] = s.converged;
+  j["error_estimate"] = {{"area", s.error[0]}, {"willmore", s.error[4]}, {"thinplate", s.error[5]}};
+  return j;
+}
+
+nlohmann::json terms_json(const EnergyTerms& t) {
+  return {{"total", t.total}, {"area", t.area},           {"volume", t.volume},
+          {"willmore", t.willmore}, {"thinplate", t.thinplate}, {"fidelity", t.fidelity}};
+}
+
+void write_report(const OptimizeArgs& a, const FairingOptions& o, const FairingResult& R, double seconds) {
+  nlohmann::json j;
+  j["input"] = a.input;
+  j["output"] = a.output;
+  j["energy"] = {{"area", o.weights.area}, {"willmore", o.weights.willmore}, {"thinplate", o.weights.thinplate},
+                 {"fidelity", o.weights.fidelity}};
+  j["solver"] = solver_name(o.solver);
+  j["keep"] = keep_name(o.keep);
+  j["constraint_method"] = R.constraint_method;
+  j["status"] = status_name(R.status);
+  j["message"] = R.message;
+  j["iterations"] = R.iterations;
+  j["outer_rounds"] = R.outer_rounds;
+  j["energies_before"] = integrals_json(R.before);
+  j["energies_after"] = integrals_json(R.after);
+  j["objective_before"] = R.quadrature_before.total;
+  j["objective_after"] = R.quadrature_after.total;
+  if (o.keep != Keep::None)
+    j["kept"] = {{"before", R.kept_before}, {"after", R.kept_after},
+                 {"relative_change", (R.kept_after - R.kept_before) / R.kept_before}};
+  j["quadrature"] = {{"samples", R.samples},         {"order", o.quadrature.order},
+                     {"rings", R.rings},             {"stencil_colours", R.stencil_colours},
+                     {"stencil_probes", R.stencil_probes}, {"terms_before", terms_json(R.quadrature_before)},
+                     {"terms_after", terms_json(R.quadrature_after)}};
+  j["times"] = {{"stencils", R.stencil_seconds}, {"solve", R.solve_seconds}, {"integrate", R.integrate_seconds},
+                {"total", seconds}};
+  j["solver_summary"] = R.solver_report;
+  nlohmann::json h = nlohmann::json::array();
+  for (const IterationInfo& it : R.history)
+    h.push_back({{"iteration", it.iteration}, {"outer", it.outer}, {"total", it.terms.total},
+                 {"area", it.terms.area}, {"willmore", it.terms.willmore}, {"thinplate", it.terms.thinplate},
+                 {"fidelity", it.terms.fidelity}, {"gradient_norm", it.gradient_norm}, {"step_norm", it.step_norm},
+                 {"elapsed", it.elapsed}});
+  j["history"] = h;
+  ensure_parent_dir(a.report);
+  AtomicFile f(a.report);
+  f.stream() << j.dump(2) << "\n";
+  f.commit();
+}
+
+void write_gradient(const std::string& path, const Mesh& mesh, const std::vector<Vec3>& g) {
+  WriteOptions wo;
+  const char* names[] = {"gx", "gy", "gz"};
+  for (int i = 0; i < 3; ++i) {
+    PlyScalar s{names[i], {}, false};
+    for (const Vec3& x : g) s.values.push_back(x[i]);
+    wo.vertex_scalars.push_back(s);
+  }
+  PlyScalar mag{"magnitude", {}, false};
+  for (const Vec3& x : g) mag.values.push_back(x.norm());
+  wo.vertex_scalars.push_back(mag);
+  ensure_parent_dir(path);
+  write_mesh(mesh, path, wo);
+}
+
+FairingOptions fairing_options(const OptimizeArgs& a) {
+  FairingOptions o;
+  try {
+    o.weights = parse_energy_spec(a.energy);
+  } catch (const std::invalid_argument& e) {
+    throw CliError("--energy " + a.energy + ": " + e.what());
+  }
+  const std::map<std::string, Solver> solvers = {{"lm", Solver::LevenbergMarquardt}, {"dogleg", Solver::Dogleg},
+                                                 {"lbfgs", Solver::LBFGS}, {"ncg", Solver::NonlinearCG}};
+  o.solver = solvers.at(a.solver);
+  o.keep = a.keep == "volume" ? Keep::Volume : a.keep == "area" ? Keep::Area : Keep::None;
+  o.max_iterations = a.max_iter;
+  o.tol = a.tol;
+  o.quadrature.order = a.order;
+  o.stop = &g_stop;
+  return o;
+}
+
+int run_optimize(OptimizeArgs a) {
+  if (lower_extension(a.output) != ".obj" && lower_extension(a.output) != ".off" && lower_extension(a.output) != ".ply")
+    throw CliError("-o " + a.output + ": unsupported output format (use .obj to keep the tags, .off or .ply)");
+  if (!a.gradient.empty() && lower_extension(a.gradient) != ".ply")
+    throw CliError("--gradient " + a.gradient + ": must be a .ply file (vectors gx gy gz and magnitude per vertex)");
+  const Mesh mesh = read_mesh(a.input);
+  if (a.smooth) {  // thin plate plus fidelity, the boundary fixed where there is one
+    std::ostringstream spec;
+    spec.precision(17);
+    spec << "thinplate=1,fidelity=" << 0.1 * static_cast<double>(mesh.n_vertices()) / a.strength;
+    a.energy = spec.str();
+    bool boundary = false;
+    for (auto v : mesh.poly.vertices()) boundary = boundary || mesh.poly.is_boundary(v);
+    if (boundary) a.fix = a.fix.empty() ? "boundary" : a.fix + ",boundary";
+  }
+  FairingOptions o = fairing_options(a);
+  const std::vector<char> fixed = fixed_vertices(a, mesh);
+  if (!a.frames.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(a.frames, ec);
+    if (ec) throw CliError("--frames " + a.frames + ": cannot create: " + ec.message());
+  }
+  const bool tty = isatty(2);
+  int frame = 0;
+  o.on_iteration = [&](const IterationInfo& it) {
+    if (a.quiet) return;
+    std::fprintf(stderr, "%siter %4d  E %.10g  area %.6g  willmore %.6g  thinplate %.6g  fidelity %.3g  |g| %.2e  step %.2e  %.2f s%s",
+                 tty ? "\r\033[K" : "", it.iteration, it.terms.total, it.terms.area, it.terms.willmore,
+                 it.terms.thinplate, it.terms.fidelity, it.gradient_norm, it.step_norm, it.elapsed, tty ? "" : "\n");
+    std::fflush(stderr);
+  };
+  if (!a.frames.empty())
+    o.on_iterate = [&](int iteration, const std::vector<Vec3>& X) {
+      if (iteration % a.frames_every) return;
+      Mesh m = mesh;
+      for (auto v : m.poly.vertices()) m.poly.set_point(v, X[v.idx()]);
+      char name[32];
+      std::snprintf(name, sizeof name, "frame_%05d.obj", frame++);
+      write_mesh(m, (std::filesystem::path(a.frames) / name).string());
+    };
+  // Our handler after the atomic writers' (installed once): a signal stops the solve at the
+  // next iteration and the best iterate is written.
+  install_interrupt_cleanup();
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  const auto start = std::chrono::steady_clock::now();
+  FairingResult R;
+  try {
+    R = fair(mesh, fixed, o);
+  } catch (const std::invalid_argument& e) {
+    throw CliError(std::string(e.what()));
+  }
+  if (tty && !a.quiet) std::fprintf(stderr, "\n");
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  ensure_parent_dir(a.output);
+  write_mesh(R.mesh, a.output);
+  if (!a.report.empty()) write_report(a, o, R, seconds);
+  if (!a.gradient.empty()) write_gradient(a.gradient, R.mesh, R.gradient);
+  auto energy_line = [&](const char* label, const LimitIntegrals& I) {
+    std::printf("%s: area %.12g  willmore %.12g  thinplate %.12g%s\n", label, I.integrals[Integrand::Area],
+                I.integrals[Integrand::H2], I.integrals[Integrand::ThinPlate],
+                I.integrals.converged ? "" : "  (integrals not converged: a cone corner or fold?)");
+  };
+  energy_line("before", R.before);
+  energy_line("after", R.after);
+  if (o.keep != Keep::None)
+    std::printf("kept %s: %.15g -> %.15g (relative %.2e, %s)\n", keep_name(o.keep), R.kept_before, R.kept_after,
+                (R.kept_after - R.kept_before) / R.kept_before, R.constraint_method.c_str());
+  std::printf("%s after %d iterations (%s, %d samples): %s; %.2f s\n", status_name(R.status), R.iterations,
+              solver_name(o.solver), R.samples, R.message.c_str(), seconds);
+  std::printf("wrote %s%s%s%s\n", a.output.c_str(), a.report.empty() ? "" : (", " + a.report).c_str(),
+              a.gradient.empty() ? "" : (", " + a.gradient).c_str(),
+              a.frames.empty() ? "" : (", " + std::to_string(frame) + " frames in " + a.frames).c_str());
+  switch (R.status) {
+    case FairingStatus::Converged: return 0;
+    case FairingStatus::Interrupted: return g_signal.load() == SIGTERM ? 143 : 130;
+    case FairingStatus::MaxIterations: return a.allow_unconverged ? 0 : 3;
+    default: return 4;
+  }
+}
+
+void add_common(CLI::App& sub, OptimizeArgs& a) {
+  sub.add_option("input", a.input, "control mesh (.obj with tags, .off, .ply)")->required();
+  sub.add_option("-o,--output", a.output, "faired control mesh (.obj keeps the tags)")->required();
+  sub.add_option("--fix", a.fix, "fixed vertices: 'boundary', indices and ranges '0,5,7-12', 'all'");
+  sub.add_option("--fix-file", a.fix_file, "file of fixed vertex indices (commas, spaces or lines; '#' comments)");
+  sub.add_option("--free", a.free, "free vertices (the same syntax); every other vertex is fixed");
+  sub.add_option("--solver", a.solver, "lbfgs (default), ncg, lm (Levenberg-Marquardt), dogleg")
+      ->check(CLI::IsMember({"lm", "dogleg", "lbfgs", "ncg"}));
+  sub.add_option("--max-iter", a.max_iter, "iteration limit, 0..1000000 (default 500)")->check(CLI::Range(0, 1000000));
+  sub.add_option("--tol", a.tol, "relative energy change at which the solver stops, (0, 1) (default 1e-9)")
+      ->check(CLI::Range(1e-300, 1.0));
+  sub.add_option("--order", a.order, "Gauss-Legendre order of the fixed quadrature, 2..16 (default 4)")
+      ->check(CLI::Range(2, 16));
+  sub.add_option("--report", a.report, "JSON report: energies before/after (integrate), iterations, times");
+  sub.add_option("--gradient", a.gradient, "PLY of the control mesh with the energy gradient (gx gy gz magnitude)");
+  sub.add_option("--frames", a.frames, "folder for the iterates (frame_00000.obj ...)");
+  sub.add_option("--frames-every", a.frames_every, "keep every k-th iterate, 1..1000000 (default 1)")
+      ->check(CLI::Range(1, 1000000));
+  sub.add_flag("--allow-unconverged", a.allow_unconverged, "exit 0 also when --max-iter is reached");
+  sub.add_flag("-q,--quiet", a.quiet, "no progress lines");
+}
+
+}  // namespace
+
+SUBDIV_REGISTER_COMMAND(optimize, "optimize",
+                        "Fair the limit surface: minimise area/Willmore/thin-plate/fidelity energies over control points",
+                        [](CLI::App& sub) {
+                          auto a = std::make_shared<OptimizeArgs>();
+                          add_common(sub, *a);
+                          sub.add_option("--energy", a->energy,
+                                         "weights, e.g. area=1,willmore=0.1,thinplate=0,fidelity=0.01 (default willmore=1)");
+                          sub.add_option("--keep", a->keep, "hold the enclosed volume or the area (closed meshes for volume)")
+                              ->check(CLI::IsMember({"none", "volume", "area"}));
+                          return [a]() { return run_optimize(*a); };
+                        });
+
+SUBDIV_REGISTER_COMMAND(smooth, "smooth",
+                        "Smoothing preset: thin plate plus fidelity on the limit surface, boundary fixed",
+                        [](CLI::App& sub) {
+                          auto a = std::make_shared<OptimizeArgs>();
+                          a->smooth = true;
+                          a->max_iter = 200;
+                          add_common(sub, *a);
+                          sub.add_option("--strength", a->strength,
+                                         "how far the surface may move, (0, 1e6] (default 1: fidelity 0.1 V)")
+                              ->check(CLI::Range(1e-12, 1e6));
+                          return [a]() { return run_optimize(*a); };
+                        });
+
+}  // namespace subdiv::cli
