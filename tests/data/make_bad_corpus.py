@@ -62,10 +62,47 @@ add("crease_index_out_of_range.obj", CUBE_V + CUBE_F + "t crease 2/1/0 0 8 1.0\n
 add("crease_missing_sharpness.obj", CUBE_V + CUBE_F + "t crease 2/1/0 0 1\n", 15, "declares 3 arguments")
 add("hole_out_of_range.obj", CUBE_V + "t hole 1/0/0 6\n" + CUBE_F, 9, "hole face 6 (0-based) is out of range")
 add("bad_interpolateboundary.obj", CUBE_V + CUBE_F + "t interpolateboundary 1/0/0 3\n", 15, "interpolateboundary")
+# Numbers a user can trust (docs/ROBUSTNESS.md): no surface, or one whose measures overflow.
+add("coincident_points.obj", "v 2 2 2\nv 2 2 2\nv 2 2 2\nv 2 2 2\nf 1 2 3 4\n", 0, "at one point")
+add("huge_coordinate.obj", QUAD_V.replace("v 1 1 0", "v 1 1e300 0") + "f 1 2 4 3\n", 4, "larger than 1e100")
+add("huge_coordinate.off", "OFF\n3 1 0\n0 0 0\n-2e120 0 0\n0 1 0\n3 0 1 2\n", 4, "larger than 1e100")
+add("tiny_extent.obj", "v 0 0 0\nv 1e-120 0 0\nv 0 1e-120 0\nf 1 2 3\n", 0, "less than 1e-100")
+add("wrong_extension.stl", "solid x\nendsolid x\n", 0, "unknown mesh format '.stl'")
 
-os.makedirs(HERE, exist_ok=True)
-for old in os.listdir(HERE):
-    os.remove(os.path.join(HERE, old))
+# Inputs other than meshes, by the option that reads them (other/expected.txt: FILE OPTION PART).
+OTHER = os.path.join(HERE, "other")
+others, other_expected = {}, []
+
+
+def add_other(name, data, option, what):
+    others[name] = data if isinstance(data, bytes) else data.encode()
+    other_expected.append(f"{name} {option} {what}")
+
+
+add_other("samples_header.csv", "x,y,z\n0,0.5,0.5\n", "--at", "samples_header.csv:1: expected the header")
+add_other("samples_face_range.csv", "face,u,v\n0,0.5,0.5\n6,0.5,0.5\n", "--at", "samples_face_range.csv:3: face 6 out of range")
+add_other("samples_nan.csv", "face,u,v\n0,nan,0.5\n", "--at", "samples_nan.csv:2: (u, v) must be finite")
+add_other("samples_domain.csv", "face,u,v\n1,0.5,1.5\n", "--at", "samples_domain.csv:2: (u, v) = (0.5, 1.5) is outside")
+add_other("samples_binary.csv", b"face,u,v\n0,0.5\x00,0.5\n", "--at", "samples_binary.csv:2: binary data")
+add_other("samples_empty.csv", "", "--at", "samples_empty.csv: empty")
+add_other("env_text.hdr", "this is not an image\n", "--env", "env_text.hdr' is missing or not a Radiance .hdr image")
+add_other("env_truncated.hdr", b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 64 +X 128\n" + b"\x02" * 40, "--env",
+          "cannot read")
+add_other("env_huge.hdr", "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 30000 +X 30000\n", "--env",
+          "30000 x 30000 texels, more than")
+
+os.makedirs(OTHER, exist_ok=True)
+for folder in (HERE, OTHER):
+    for old in os.listdir(folder):
+        if os.path.isfile(os.path.join(folder, old)):
+            os.remove(os.path.join(folder, old))
+for name, data in others.items():
+    with open(os.path.join(OTHER, name), "wb") as f:
+        f.write(data)
+with open(os.path.join(OTHER, "expected.txt"), "w") as f:
+    f.write("# FILE OPTION MESSAGE-PART: every command taking OPTION must refuse FILE with one line containing\n")
+    f.write("# MESSAGE-PART, exit 1 and no output. Written by tests/data/make_bad_corpus.py.\n")
+    f.write("".join(e + "\n" for e in other_expected))
 for name, data in files.items():
     with open(os.path.join(HERE, name), "wb") as f:
         f.write(data)

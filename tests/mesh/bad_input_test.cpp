@@ -43,11 +43,11 @@ std::map<std::string, Expectation> expectations() {
 
 TEST(BadInput, CorpusIsCompleteAndListed) {
   auto exp = expectations();
-  ASSERT_GE(exp.size(), 25u);
+  ASSERT_GE(exp.size(), 35u);
   size_t files = 0;
   for (const auto& entry : std::filesystem::directory_iterator(bad_dir())) {
     std::string name = entry.path().filename().string();
-    if (name == "expected.txt") continue;
+    if (name == "expected.txt" || entry.is_directory()) continue;  // other/: non-mesh inputs (cli_bad_corpus_test)
     ++files;
     EXPECT_TRUE(exp.count(name)) << name << " is not listed in expected.txt";
   }

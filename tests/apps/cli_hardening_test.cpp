@@ -1,0 +1,119 @@
+// What a new user meets at the edges: unknown commands and --version, option ranges, sizes that
+// cannot fit refused at once with the estimate in the message (before any long loop), and the
+// `flags` field of tessellation PLYs marking what would otherwise be unexplained nan.
+#include "cli_run.h"
+#include "test_paths.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+using namespace subdiv;
+
+namespace {
+
+class CliHardening : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_FALSE(test::subdiv_binary().empty()) << "the subdiv CLI is not built";
+    out = fs::temp_directory_path() / ("subdiv_hardening_" + std::to_string(::getpid()));
+    fs::create_directories(out);
+  }
+  void TearDown() override { fs::remove_all(out); }
+  // Exit 1, one line containing every part, nothing written, within SECONDS.
+  void expect_refused(const std::string& args, const std::vector<std::string>& parts, double seconds = 10) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const test::CliRun r = test::run_subdiv(args, test::Stderr::Capture, out);
+    const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_EQ(r.status, 1) << args << "\n" << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ":\n" << r.err;
+    for (const auto& p : parts) EXPECT_NE(r.err.find(p), std::string::npos) << args << ": no '" << p << "' in " << r.err;
+    EXPECT_TRUE(fs::is_empty(out)) << args;
+    EXPECT_LT(took, seconds) << args;
+  }
+  fs::path out;
+};
+
+}  // namespace
+
+TEST_F(CliHardening, UnknownAndMissingCommandsListTheCommands) {
+  expect_refused("frob", {"unknown command 'frob'", "commands: ", "refine", "tessellate"});
+  expect_refused("", {"no command given", "refine"});
+  const test::CliRun v = test::run_subdiv("--version");
+  EXPECT_EQ(v.status, 0);
+  EXPECT_EQ(v.out, "subdiv 0.1.0\n");
+}
+
+TEST_F(CliHardening, NumericOptionsStateAndCheckTheirRange) {
+  const std::string cube = "'" + test::model("cube.obj") + "'";
+  expect_refused("refine " + cube + " -l -1 -o r.obj", {"--level", "not in range 0 to 64"});
+  expect_refused("eval " + cube + " --grid 0 -o e.csv", {"--grid", "not in range 1 to 100000"});
+  expect_refused("tessellate " + cube + " --grid 0 -o t.ply", {"--grid"});
+  expect_refused("tessellate " + cube + " --tolerance 2 -o t.ply", {"--tolerance"});
+  expect_refused("tessellate " + cube + " --tolerance 1e-3 --max-level 15 -o t.ply", {"--max-level"});
+  expect_refused("info " + cube + " --max-memory 5", {"--max-memory", "expected a size"});
+  const std::string help = test::run_subdiv("refine --help").out;
+  EXPECT_NE(help.find("0..64"), std::string::npos) << help;
+  if (test::run_subdiv("--help").out.find("\n  render ") != std::string::npos) {
+    expect_refused("render " + cube + " --exposure -1 -o i.png", {"--exposure", "not in range"});
+    expect_refused("render " + cube + " --samples 0 -o i.png", {"--samples"});
+  }
+}
+
+TEST_F(CliHardening, SizesThatCannotFitAreRefusedAtOnceWithTheEstimate) {
+  const std::string cube = "'" + test::model("cube.obj") + "'";
+  // Level 64: the counts saturate instead of wrapping around; refused before any refinement.
+  expect_refused("refine " + cube + " -l 64 -o r.obj", {"refine: level 64", "more than 2^60", "32-bit"}, 2);
+  expect_refused("refine " + cube + " -l 31 -o r.obj", {"refine: level 31 would have", "faces"}, 2);
+  // Level 10 of the cube (6.3 M faces) needs more than 100 MiB: refused with the estimate.
+  expect_refused("refine " + cube + " -l 10 -o r.obj --max-memory 100M",
+                 {"refine: level 10 (6291456 faces) needs about", "GiB but only 100.0 MiB is available (--max-memory)"}, 2);
+  expect_refused("--max-memory 100M tessellate " + cube + " --grid 100000 -o t.ply",
+                 {"tessellate --grid 100000 (120000000000 triangles) needs about", "(--max-memory)"}, 2);
+  expect_refused("tessellate " + cube + " --grid 100000 -o t.ply", {"needs about", "TiB", "(MemAvailable)"}, 2);
+  // 6 faces x 100000^2 samples = 6e10 rows: 894 GiB of samples, refused by memory; with the budget
+  // raised to 1T, the 33 TiB of CSV rows (about 600 bytes each) are refused by the disk.
+  expect_refused("eval " + cube + " --grid 100000 -o e.csv", {"eval --grid 100000 (60000000000 samples) needs about 894.07 GiB"}, 2);
+  expect_refused("--max-memory 1T eval " + cube + " --grid 100000 -o e.csv", {"e.csv: the output would take about 32.74 TiB", "is free"}, 2);
+}
+
+TEST_F(CliHardening, TessellationPlyFlagsTheEvPoints) {
+  // The cube's 8 corners are EVs: uniform grid vertices there have nan curvature, flagged 1.
+  const test::CliRun r = test::run_subdiv("tessellate '" + test::model("cube.obj") + "' --grid 4 -o t.ply", test::Stderr::Capture, out);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("flagged vertices: 8 EV points"), std::string::npos) << r.out;
+  std::ifstream in(out / "t.ply");
+  std::string line;
+  std::vector<std::string> props;
+  size_t nv = 0;
+  while (std::getline(in, line) && line != "end_header") {
+    std::istringstream ls(line);
+    std::string a, b, c;
+    ls >> a >> b >> c;
+    if (a == "element" && b == "vertex") nv = std::stoul(c);
+    if (a == "property" && b != "list") props.push_back(c);
+  }
+  const auto col = [&](const std::string& n) { return std::find(props.begin(), props.end(), n) - props.begin(); };
+  ASSERT_LT(col("flags"), static_cast<long>(props.size()));
+  int ev = 0, unflagged_nan = 0, bad_normals = 0;
+  for (size_t v = 0; v < nv && std::getline(in, line); ++v) {
+    std::istringstream ls(line);
+    std::vector<double> x;
+    for (std::string t; ls >> t;) x.push_back(std::strtod(t.c_str(), nullptr));
+    const int flags = static_cast<int>(x[col("flags")]);
+    ev += flags & 1;
+    if (std::isnan(x[col("K")]) && !(flags & 1)) ++unflagged_nan;
+    const double n2 = x[col("nx")] * x[col("nx")] + x[col("ny")] * x[col("ny")] + x[col("nz")] * x[col("nz")];
+    if (!(std::abs(n2 - 1) < 1e-6)) ++bad_normals;
+  }
+  EXPECT_EQ(ev, 8);
+  EXPECT_EQ(unflagged_nan, 0);
+  EXPECT_EQ(bad_normals, 0);
+}
