@@ -19,25 +19,32 @@ constexpr double kPi = 3.14159265358979323846;
 namespace {
 
 // stb_image's run-length decoder loops forever on a zero count or on data that ends inside a
-// scanline (it reads zeros past the end); found by fuzz/fuzz_hdr.cpp. The scanlines are walked
-// here first, as stb_image will read them, and such files refused. Returns "" or what is wrong.
-std::string check_hdr_runs(const unsigned char* bytes, size_t size, int width, int height) {
-  if (width < 8 || width >= 32768) return "";  // stored flat: stb's loops are bounded
+// scanline (it reads zeros past the end), and its flat decoder spends seconds on a short file
+// whose header declares millions of texels; both found by fuzz/fuzz_hdr.cpp. The data is walked
+// here first, as stb_image will read it, and such files refused. Returns "" or what is wrong.
+std::string check_hdr_data(const unsigned char* bytes, size_t size, int width, int height) {
   size_t at = 0;
-  auto line = [&]() {  // one header line; false at the end of the data
+  auto line = [&]() {  // one header line's length (0 when it starts with NUL, as for stb); npos at the end
     const size_t start = at;
     while (at < size && bytes[at] != '\n') ++at;
     const bool ok = at < size;
     ++at;
-    return ok ? at - start - 1 : std::string::npos;
+    return !ok ? std::string::npos : bytes[start] == 0 ? 0 : at - start - 1;
   };
   line();                                            // #?RADIANCE
   for (size_t n; (n = line()) != 0;)                 // header lines up to the empty one
     if (n == std::string::npos) return "the header does not end";
   if (line() == std::string::npos) return "no resolution line";
+  const long long texels = static_cast<long long>(width) * height;
+  auto flat_from = [&](long long texel) -> std::string {  // stored flat from this texel on: 4 bytes each
+    if (static_cast<long long>(size - std::min(at, size)) < 4 * (texels - texel))
+      return "the data ends before texel " + std::to_string(texels - 1);
+    return "";
+  };
+  if (width < 8 || width >= 32768) return flat_from(0);
   for (int j = 0; j < height; ++j) {
     if (at + 4 > size) return "the data ends in scanline " + std::to_string(j);
-    if (bytes[at] != 2 || bytes[at + 1] != 2 || (bytes[at + 2] & 0x80)) return "";  // flat from here
+    if (bytes[at] != 2 || bytes[at + 1] != 2 || (bytes[at + 2] & 0x80)) return flat_from(0);  // stb restarts flat
     at += 4;
     for (int k = 0; k < 4; ++k)
       for (int i = 0; i < width;) {
@@ -68,8 +75,8 @@ EnvMap load_env_map_from_memory(const unsigned char* bytes, size_t size, const s
   if (static_cast<long long>(w) * h > kMaxEnvTexels)
     throw std::runtime_error("load_env_map: '" + name + "' is " + std::to_string(w) + " x " + std::to_string(h) +
                              " texels, more than the " + std::to_string(kMaxEnvTexels) + " an environment map may have");
-  if (const std::string why = check_hdr_runs(bytes, size, w, h); !why.empty())
-    throw std::runtime_error("load_env_map: cannot read '" + name + "': corrupt run-length data (" + why + ")");
+  if (const std::string why = check_hdr_data(bytes, size, w, h); !why.empty())
+    throw std::runtime_error("load_env_map: cannot read '" + name + "': truncated or corrupt data (" + why + ")");
   float* data = stbi_loadf_from_memory(bytes, n, &w, &h, &channels, 3);
   if (!data) {
     const char* why = stbi_failure_reason();

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Build the libFuzzer targets (clang, ASan + UBSan) in build-fuzz/ and run each of them.
 # Usage: scripts/fuzz.sh [SECONDS_PER_TARGET (default 30)] [TARGET...]
-#   FUZZ_RUNS=N      run N executions per target instead of a time bound (local long runs)
+#   FUZZ_RUNS=N      stop each target after N executions (local long runs); with SECONDS > 0
+#                    too, whichever comes first
 #   FUZZ_JOBS=N      parallel fuzzing processes per target (libFuzzer -fork; default 1)
 # Each target first replays its regression inputs (fuzz/regressions/<target>/), then fuzzes
 # from a corpus seeded with models/, tests/data/ and fuzz/seeds/<target>/. Any crash, leak,
@@ -54,6 +55,7 @@ for t in "${targets[@]}"; do
   fi
   bound=(-max_total_time="$seconds")
   [[ -n "${FUZZ_RUNS:-}" ]] && bound=(-runs="$FUZZ_RUNS")
+  [[ -n "${FUZZ_RUNS:-}" && "$seconds" -gt 0 ]] && bound=(-runs="$FUZZ_RUNS" -max_total_time="$seconds")
   fork=()
   [[ "${FUZZ_JOBS:-1}" -gt 1 ]] && fork=(-fork="$FUZZ_JOBS")
   log="$build/artifacts/$t.log"
