@@ -3,6 +3,7 @@
 // and camera chosen on the command line; `--turntable N` writes N frames around the model.
 #include "apps/cli/commands.h"
 #include "apps/cli/render_options.h"
+#include "mesh/resource.h"
 #include "render/renderer.h"
 #include "render/scene_geometry.h"
 #include "render/shading_choice.h"
@@ -66,6 +67,17 @@ int run_render(const RenderArgs& a) {
   if (a.level < 0 || a.level > 8) throw CliError("--level: expected 0..8, got " + std::to_string(a.level));
   if (a.turntable < 0 || a.turntable > 3600) throw CliError("--turntable: expected 1..3600 frames");
   auto [width, height] = parse_size(a.size);
+  {
+    // Frame targets: MSAA colour (RGBA16F) and depth per sample, resolve, tone-mapped RGBA8, read back.
+    const std::int64_t pixels = sat_mul(width, height);
+    const std::int64_t need = sat_add(sat_mul(pixels, sat_add(sat_mul(a.samples, 12), 48)),
+                                      sat_mul(sat_mul(a.shadow_map, a.shadow_map), 8));
+    try {
+      check_memory(need, "render " + a.size + " at " + std::to_string(a.samples) + " samples");
+    } catch (const std::runtime_error& e) {
+      throw CliError(e.what());
+    }
+  }
   ShadingChoice choice;
   ShadowMode shadow_mode;
   try {
