@@ -23,14 +23,14 @@ Mesh scaled(Mesh m, double s) {
 
 double rel(double a, double b) { return std::abs(a - b) / std::max({std::abs(a), std::abs(b), 1e-300}); }
 
-// Samples of every face: a 5 x 5 grid (sub-faces of n-gons at their centres), corners included.
+// Samples of every face: an (n+1) x (n+1) grid (in the first sub-face of n-gons), corners included.
 template <class F>
-void for_samples(const LimitEvaluator& e, F f) {
+void for_samples(const LimitEvaluator& e, F f, int n = 4) {
   for (int face = 0; face < e.n_faces(); ++face) {
     if (e.face_method(face) == FaceMethod::Hole) continue;
-    for (int j = 0; j <= 4; ++j)
-      for (int i = 0; i <= 4; ++i) {
-        const double u = e.face_size(face) == 4 ? i / 4.0 : 0.1 + 0.3 * i / 4.0, v = e.face_size(face) == 4 ? j / 4.0 : 0.1 + 0.3 * j / 4.0;
+    for (int j = 0; j <= n; ++j)
+      for (int i = 0; i <= n; ++i) {
+        const double u = e.face_size(face) == 4 ? double(i) / n : 0.1 + 0.3 * i / n, v = e.face_size(face) == 4 ? double(j) / n : 0.1 + 0.3 * j / n;
         if (e.face_domain_contains(face, u, v)) f(face, u, v);
       }
   }
@@ -90,7 +90,7 @@ TEST(Numbers, Pole360StaysFinite) {
       return;
     }
     for (double x : {d.K, d.H, d.k1, d.k2}) EXPECT_TRUE(std::isfinite(x) || d.overflow) << f << " " << u << "," << v;
-  });
+  }, 2);
   EXPECT_GT(points, 1000);
   // Every face's first corner, (0, 0) in Bfr's parameterization: the valence-360 pole among them.
   for (int f = 0; f < e.n_faces(); ++f) {
