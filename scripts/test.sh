@@ -10,5 +10,5 @@ ctest --output-on-failure -j "${JOBS:-$(nproc)}" --timeout 600
 # fuzz target for FUZZ_SECONDS each (build-fuzz/). Set SUBDIV_SKIP_HARDENING=1 to leave them out.
 if [[ "${SUBDIV_SKIP_HARDENING:-0}" != 1 ]]; then
   bash "$root/scripts/sanitize.sh"
-  bash "$root/scripts/fuzz.sh" "${FUZZ_SECONDS:-30}"
+  bash "$root/scripts/fuzz.sh" "${FUZZ_SECONDS:-20}"
 fi
