@@ -140,17 +140,27 @@ class PenaltyCost : public ceres::CostFunction {
   std::vector<int> free_;
 };
 
+// The terms at the last point the line-search solvers evaluated (usually the accepted one):
+// the monitor reuses them instead of evaluating the energy once more.
+struct TermsCache {
+  std::vector<Vec3> X;
+  EnergyTerms terms;
+  bool valid = false;
+};
+
 // E + penalty over the free coordinates, for the line-search solvers.
 class GradientFunction : public ceres::FirstOrderFunction {
  public:
-  GradientFunction(const FairingEnergy& E, const Penalty& P, const std::vector<Vec3>& X, std::vector<int> free)
-      : E_(E), P_(P), X_(X), free_(std::move(free)) {}
+  GradientFunction(const FairingEnergy& E, const Penalty& P, const std::vector<Vec3>& X, std::vector<int> free,
+                   TermsCache* cache)
+      : E_(E), P_(P), X_(X), free_(std::move(free)), cache_(cache) {}
   int NumParameters() const override { return 3 * static_cast<int>(free_.size()); }
   bool Evaluate(const double* y, double* cost, double* gradient) const override {
     scratch_ = X_;
     for (size_t j = 0; j < free_.size(); ++j) scratch_[free_[j]] = Vec3(y[3 * j], y[3 * j + 1], y[3 * j + 2]);
     const bool pen = P_.kept != FairingEnergy::Kept::None;
     const EnergyTerms t = E_.evaluate(scratch_, gradient ? &g_ : nullptr, P_.kept, gradient && pen ? &gk_ : nullptr);
+    if (cache_) cache_->X = scratch_, cache_->terms = t, cache_->valid = true;
     double c = 0;
     if (pen) c = ((P_.kept == FairingEnergy::Kept::Volume ? t.volume : t.area) - P_.target) / P_.target;
     *cost = t.total + (pen ? P_.lambda * c + 0.5 * P_.rho * c * c : 0.0);
@@ -171,6 +181,7 @@ class GradientFunction : public ceres::FirstOrderFunction {
   const Penalty& P_;
   const std::vector<Vec3>& X_;
   std::vector<int> free_;
+  TermsCache* cache_;
   mutable std::vector<Vec3> scratch_, g_, gk_;
 };
 
@@ -178,9 +189,10 @@ class GradientFunction : public ceres::FirstOrderFunction {
 class Monitor : public ceres::IterationCallback {
  public:
   Monitor(const FairingEnergy& E, const FairingOptions& o, std::vector<Vec3>& X, const double* y,
-          const std::vector<int>& free, int iteration0, int outer, double t0, std::vector<IterationInfo>& history)
+          const std::vector<int>& free, int iteration0, int outer, double t0, std::vector<IterationInfo>& history,
+          const TermsCache* cache = nullptr)
       : E_(E), o_(o), X_(X), y_(y), free_(free), it0_(iteration0), outer_(outer), t0_(t0), history_(history),
-        best_(X) {}
+        best_(X), cache_(cache) {}
 
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
     if (y_)
@@ -188,7 +200,7 @@ class Monitor : public ceres::IterationCallback {
     IterationInfo info;
     info.iteration = it0_ + s.iteration;
     info.outer = outer_;
-    info.terms = E_.evaluate(X_, nullptr);
+    info.terms = cache_ && cache_->valid && cache_->X == X_ ? cache_->terms : E_.evaluate(X_, nullptr);
     info.gradient_norm = s.gradient_norm;
     info.step_norm = s.step_norm;
     info.elapsed = now_seconds() - t0_;
@@ -234,6 +246,7 @@ class Monitor : public ceres::IterationCallback {
   double t0_;
   std::vector<IterationInfo>& history_;
   std::vector<Vec3> best_;
+  const TermsCache* cache_;
 };
 
 FairingStatus status_of(ceres::TerminationType t) {
@@ -315,8 +328,9 @@ InnerResult solve_inner(const FairingEnergy& E, const std::vector<char>& fixed, 
     for (size_t j = 0; j < free.size(); ++j)
       for (int i = 0; i < 3; ++i) y[3 * j + i] = X[free[j]][i];
     const std::vector<Vec3> base = X;
-    ceres::GradientProblem problem(new GradientFunction(E, penalty, base, free));
-    Monitor monitor(E, opts, X, y.data(), free, iteration0, outer, t0, history);
+    TermsCache cache;
+    ceres::GradientProblem problem(new GradientFunction(E, penalty, base, free, &cache));
+    Monitor monitor(E, opts, X, y.data(), free, iteration0, outer, t0, history, &cache);
     ceres::GradientProblemSolver::Options o;
     o.line_search_direction_type = opts.solver == Solver::LBFGS ? ceres::LBFGS : ceres::NONLINEAR_CONJUGATE_GRADIENT;
     if (opts.solver == Solver::NonlinearCG) o.nonlinear_conjugate_gradient_type = ceres::POLAK_RIBIERE;

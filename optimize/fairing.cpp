@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 
 namespace subdiv::optimize {
@@ -45,6 +46,51 @@ double kept_value(const LimitIntegrals& I, Keep k) {
   return k == Keep::Volume ? I.integrals[Integrand::Volume] : I.integrals[Integrand::Area];
 }
 
+// One solve on a fixed quadrature: unconstrained, or the augmented-Lagrangian rounds that
+// hold the kept quantity (measured by integrate, the quadrature's bias corrected each round).
+internal::InnerResult solve_constrained(const FairingEnergy& E, const std::vector<char>& fixed,
+                                        const FairingOptions& opts, bool scaling, FairingResult& R,
+                                        std::vector<Vec3>& X, int& iterations, double t0) {
+  IntegrateOptions io;
+  io.tol = opts.integrate_tol;
+  internal::Penalty P;
+  const EnergyTerms start = E.evaluate(X, nullptr);
+  if (opts.keep != Keep::None && !scaling) {
+    P.kept = opts.keep == Keep::Volume ? FairingEnergy::Kept::Volume : FairingEnergy::Kept::Area;
+    Mesh cur = R.mesh;
+    set_points(cur, X);
+    const double exact = kept_value(integrate_limit_surface(cur, io), opts.keep);
+    const double Mq = opts.keep == Keep::Volume ? start.volume : start.area;
+    P.target = R.kept_before - (exact - Mq);  // the quadrature's value at the input's kept quantity
+    P.rho = 100 * std::max(1.0, std::abs(start.total));
+  }
+  internal::InnerResult inner;
+  double last_c = INFINITY;
+  for (int outer = 0;; ++outer) {
+    inner = internal::solve_inner(E, fixed, P, opts, X, iterations, outer, t0, R.history);
+    iterations += inner.iterations;
+    R.solver_report += (R.solver_report.empty() ? "" : "\n") + inner.report;
+    R.outer_rounds = outer + 1;
+    if (P.kept == FairingEnergy::Kept::None) break;
+    if (inner.status != FairingStatus::Converged && inner.status != FairingStatus::MaxIterations) break;
+    Mesh cur = R.mesh;
+    set_points(cur, X);
+    const double t = now_seconds();
+    const double exact = kept_value(integrate_limit_surface(cur, io), opts.keep);
+    R.integrate_seconds += now_seconds() - t;
+    const EnergyTerms q = E.evaluate(X, nullptr);
+    const double Mq = P.kept == FairingEnergy::Kept::Volume ? q.volume : q.area;
+    const double c_exact = (exact - R.kept_before) / R.kept_before;
+    if (std::abs(c_exact) <= opts.keep_tol || outer >= 15 || inner.status == FairingStatus::MaxIterations) break;
+    const double c = (Mq - P.target) / P.target;
+    P.lambda += P.rho * c;
+    if (std::abs(c_exact) > 0.25 * last_c) P.rho *= 10;
+    last_c = std::abs(c_exact);
+    P.target = R.kept_before - (exact - Mq);
+  }
+  return inner;
+}
+
 }  // namespace
 
 FairingResult fair(const Mesh& mesh, const std::vector<char>& fixed, const FairingOptions& opts) {
@@ -61,55 +107,52 @@ FairingResult fair(const Mesh& mesh, const std::vector<char>& fixed, const Fairi
   QuadratureOptions qo = opts.quadrature;
   qo.curvature = opts.weights.uses_curvature();
   if (opts.keep == Keep::Volume) qo.order = std::max(qo.order, 5);  // P.n dA is a degree-8 polynomial per tile
-  t = now_seconds();
-  const FairingQuadrature Q = build_fairing_quadrature(mesh, qo);
-  R.stencil_seconds = now_seconds() - t;
-  R.samples = Q.n_samples();
-  R.rings = Q.rings;
-  R.stencil_colours = Q.stencils.build_stats().colours;
-  R.stencil_probes = Q.stencils.build_stats().probes;
-
   const std::vector<Vec3> X0 = points_of(mesh);
-  const FairingEnergy E(Q, X0, opts.weights);
-  R.quadrature_before = E.evaluate(X0, nullptr);
   std::vector<Vec3> X = X0;
   const long n_fixed = std::count_if(fixed.begin(), fixed.end(), [](char c) { return c != 0; });
   const bool scaling = opts.keep != Keep::None && opts.weights.scale_invariant() && n_fixed == 0;
   R.constraint_method = opts.keep == Keep::None ? "none" : scaling ? "scaling" : "augmented-lagrangian";
-
   const double t0 = now_seconds();
-  internal::Penalty P;
-  if (opts.keep != Keep::None && !scaling) {
-    P.kept = opts.keep == Keep::Volume ? FairingEnergy::Kept::Volume : FairingEnergy::Kept::Area;
-    const double Mq = opts.keep == Keep::Volume ? R.quadrature_before.volume : R.quadrature_before.area;
-    P.target = Mq;  // the quadrature's value of the input (its bias is corrected below)
-    P.rho = 100 * std::max(1.0, std::abs(R.quadrature_before.total));
-  }
   int iterations = 0;
   internal::InnerResult inner;
-  double last_c = INFINITY;
-  for (int outer = 0;; ++outer) {
-    inner = internal::solve_inner(E, fixed, P, opts, X, iterations, outer, t0, R.history);
-    iterations += inner.iterations;
-    R.solver_report += (R.solver_report.empty() ? "" : "\n") + inner.report;
-    R.outer_rounds = outer + 1;
-    if (P.kept == FairingEnergy::Kept::None) break;
+  std::unique_ptr<FairingQuadrature> Q;
+  std::unique_ptr<FairingEnergy> E;
+  for (int round = 0;; ++round) {
+    t = now_seconds();
+    Q = std::make_unique<FairingQuadrature>(build_fairing_quadrature(mesh, qo));
+    R.stencil_seconds += now_seconds() - t;
+    R.samples = Q->n_samples();
+    R.rings = Q->rings;
+    R.quadrature_order = qo.order;
+    R.stencil_colours = Q->stencils.build_stats().colours;
+    R.stencil_probes = Q->stencils.build_stats().probes;
+    E = std::make_unique<FairingEnergy>(*Q, X0, opts.weights);
+    if (round == 0) R.quadrature_before = E->evaluate(X0, nullptr);
+    inner = solve_constrained(*E, fixed, opts, scaling, R, X, iterations, t0);
     if (inner.status != FairingStatus::Converged && inner.status != FairingStatus::MaxIterations) break;
-    // Measure with integrate; correct the quadrature's target by its bias.
+    // The optimiser may hide curvature between the fixed samples: compare with integrate.
     Mesh cur = mesh;
     set_points(cur, X);
     t = now_seconds();
-    const double exact = kept_value(integrate_limit_surface(cur, io), opts.keep);
+    const LimitIntegrals I = integrate_limit_surface(cur, io);
     R.integrate_seconds += now_seconds() - t;
-    const EnergyTerms q = E.evaluate(X, nullptr);
-    const double Mq = P.kept == FairingEnergy::Kept::Volume ? q.volume : q.area;
-    const double c_exact = (exact - R.kept_before) / R.kept_before;
-    if (std::abs(c_exact) <= opts.keep_tol || outer >= 15 || inner.status == FairingStatus::MaxIterations) break;
-    const double c = (Mq - P.target) / P.target;
-    P.lambda += P.rho * c;
-    if (std::abs(c_exact) > 0.25 * last_c) P.rho *= 10;
-    last_c = std::abs(c_exact);
-    P.target = R.kept_before - (exact - Mq);
+    const EnergyTerms q = E->evaluate(X, nullptr);
+    const EnergyWeights& w = opts.weights;
+    const double d2 = E->diagonal() * E->diagonal();
+    const double exact = w.area * I.integrals[Integrand::Area] / d2 + w.willmore * I.integrals[Integrand::H2] +
+                         w.thinplate * I.integrals[Integrand::ThinPlate] + w.fidelity * q.fidelity;
+    R.quadrature_mismatch = std::abs(q.total - exact) / std::max(std::abs(exact), 1e-300);
+    if (R.quadrature_mismatch <= opts.quadrature_check) break;
+    if (round == 2) {
+      inner.status = FairingStatus::QuadratureMismatch;
+      inner.message = "the fixed quadrature (order " + std::to_string(qo.order) + ") and integrate disagree by " +
+                      std::to_string(R.quadrature_mismatch) + " relative after " + std::to_string(round) +
+                      " rebuilds: the surface has detail between the samples (a fold or a spike?)";
+      break;
+    }
+    qo.order += 2;
+    qo.ring_tol /= 100;
+    ++R.quadrature_rebuilds;
   }
   R.solve_seconds = now_seconds() - t0;
   R.iterations = iterations;
@@ -129,7 +172,7 @@ FairingResult fair(const Mesh& mesh, const std::vector<char>& fixed, const Fairi
   for (size_t v = 0; v < X.size(); ++v)
     if (fixed[v]) X[v] = X0[v];  // bit-identical (they never move; this makes it explicit)
   set_points(R.mesh, X);
-  R.quadrature_after = E.evaluate(X, &R.gradient);
+  R.quadrature_after = E->evaluate(X, &R.gradient);
   t = now_seconds();
   R.after = integrate_limit_surface(R.mesh, io);
   R.integrate_seconds += now_seconds() - t;

@@ -44,7 +44,7 @@ struct IterationInfo {
 
 struct FairingOptions {
   EnergyWeights weights;
-  Solver solver = Solver::LevenbergMarquardt;
+  Solver solver = Solver::LBFGS;  // measured fastest on every test problem (docs/OPTIMIZE.md)
   Keep keep = Keep::None;
   int max_iterations = 200;
   double tol = 1e-10;         // relative change of the energy at which Ceres stops
@@ -53,12 +53,16 @@ struct FairingOptions {
   double integrate_tol = 1e-9;  // tolerance of the before/after integrals
   int threads = 2;
   double fold_ratio = 1e-6;   // area element below this fraction of its input value: folded
+  // The fixed quadrature's objective must agree with integrate's within this (relative);
+  // else the quadrature is rebuilt finer (order + 2, ring_tol / 100) and the solve goes on,
+  // at most twice: an optimiser can hide curvature between fixed samples.
+  double quadrature_check = 1e-4;
   const std::atomic<bool>* stop = nullptr;  // set (e.g. by a signal handler): stop cleanly
   std::function<void(const IterationInfo&)> on_iteration;          // one call per iteration
   std::function<void(int, const std::vector<Vec3>&)> on_iterate;   // the accepted iterate
 };
 
-enum class FairingStatus { Converged, MaxIterations, Interrupted, NonFinite, Degenerate, Failed };
+enum class FairingStatus { Converged, MaxIterations, Interrupted, NonFinite, Degenerate, QuadratureMismatch, Failed };
 const char* status_name(FairingStatus s);  // "converged", "max_iterations", ...
 
 struct FairingResult {
@@ -73,6 +77,8 @@ struct FairingResult {
   std::string constraint_method;  // "none", "scaling", "augmented-lagrangian"
   std::string solver_report;      // Ceres' brief report(s)
   int samples = 0, rings = 0, stencil_colours = 0, stencil_probes = 0;
+  int quadrature_order = 0, quadrature_rebuilds = 0;
+  double quadrature_mismatch = 0;  // |objective (quadrature) - objective (integrate)| / objective
   double stencil_seconds = 0, solve_seconds = 0, integrate_seconds = 0;
   std::vector<Vec3> gradient;     // dE/dX at the result (fixed quadrature), every vertex
   std::vector<IterationInfo> history;

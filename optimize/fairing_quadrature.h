@@ -4,7 +4,8 @@
 //
 // The patches are those of subdiv::limit_patches() (one per quad, one per n-gon sub-face),
 // each integrated like subdiv::integrate does: a tensor Gauss-Legendre rule of order
-// `order` on each square of a 2^split x 2^split grid; a patch with an extraordinary corner
+// `order` on squares, split h-adaptively on the mesh's own geometry (a square is split in four
+// while the rule on it and on its quarters disagree, see QuadratureOptions); a patch with an extraordinary corner
 // is cut into quadrants, and the EV quadrant into Stam's rings (tiles of side 2^-n of the
 // quadrant), rings n = 1..R with R the smallest ring after which the geometric tail
 // r^R / (1 - r) is below `ring_tol` (r the decay ratio of the slowest energy in use, from
@@ -25,7 +26,10 @@ namespace subdiv::optimize {
 
 struct QuadratureOptions {
   int order = 4;           // Gauss-Legendre points per direction on each tile
-  int split = 0;           // regular patches are split into 2^split x 2^split squares
+  int split = 0;           // regular patches are split into at least 2^split x 2^split squares
+  int max_split = 3;       // ... and at most 2^max_split x 2^max_split (h-adaptivity)
+  double adapt_tol = 1e-6; // a square is split while the rule on it and on its quarters differ
+                           // by more than adapt_tol of the integrand's total, shared by area
   double ring_tol = 1e-9;  // relative tail at which the rings around an EV stop
   bool curvature = true;   // energies with curvature are used (slower ring decay)
   int max_rings = 200;

@@ -122,6 +122,7 @@ const char* status_name(FairingStatus s) {
     case FairingStatus::Interrupted: return "interrupted";
     case FairingStatus::NonFinite: return "non_finite";
     case FairingStatus::Degenerate: return "degenerate";
+    case FairingStatus::QuadratureMismatch: return "quadrature_mismatch";
     case FairingStatus::Failed: return "failed";
   }
   return "?";

@@ -3,8 +3,11 @@
 // zooms. Keys: + / - level, c cage, w wire, g ground, s shadows (none/hard/pcf/pcss),
 // m shading, f curvature field, l / L light azimuth, e / E environment rotation, o open,
 // p screenshot, q / Esc quit. Files dropped on the window are opened.
-// For tests and scripts: --keys "..." feeds one key per frame, --frames N stops after N
-// frames, --screenshot F.png saves the last frame (the image without the UI panel, always a
+// Fairing runs: --frames DIR plays the iterates `subdiv optimize --frames DIR` kept (curvature
+// colours by default, one colour range for the whole run): a frame slider, a play / pause
+// button (a) and the rate; j / k step back / forward.
+// For tests and scripts: --keys "..." feeds one key per frame, --frames N (or --quit-after N)
+// stops after N frames, --screenshot F.png saves the last frame (the image without the UI panel, always a
 // full-MSAA render), --stats prints how many frames re-rendered the scene and how.
 //
 // Progressive anti-aliasing: the scene is rendered only when the picture changes. While
@@ -13,6 +16,7 @@
 // with the full MSAA count (RenderSettings::samples, --samples); after that the loop waits
 // for events (glfwWaitEventsTimeout) and only re-presents the kept image (a blit) under a
 // freshly drawn UI panel.
+#include "apps/viewer/frame_player.h"
 #include "mesh/mesh_io.h"
 #include "render/env_map.h"
 #include "render/gl_context.h"
@@ -86,6 +90,14 @@ struct Viewer {
   FrameKind scene_kind = FrameKind::None;
   float scene_ms = 0.0f;
   float frame_ms = 0.0f;                   // duration of the last frame (any kind)
+  subdiv::viewer::FramePlayer player;      // iterates of a fairing run (--frames DIR)
+
+  void show_frame() {
+    const Mesh& m = player.mesh();
+    for (auto v : m.poly.vertices()) mesh.poly.set_point(mesh.poly.vertex_handle(v.idx()), m.poly.point(v));
+    dirty_geometry = true;
+    status = player.name() + " (" + std::to_string(player.current() + 1) + " / " + std::to_string(player.size()) + ")";
+  }
 
   SceneKey scene_key(int fw, int fh) const {
     const RenderSettings& s = settings;
@@ -160,6 +172,9 @@ struct Viewer {
       case GLFW_KEY_L: settings.light_azimuth_deg += shift ? -15.0f : 15.0f; break;
       case GLFW_KEY_E: settings.env_rotation_deg += shift ? -15.0f : 15.0f; break;
       case GLFW_KEY_O: open_popup = true; break;
+      case GLFW_KEY_A: player.playing = !player.playing; break;
+      case GLFW_KEY_J: if (player.seek(player.current() - 1)) show_frame(); break;
+      case GLFW_KEY_K: if (player.seek(player.current() + 1)) show_frame(); break;
       case GLFW_KEY_P: want_screenshot = true; break;
       case GLFW_KEY_Q: case GLFW_KEY_ESCAPE: window->request_close(); break;
       default: break;
@@ -184,6 +199,13 @@ struct Viewer {
                 double(scene_ms), scene_ms > 0 ? 1000.0 / scene_ms : 0.0);
     if (last_kind == FrameKind::Idle) ImGui::Text("idle: image kept, %.2f ms to present", double(frame_ms));
     if (ImGui::SliderInt("level", &level, 0, 6)) dirty_geometry = true;
+    if (!player.empty()) {
+      int f = player.current();
+      if (ImGui::SliderInt("frame", &f, 0, player.size() - 1) && player.seek(f)) show_frame();
+      if (ImGui::Button(player.playing ? "pause (a)" : "play (a)")) player.playing = !player.playing;
+      ImGui::SameLine();
+      ImGui::SliderFloat("fps", &player.fps, 1.0f, 60.0f, "%.0f");
+    }
     ImGui::Checkbox("cage", &settings.show_cage);
     ImGui::SameLine();
     ImGui::Checkbox("wire", &settings.show_wire);
@@ -269,22 +291,39 @@ int key_for_char(char c, bool& shift) {
 
 int main(int argc, char** argv) {
   CLI::App app{"subdiv-view: interactive viewer of a subdivision mesh"};
-  std::string input, env_path, keys, screenshot, size = "1024x768";
+  std::string input, env_path, keys, screenshot, size = "1024x768", frames_arg;
   int frames = 0, level = 2, samples = RenderSettings{}.samples;
   bool stats = false;
-  std::string shading = "phong";
+  std::string shading;
   app.add_option("input", input, "Mesh to open (.obj, .off)");
   app.add_option("--env", env_path, "Environment map (.hdr)");
   app.add_option("--level", level, "Initial subdivision level, 0..6 as in the panel (default 2)")->check(CLI::Range(0, 6));
   app.add_option("--shading", shading, "Initial shading (phong, curvature[:FIELD], env, mirror)");
   app.add_option("--size", size, "Window size WxH (default 1024x768)");
   app.add_option("--keys", keys, "Scripted keys, one a frame (e.g. \"+wcq\")");
-  app.add_option("--frames", frames, "Quit after N frames, 0..10^7 (0: run until closed)")->check(CLI::Range(0, 10000000));
+  app.add_option("--frames", frames_arg,
+                 "DIR: play the iterates of `subdiv optimize --frames DIR`; N: quit after N frames (as --quit-after)");
+  app.add_option("--quit-after", frames, "Quit after N frames, 0..10^7 (0: run until closed)")->check(CLI::Range(0, 10000000));
   app.add_option("--screenshot", screenshot, "Save the last frame to this PNG");
   app.add_option("--samples", samples, "MSAA samples of a refined (still) frame, 1..32 (default 4; moving frames use 1)")
       ->check(CLI::Range(1, 32));
   app.add_flag("--stats", stats, "On exit, print how many frames rendered the scene at 1 sample, at full MSAA, or not");
   CLI11_PARSE(app, argc, argv);
+  std::string frames_dir;
+  if (!frames_arg.empty()) {
+    char* end = nullptr;
+    const long n = std::strtol(frames_arg.c_str(), &end, 10);
+    if (end && *end == '\0' && end != frames_arg.c_str()) {
+      if (n < 0 || n > 10000000) {
+        std::cerr << "subdiv-view: --frames: a frame count must be in 0..10^7, got " << frames_arg << "\n";
+        return 1;
+      }
+      frames = static_cast<int>(n);
+    } else {
+      frames_dir = frames_arg;
+    }
+  }
+  if (shading.empty()) shading = frames_dir.empty() ? "phong" : "curvature";
 
   int width = 0, height = 0;
   char x = 0;
@@ -320,6 +359,10 @@ int main(int argc, char** argv) {
       return 1;
     }
     v.set_shading(choice.shading);
+    if (!frames_dir.empty()) {
+      v.player.load(frames_dir);
+      if (input.empty()) input = frames_dir + "/" + v.player.name();
+    }
     if (!input.empty()) {
       v.open(input);
       if (!v.have_mesh) return 1;
@@ -327,6 +370,15 @@ int main(int argc, char** argv) {
       if (v.geometry_failed) {
         std::cerr << "subdiv-view: " << v.status << "\n";
         return 1;
+      }
+      if (!v.player.empty()) {
+        if (v.player.mesh().n_vertices() != v.mesh.n_vertices()) {
+          std::cerr << "subdiv-view: --frames " << frames_dir << ": the frames do not match " << input << "\n";
+          return 1;
+        }
+        v.show_frame();
+        v.rebuild();
+        v.auto_range = false;  // one colour range for the whole run (that of its first frame)
       }
     }
     glfwSetKeyCallback(window.handle(), on_key);
@@ -371,9 +423,12 @@ int main(int argc, char** argv) {
       // Idle (the refined image is on screen, the panel has settled): sleep until an event
       // (or a timeout, for the panel's own animations). Scripted runs never block.
       bool still = v.last_kind == FrameKind::Idle || v.last_kind == FrameKind::None;  // None: nothing to draw
-      if (still && ui_frames_owed == 0 && !scripted) glfwWaitEventsTimeout(0.5);
+      if (still && ui_frames_owed == 0 && !scripted && !v.player.playing) glfwWaitEventsTimeout(0.5);
       else glfwPollEvents();
       auto t0 = std::chrono::steady_clock::now();
+      static auto last_tick = t0;
+      if (v.player.advance(std::chrono::duration<double>(t0 - last_tick).count())) v.show_frame();
+      last_tick = t0;
       if (g_events != events_before) ui_frames_owed = 2, events_before = g_events;
       else ui_frames_owed = std::max(0, ui_frames_owed - 1);
       if (next_key < keys.size()) {
@@ -444,6 +499,9 @@ int main(int argc, char** argv) {
       window.framebuffer_size(fw, fh);
       save_screenshot(screenshot, fw > 0 && fh > 0 ? v.scene_key(fw, fh) : rendered);
     }
+    if (stats && !v.player.empty())
+      std::printf("subdiv-view run: showing frame %d of %d (%s)\n", v.player.current() + 1, v.player.size(),
+                  v.player.name().c_str());
     if (stats)
       std::printf("subdiv-view stats: frames %d, interactive (1x) renders %d, refined (%dx) renders %d, idle frames %d\n",
                   frame, n_interactive, v.settings.samples, n_refined, n_idle);

@@ -1,0 +1,142 @@
+// `subdiv optimize` and `subdiv smooth`: outputs, report, gradient, frames, bad specs, signals.
+#include "cli_run.h"
+#include "test_paths.h"
+
+#include "mesh/mesh_io.h"
+#include "mesh/primitives.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <csignal>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+namespace fs = std::filesystem;
+using namespace subdiv;
+
+namespace {
+
+fs::path fresh_dir(const std::string& name) {
+  fs::path d = fs::temp_directory_path() / ("subdiv_cli_optimize_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+TEST(CliOptimize, WillmoreWithVolumeKeptWritesMeshReportGradientAndFrames) {
+  const fs::path d = fresh_dir("run");
+  const std::string out = (d / "out.obj").string();
+  const auto r = test::run_subdiv("optimize " + test::model("genus2.obj") +
+                                      " --energy willmore=1 --keep volume --max-iter 15 --allow-unconverged -o " + out +
+                                      " --report " + (d / "r.json").string() + " --gradient " +
+                                      (d / "g.ply").string() + " --frames " + (d / "frames").string() +
+                                      " --frames-every 5",
+                                  test::Stderr::Merge);
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("wrote " + out), std::string::npos) << r.out;
+  std::ifstream in(d / "r.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["solver"], "lbfgs");
+  EXPECT_EQ(j["constraint_method"], "scaling");
+  const double w0 = j["energies_before"]["willmore"], w1 = j["energies_after"]["willmore"];
+  EXPECT_LT(w1, w0);
+  EXPECT_NEAR(double(j["kept"]["relative_change"]), 0.0, 1e-9);
+  EXPECT_GE(int(j["iterations"]), 1);
+  EXPECT_EQ(j["history"].size(), size_t(int(j["iterations"]) + 1));
+  // Frames 0, 5, 10, 15 at most; each reads back with the input's topology.
+  int frames = 0;
+  for (const auto& e : fs::directory_iterator(d / "frames")) {
+    EXPECT_EQ(read_mesh(e.path().string()).n_faces(), 50u);
+    ++frames;
+  }
+  EXPECT_GE(frames, 2);
+  std::ifstream ply(d / "g.ply");
+  std::string header((std::istreambuf_iterator<char>(ply)), {});
+  EXPECT_NE(header.find("element vertex 48"), std::string::npos);
+  EXPECT_NE(header.find("property double gx"), std::string::npos);
+  EXPECT_NE(header.find("property double magnitude"), std::string::npos);
+  fs::remove_all(d);
+}
+
+TEST(CliOptimize, SmoothPresetKeepsTheBoundaryAndLowersThinPlate) {
+  const fs::path d = fresh_dir("smooth");
+  const std::string in = (d / "tube.obj").string(), out = (d / "s.obj").string();
+  Mesh tube = make_tube(12, 6, 1.0, 1.0);  // an open tube with a deterministic bumpy interior
+  int k = 0;
+  for (auto v : tube.poly.vertices())
+    if (!tube.poly.is_boundary(v)) tube.poly.point(v) *= 1.0 + 0.15 * std::sin(1.7 * k++);
+  write_mesh(tube, in);
+  const auto r = test::run_subdiv("smooth " + in + " -q --max-iter 40 --allow-unconverged -o " + out + " --report " +
+                                      (d / "r.json").string(),
+                                  test::Stderr::Merge);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const Mesh a = read_mesh(in), b = read_mesh(out);
+  for (auto v : a.poly.vertices())
+    if (a.poly.is_boundary(v)) EXPECT_EQ(a.poly.point(v), b.poly.point(v));
+  std::ifstream report(d / "r.json");
+  const nlohmann::json j = nlohmann::json::parse(report);
+  EXPECT_LT(double(j["energies_after"]["thinplate"]), double(j["energies_before"]["thinplate"]));
+  fs::remove_all(d);
+}
+
+TEST(CliOptimize, BadSpecsNameTheOptionAndWriteNothing) {
+  const fs::path d = fresh_dir("bad");
+  const std::string out = (d / "x.obj").string();
+  const std::string cube = test::model("cube.obj"), plane = test::model("plane_grid.obj");
+  struct Case {
+    std::string args, expect;
+  } cases[] = {
+      {cube + " --energy bending=1", "--energy"},
+      {cube + " --energy area=-1", "negative"},
+      {cube + " --energy willmore=1 --fix 0,99", "--fix 0,99: index 99 out of range"},
+      {plane + " --energy willmore=1 --keep volume", "--keep volume needs a closed mesh"},
+      {cube + " --energy area=1", "collapses"},
+      {cube + " --energy willmore=1 --fix all", "nothing to optimise"},
+      {cube + " --energy willmore=1 --solver newton", "--solver"},
+      {cube + " --energy willmore=1 --fix-file " + (d / "missing.txt").string(), "--fix-file"},
+  };
+  for (const Case& c : cases) {
+    const auto r = test::run_subdiv("optimize " + c.args + " -o " + out, test::Stderr::Merge);
+    EXPECT_EQ(r.status, 1) << c.args << "\n" << r.out;
+    EXPECT_NE(r.out.find(c.expect), std::string::npos) << c.args << "\n" << r.out;
+    EXPECT_FALSE(fs::exists(out)) << c.args;
+  }
+  {  // a fix file with a bad line names the file and the line
+    std::ofstream(d / "fix.txt") << "# fixed\n0 1\n2-x\n";
+    const auto r = test::run_subdiv("optimize " + cube + " --fix-file " + (d / "fix.txt").string() + " -o " + out,
+                                    test::Stderr::Merge);
+    EXPECT_EQ(r.status, 1);
+    EXPECT_NE(r.out.find("fix.txt:3"), std::string::npos) << r.out;
+  }
+  EXPECT_TRUE(fs::is_empty(d) || !fs::exists(out));
+  fs::remove_all(d);
+}
+
+TEST(CliOptimize, SigtermWritesTheBestIterateAndExitsNonZero) {
+  const fs::path d = fresh_dir("signal");
+  const std::string out = (d / "out.obj").string();
+  // A long run (Spot-sized work from our genus-2 cage at a high order), stopped after a second.
+  const pid_t pid = test::spawn_subdiv({"optimize", test::model("genus2.obj"), "--energy", "thinplate=1",
+                                        "--order", "8", "--max-iter", "100000", "--tol", "1e-300", "-q", "-o", out},
+                                       d);
+  ASSERT_GT(pid, 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+  kill(pid, SIGTERM);
+  const auto t0 = std::chrono::steady_clock::now();
+  const int status = test::wait_exit(pid);
+  const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_TRUE(WIFEXITED(status)) << status;
+  EXPECT_EQ(WEXITSTATUS(status), 143);
+  EXPECT_LT(waited, 5.0);
+  ASSERT_TRUE(fs::exists(out));
+  EXPECT_EQ(read_mesh(out).n_faces(), 50u);
+  for (const auto& e : fs::directory_iterator(d))  // nothing but the output
+    EXPECT_EQ(e.path().filename(), "out.obj");
+  fs::remove_all(d);
+}
+
+}  // namespace
