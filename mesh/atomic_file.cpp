@@ -60,7 +60,9 @@ void install_interrupt_cleanup() {
     sigemptyset(&sa.sa_mask);
     struct sigaction old {};
     ::sigaction(sig, nullptr, &old);
-    if (old.sa_handler == SIG_IGN) continue;  // e.g. nohup: keep ignoring
+    // Keep what the program or its parent chose: ignored (nohup), or a handler of its own
+    // (which then owns the cleanup); only the default disposition is replaced.
+    if ((old.sa_flags & SA_SIGINFO) || old.sa_handler != SIG_DFL) continue;
     ::sigaction(sig, &sa, nullptr);
   }
 }

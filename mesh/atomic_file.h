@@ -7,6 +7,8 @@
 // Interrupts: the first AtomicFile installs SIGINT, SIGTERM, SIGHUP and SIGQUIT handlers that
 // remove every temporary still open (unlink only: async-signal-safe) and then end the process
 // by the same signal, so the target keeps its earlier content and nothing is left beside it.
+// Only signals at their default disposition get the handler: an ignored signal stays ignored, and
+// a program with its own handler (installed before) keeps it.
 #pragma once
 
 #include <fstream>
