@@ -154,7 +154,7 @@ int main(int argc, char** argv) {
       PMP::smooth_shape(sm, 1e-4, PMP::parameters::number_of_iterations(iters));
       rows.push_back(measure("spot", "CGAL smooth_shape", std::to_string(iters) + " x 1e-4", now() - t0, with_points(m, sm)));
     }
-    ours("spot", m, none, 0.1 * m.n_vertices(), rows);  // the `smooth` preset
+    ours("spot", m, none, 10.0 * m.n_vertices(), rows);  // the `smooth` preset
   }
   if (argc > 1) {
     std::ofstream out(argv[1]);

@@ -220,7 +220,7 @@ int timing() {
     const Mesh m = read_mesh(spot);
     FairingOptions o;
     o.weights.thinplate = 1;
-    o.weights.fidelity = 0.1 * m.n_vertices();  // the `smooth` preset at strength 1
+    o.weights.fidelity = 10.0 * m.n_vertices();  // the `smooth` preset at strength 1
     o.max_iterations = 200;
     o.tol = 1e-9;
     const double t0 = now();

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # README command 1: install what is missing, build, and run the main job on a bundled model:
-# statistics, uniform refinement, limit positions (and the contact sheet once rendering is built).
+# statistics, uniform refinement, limit positions, a short smoothing run on the exact limit
+# surface (genus-2 cage: the default model's infinitely sharp corner is a cone point, where
+# thin-plate energy diverges), and the contact sheets with the before/after pair.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 bash "$root/scripts/install_deps.sh"
@@ -15,6 +17,11 @@ bin="$root/build/bin/subdiv"
 "$bin" refine "$model" -l 3 -o "$out/$name-l3.obj"
 "$bin" refine "$model" -l 3 --limit -o "$out/$name-l3-limit.ply"
 "$bin" refine "$model" -l 0 --limit -o "$out/$name-control-limit.obj"
+smooth_in="${SMOOTH_MODEL:-$root/models/genus2.obj}"
+smooth_name="$(basename "${smooth_in%.*}")"
+"$bin" smooth "$smooth_in" --max-iter 60 --allow-unconverged -o "$out/$smooth_name-smooth.obj" \
+  --report "$out/$smooth_name-smooth.json"
 if "$bin" sheet --help >/dev/null 2>&1; then
   "$bin" sheet "$model" -o "$out/$name-sheet.png"
+  "$bin" sheet "$smooth_in" --after "$out/$smooth_name-smooth.obj" -o "$out/$smooth_name-smooth-sheet.png"
 fi

@@ -195,7 +195,7 @@ int run_optimize(OptimizeArgs a) {
   if (a.smooth) {  // thin plate plus fidelity, the boundary fixed where there is one
     std::ostringstream spec;
     spec.precision(17);
-    spec << "thinplate=1,fidelity=" << 0.1 * static_cast<double>(mesh.n_vertices()) / a.strength;
+    spec << "thinplate=1,fidelity=" << 10 * static_cast<double>(mesh.n_vertices()) / a.strength;
     a.energy = spec.str();
     bool boundary = false;
     for (auto v : mesh.poly.vertices()) boundary = boundary || mesh.poly.is_boundary(v);
@@ -314,7 +314,7 @@ SUBDIV_REGISTER_COMMAND(smooth, "smooth",
                           a->max_iter = 200;
                           add_common(sub, *a);
                           sub.add_option("--strength", a->strength,
-                                         "how far the surface may move, (0, 1e6] (default 1: fidelity 0.1 V)")
+                                         "how far the surface may move, (0, 1e6] (default 1: fidelity 10 V / S, V vertices)")
                               ->check(CLI::Range(1e-12, 1e6));
                           return [a]() { return run_optimize(*a); };
                         });

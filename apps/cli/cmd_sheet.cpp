@@ -1,8 +1,11 @@
 // `subdiv sheet IN -o OUT.png`: a contact sheet of one model, rendered headlessly: the
 // control cage, subdivision levels 1-3 with their wireframes, the limit surface coloured
-// by mean curvature (with its colour bar) and a lit presentation render.
+// by mean curvature (with its colour bar) and a lit presentation render. With --after
+// FAIRED.obj (the same cage after `subdiv optimize` or `subdiv smooth`) a third row shows the
+// before/after pair in mean curvature on one colour range, and the faired surface lit.
 #include "apps/cli/commands.h"
 #include "apps/cli/render_options.h"
+#include "mesh/mesh_io.h"
 #include "render/renderer.h"
 #include "render/scene_geometry.h"
 
@@ -13,7 +16,7 @@ namespace subdiv::cli {
 namespace {
 
 struct SheetArgs {
-  std::string input, output, env, camera;
+  std::string input, output, env, camera, after;
   int tile = 320;
 };
 
@@ -27,7 +30,14 @@ int run_sheet(const SheetArgs& a) {
   const RenderInputs in = load_render_inputs(a.input, a.env);
   const Mesh& mesh = in.mesh;
 
-  const int cols = 3, rows = 2;
+  Mesh faired;
+  if (!a.after.empty()) {
+    faired = read_mesh(a.after);
+    if (faired.n_vertices() != mesh.n_vertices() || faired.n_faces() != mesh.n_faces())
+      throw CliError("--after " + a.after + ": not the same cage as " + a.input + " (" +
+                     std::to_string(faired.n_vertices()) + " vs " + std::to_string(mesh.n_vertices()) + " vertices)");
+  }
+  const int cols = 3, rows = a.after.empty() ? 2 : 3;
   Image sheet(cols * a.tile, rows * a.tile);
   SceneGeometry cage = build_scene(mesh, SceneOptions{0, false, false, CurvatureField::Mean, 0});
   // Every panel uses the same camera, framed to the cage (which encloses the levels).
@@ -80,6 +90,25 @@ int run_sheet(const SheetArgs& a) {
   s.caption = "presentation";
   panel(5, build_scene(mesh, SceneOptions{3, true, false, CurvatureField::Mean, 0}), s, false);
 
+  if (!a.after.empty()) {  // before / after on the range of the input
+    SceneGeometry before = build_scene(mesh, SceneOptions{3, false, true, CurvatureField::Mean, 0});
+    SceneGeometry after = build_scene(faired, SceneOptions{3, false, true, CurvatureField::Mean, 0});
+    r.set_surface(before.surface);
+    s = base;
+    s.shading = Shading::Curvature;
+    s.tone_map.curve = ToneMapCurve::Linear;
+    s.field_label = before.field_label;
+    s.field_range = r.auto_field_range();
+    s.caption = "before: mean curvature";
+    panel(6, before, s, false);
+    s.caption = "after: mean curvature (same range)";
+    panel(7, after, s, false);
+    s = base;
+    s.shadows.mode = ShadowMode::Pcss;
+    s.shading = a.env.empty() ? Shading::Phong : Shading::Env;
+    s.caption = "after: presentation";
+    panel(8, build_scene(faired, SceneOptions{3, true, false, CurvatureField::Mean, 0}), s, false);
+  }
   ensure_parent_dir(a.output);
   write_png(sheet, a.output);
   return 0;
@@ -94,6 +123,7 @@ SUBDIV_REGISTER_COMMAND(sheet, "sheet", "Contact sheet: cage, levels 1-3, limit 
       ->check(CLI::Range(32, 4096));
   sub.add_option("--env", args->env, "Environment map (.hdr) for the presentation panel");
   sub.add_option("--camera", args->camera, "Camera azimuth,elevation in degrees (default 35,20)");
+  sub.add_option("--after", args->after, "The same cage faired (subdiv optimize/smooth): adds a before/after row");
   return [args]() { return run_sheet(*args); };
 });
 

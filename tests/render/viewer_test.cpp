@@ -115,3 +115,26 @@ TEST(Viewer, ScreenshotIsFullMsaa) {
   EXPECT_GT(differ_ac, 30u);  // anti-aliased edges
   fs::remove_all(dir);
 }
+
+// `subdiv-view --frames DIR` plays the iterates of `subdiv optimize --frames DIR`: k steps
+// forward, j back, with curvature colours.
+TEST(Viewer, PlaysTheFramesOfAFairingRun) {
+  if (!have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed: the GLFW viewer needs an X server";
+  std::string dir = test::temp_dir("viewer_run");
+  auto opt = test::run_command(test::bin_dir() + "/subdiv optimize " + test::model("genus2.obj") +
+                               " --energy willmore=1 --max-iter 4 --allow-unconverged -q -o " + dir + "/out.obj --frames " +
+                               dir + "/frames");
+  ASSERT_EQ(opt.status, 0) << opt.output;
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(dir + "/frames")) n += e.path().extension() == ".obj";
+  ASSERT_GE(n, 3);
+  auto r = run_viewer("--frames " + dir + "/frames --size 160x120 --keys kkkjq --stats --screenshot " + dir + "/run.png");
+  if (r.output.find("no window") != std::string::npos) GTEST_SKIP() << r.output;
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("showing frame 3 of " + std::to_string(n)), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(dir + "/run.png"));
+  auto bad = run_viewer("--frames " + dir + "/nothing-here --size 96x96 --keys q");
+  EXPECT_EQ(bad.status, 1) << bad.output;
+  EXPECT_NE(bad.output.find("not a folder"), std::string::npos) << bad.output;
+  fs::remove_all(dir);
+}
