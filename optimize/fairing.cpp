@@ -173,10 +173,13 @@ FairingResult fair(const Mesh& mesh, const std::vector<char>& fixed, const Fairi
     if (fixed[v]) X[v] = X0[v];  // bit-identical (they never move; this makes it explicit)
   set_points(R.mesh, X);
   R.quadrature_after = E->evaluate(X, &R.gradient);
-  t = now_seconds();
-  R.after = integrate_limit_surface(R.mesh, io);
-  R.integrate_seconds += now_seconds() - t;
-  if (opts.keep != Keep::None) {
+  if (R.status != FairingStatus::Interrupted) {  // an interrupted run ends now, unmeasured
+    t = now_seconds();
+    R.after = integrate_limit_surface(R.mesh, io);
+    R.integrate_seconds += now_seconds() - t;
+    R.after_measured = true;
+  }
+  if (opts.keep != Keep::None && R.after_measured) {
     R.kept_after = kept_value(R.after, opts.keep);
     if (R.status == FairingStatus::Converged && std::abs(R.kept_after - R.kept_before) > opts.keep_tol * std::abs(R.kept_before)) {
       R.status = FairingStatus::MaxIterations;

@@ -73,6 +73,7 @@ struct FairingResult {
   int outer_rounds = 0;
   EnergyTerms quadrature_before, quadrature_after;  // on the solver's fixed quadrature
   LimitIntegrals before, after;                     // subdiv::integrate
+  bool after_measured = false;    // false when interrupted: the run ends without measuring
   double kept_before = 0, kept_after = 0;           // integrate's volume or area
   std::string constraint_method;  // "none", "scaling", "augmented-lagrangian"
   std::string solver_report;      // Ceres' brief report(s)

@@ -127,10 +127,10 @@ void write_report(const OptimizeArgs& a, const FairingOptions& o, const FairingR
   j["iterations"] = R.iterations;
   j["outer_rounds"] = R.outer_rounds;
   j["energies_before"] = integrals_json(R.before);
-  j["energies_after"] = integrals_json(R.after);
+  if (R.after_measured) j["energies_after"] = integrals_json(R.after);
   j["objective_before"] = R.quadrature_before.total;
   j["objective_after"] = R.quadrature_after.total;
-  if (o.keep != Keep::None)
+  if (o.keep != Keep::None && R.after_measured)
     j["kept"] = {{"before", R.kept_before}, {"after", R.kept_after},
                  {"relative_change", (R.kept_after - R.kept_before) / R.kept_before}};
   j["quadrature"] = {{"samples", R.samples},         {"order", o.quadrature.order},
@@ -253,8 +253,12 @@ int run_optimize(OptimizeArgs a) {
                 I.integrals.converged ? "" : "  (integrals not converged: a cone corner or fold?)");
   };
   energy_line("before", R.before);
-  energy_line("after", R.after);
-  if (o.keep != Keep::None)
+  if (R.after_measured)
+    energy_line("after", R.after);
+  else
+    std::printf("after: not measured (interrupted); objective on the solver's quadrature %.12g\n",
+                R.quadrature_after.total);
+  if (o.keep != Keep::None && R.after_measured)
     std::printf("kept %s: %.15g -> %.15g (relative %.2e, %s)\n", keep_name(o.keep), R.kept_before, R.kept_after,
                 (R.kept_after - R.kept_before) / R.kept_before, R.constraint_method.c_str());
   std::printf("%s after %d iterations (%s, %d samples): %s; %.2f s\n", status_name(R.status), R.iterations,

@@ -131,7 +131,9 @@ TEST(CliOptimize, SigtermWritesTheBestIterateAndExitsNonZero) {
   const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ASSERT_TRUE(WIFEXITED(status)) << status;
   EXPECT_EQ(WEXITSTATUS(status), 143);
-  EXPECT_LT(waited, 5.0);
+  // The solve stops at its next iteration and the run ends without the final integrals (20 s
+  // leaves room for the sanitizer build, where an iteration of this cage takes seconds).
+  EXPECT_LT(waited, 20.0);
   ASSERT_TRUE(fs::exists(out));
   EXPECT_EQ(read_mesh(out).n_faces(), 50u);
   for (const auto& e : fs::directory_iterator(d))  // nothing but the output

@@ -144,6 +144,25 @@ TEST(Fairing, WillmoreSphereFromACubeCage) {
   EXPECT_NEAR(R.kept_after, R.kept_before, 1e-9 * R.kept_before);
 }
 
+// Area with the volume kept is not scale invariant: the augmented-Lagrangian path. The
+// isoperimetric optimum is the round sphere; the cage's limit surface gets close to it.
+TEST(Fairing, AreaWithVolumeKeptByAugmentedLagrangian) {
+  const Mesh m = make_box_grid(3);
+  FairingOptions o = options(1, 0);
+  o.keep = Keep::Volume;
+  const FairingResult R = fair(m, std::vector<char>(m.n_vertices(), 0), o);
+  ASSERT_EQ(R.status, FairingStatus::Converged) << R.message;
+  EXPECT_EQ(R.constraint_method, "augmented-lagrangian");
+  const double V = R.kept_after, A = R.after.integrals[Integrand::Area];
+  const double sphere_area = std::cbrt(36 * M_PI * V * V);  // the area of the sphere of volume V
+  std::printf("area with volume kept: volume %.12f vs %.12f (%.1e), area %.6f vs sphere %.6f (%+.4f%%), %d rounds\n",
+              V, R.kept_before, (V - R.kept_before) / R.kept_before, A, sphere_area,
+              100 * (A - sphere_area) / sphere_area, R.outer_rounds);
+  EXPECT_NEAR(V, R.kept_before, 1e-9 * R.kept_before);
+  EXPECT_GE(A, sphere_area * (1 - 1e-9));  // the isoperimetric inequality
+  EXPECT_LE(A, sphere_area * 1.01);
+}
+
 TEST(Fairing, WillmoreTorusBecomesTheCliffordTorus) {
   const Mesh m = make_torus(24, 12, 3, 1);  // R / r = 3
   const FairingResult R = fair(m, std::vector<char>(m.n_vertices(), 0), options(0, 1));
