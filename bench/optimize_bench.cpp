@@ -181,13 +181,14 @@ int timing() {
                 R.after.integrals[Integrand::H2], R.after.integrals[Integrand::H2] / (4 * M_PI) - 1,
                 status_name(R.status));
   }
-  {
-    const Mesh m = make_box_grid(41);  // 10,086 faces
+  for (const bool jitter : {false, true}) {
+    // 10,086 faces: the quad sphere (smooth), and the flat box grid radially jittered by 1%.
+    const Mesh m = jitter ? make_box_grid(41) : make_quad_sphere(41);
     Mesh jittered = m;
     unsigned state = 1;
     for (auto v : jittered.poly.vertices()) {
       state = state * 1664525u + 1013904223u;
-      jittered.poly.point(v) *= 1 + 0.02 * ((state >> 8) / 16777216.0 - 0.5);
+      if (jitter) jittered.poly.point(v) *= 1 + 0.02 * ((state >> 8) / 16777216.0 - 0.5);
     }
     FairingOptions o;
     o.weights.thinplate = 1;
@@ -211,9 +212,9 @@ int timing() {
       E.evaluate(X, &g);
       ev.push_back(now() - t1);
     }
-    std::printf("10,086-face cage (thin plate + fidelity, L-BFGS): %d samples; stencils %.2f s; one iteration %.1f ms "
+    std::printf("10,086-face %s (thin plate + fidelity, L-BFGS): %d samples; stencils %.2f s; one iteration %.1f ms "
                 "(median of %zu); one energy+gradient %.1f ms; %d iterations in %.2f s in all\n",
-                R.samples, R.stencil_seconds, 1e3 * median(step), step.size(), 1e3 * median(ev), R.iterations, total);
+                jitter ? "jittered box grid" : "quad sphere", R.samples, R.stencil_seconds, 1e3 * median(step), step.size(), 1e3 * median(ev), R.iterations, total);
   }
   const std::string spot = std::string(SUBDIV_SHARED_DIR) + "/models/meshes/spot_control_mesh.obj";
   if (std::filesystem::exists(spot)) {
