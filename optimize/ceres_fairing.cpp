@@ -313,6 +313,17 @@ int polish(ceres::Problem& problem, std::vector<Vec3>& X, const std::vector<int>
   return accepted;
 }
 
+// The result of either Ceres solver: the best accepted iterate, and the monitor's verdict
+// (fold, NaN, interrupt) before Ceres' own.
+template <class Summary>
+void finish(const Monitor& monitor, const Summary& summary, std::vector<Vec3>& X, InnerResult& out) {
+  out.iterations = monitor.last_iteration;
+  out.report = summary.BriefReport();
+  X = monitor.best();
+  out.status = monitor.status != FairingStatus::Converged ? monitor.status : status_of(summary.termination_type);
+  out.message = !monitor.message.empty() ? monitor.message : summary.message;
+}
+
 }  // namespace
 
 InnerResult solve_inner(const FairingEnergy& E, const std::vector<char>& fixed, const Penalty& penalty,
@@ -344,11 +355,7 @@ InnerResult solve_inner(const FairingEnergy& E, const std::vector<char>& fixed, 
     o.callbacks.push_back(&monitor);
     ceres::GradientProblemSolver::Summary summary;
     ceres::Solve(o, problem, y.data(), &summary);
-    out.iterations = monitor.last_iteration;
-    out.report = summary.BriefReport();
-    X = monitor.best();
-    out.status = monitor.status != FairingStatus::Converged ? monitor.status : status_of(summary.termination_type);
-    out.message = !monitor.message.empty() ? monitor.message : summary.message;
+    finish(monitor, summary, X, out);
     return out;
   }
   ceres::Problem::Options po;
@@ -399,11 +406,7 @@ InnerResult solve_inner(const FairingEnergy& E, const std::vector<char>& fixed, 
   o.callbacks.push_back(&monitor);
   ceres::Solver::Summary summary;
   ceres::Solve(o, &problem, &summary);
-  out.iterations = monitor.last_iteration;
-  out.report = summary.BriefReport();
-  X = monitor.best();
-  out.status = monitor.status != FairingStatus::Converged ? monitor.status : status_of(summary.termination_type);
-  out.message = !monitor.message.empty() ? monitor.message : summary.message;
+  finish(monitor, summary, X, out);
   if (out.status == FairingStatus::Converged) {
     const int steps = polish(problem, X, free);
     if (steps > 0) out.report += " + " + std::to_string(steps) + " Gauss-Newton polish step(s)";

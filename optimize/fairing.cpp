@@ -1,6 +1,7 @@
 #include "optimize/fairing.h"
 
 #include "optimize/internal/ceres_fairing.h"
+#include "subdiv/topology.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,13 +13,6 @@ namespace subdiv::optimize {
 namespace {
 
 using internal::now_seconds;
-
-std::vector<Vec3> points_of(const Mesh& m) {
-  std::vector<Vec3> X;
-  X.reserve(m.n_vertices());
-  for (auto v : m.poly.vertices()) X.push_back(m.poly.point(v));
-  return X;
-}
 
 void set_points(Mesh& m, const std::vector<Vec3>& X) {
   for (auto v : m.poly.vertices()) m.poly.set_point(v, X[v.idx()]);
@@ -107,7 +101,7 @@ FairingResult fair(const Mesh& mesh, const std::vector<char>& fixed, const Fairi
   QuadratureOptions qo = opts.quadrature;
   qo.curvature = opts.weights.uses_curvature();
   if (opts.keep == Keep::Volume) qo.order = std::max(qo.order, 5);  // P.n dA is a degree-8 polynomial per tile
-  const std::vector<Vec3> X0 = points_of(mesh);
+  const std::vector<Vec3> X0 = mesh_points(mesh);
   std::vector<Vec3> X = X0;
   const long n_fixed = std::count_if(fixed.begin(), fixed.end(), [](char c) { return c != 0; });
   const bool scaling = opts.keep != Keep::None && opts.weights.scale_invariant() && n_fixed == 0;

@@ -57,18 +57,11 @@ struct Builder {
         const LimitSample s = sample_at(p, x0 + side * rule.nodes[i], y0 + side * rule.nodes[j], e);
         const LimitPoint lp = eval.evaluate(s.face, s.u, s.v);
         ++probes;
-        PointJet d = {lp.P,
-                      ldexp3(lp.du, lp.depth - e),
-                      ldexp3(lp.dv, lp.depth - e),
-                      ldexp3(lp.duu, 2 * (lp.depth - e)),
-                      ldexp3(lp.duv, 2 * (lp.depth - e)),
-                      ldexp3(lp.dvv, 2 * (lp.depth - e))};
-        const Densities dn = densities(d, DensityWeights{}, nullptr);
+        const Densities dn = densities(chart_values(lp, e), DensityWeights{}, nullptr);
         sum += rule.weights[i] * rule.weights[j] * (curvature ? dn.thinplate : dn.area);
       }
     return sum;
   }
-  static Vec3 ldexp3(const Vec3& x, int k) { return Vec3(std::ldexp(x[0], k), std::ldexp(x[1], k), std::ldexp(x[2], k)); }
 
   // A tile, split in four while the rule on it and on its quarters differ by more than
   // `budget` (shared out by parameter area), at most `depth` times.

@@ -21,6 +21,12 @@ std::vector<int> face_support(const Mesh& mesh, int face) {
   return out;
 }
 
+StencilValues chart_values(const LimitPoint& p, int chart) {
+  auto scaled = [](const Vec3& x, int k) { return Vec3(std::ldexp(x[0], k), std::ldexp(x[1], k), std::ldexp(x[2], k)); };
+  const int k = p.depth - chart;
+  return {p.P, scaled(p.du, k), scaled(p.dv, k), scaled(p.duu, 2 * k), scaled(p.duv, 2 * k), scaled(p.dvv, 2 * k)};
+}
+
 StencilValues LimitStencilTable::apply(int s, const Vec3* points) const {
   StencilValues out;
   out.fill(Vec3(0, 0, 0));
@@ -138,20 +144,15 @@ LimitStencilTable build_limit_stencils(const Mesh& mesh, const std::vector<Limit
       for (int i = 0; i < n; ++i) {
         const int s = order[runs[r] + i];
         const LimitPoint& p = lp[i];
-        const int e = samples[s].chart;
         if (p.at_ev) T.at_ev_[s] = 1;
+        const StencilValues cv = chart_values(p, samples[s].chart);
         for (int j = 0; j < m; ++j) {
           const int c = colour[sup[j]];
           if (c / 3 != k) continue;
           const int x = c % 3;
           StencilWeights& w = T.weights_[T.weight_offsets_[s] + j];
-          w[0] = p.P[x];
-          if (p.at_ev) continue;
-          w[1] = std::ldexp(p.du[x], p.depth - e);
-          w[2] = std::ldexp(p.dv[x], p.depth - e);
-          w[3] = std::ldexp(p.duu[x], 2 * (p.depth - e));
-          w[4] = std::ldexp(p.duv[x], 2 * (p.depth - e));
-          w[5] = std::ldexp(p.dvv[x], 2 * (p.depth - e));
+          // At an EV only the position is defined: the derivative weights stay zero.
+          for (int part = 0; part < (p.at_ev ? 1 : kStencilParts); ++part) w[part] = cv[part][x];
         }
       }
     });

@@ -83,6 +83,11 @@ class LimitStencilTable {
   BuildStats stats_;
 };
 
+//! P and the derivatives of an evaluated point in the chart with exponent `chart` (D1 * 2^-chart,
+//! D2 * 4^-chart, from the always-representable sub-tile derivatives), StencilPart order. What
+//! stencil weights of that chart reproduce.
+StencilValues chart_values(const LimitPoint& p, int chart);
+
 //! The control vertices the limit over `face` depends on: the vertices of every face (holes
 //! included) that shares a vertex with it, sorted by index.
 std::vector<int> face_support(const Mesh& mesh, int face);
