@@ -1,0 +1,422 @@
+#include "subdiv/integrals/integrate.h"
+
+#include "subdiv/eval/differential.h"
+#include "subdiv/eval/limit_eval.h"
+#include "subdiv/eval/internal/sector_eigen.h"
+#include "subdiv/eval/internal/stam_eigen.h"
+#include "subdiv/refine/topology.h"
+
+#include <Eigen/Eigenvalues>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+
+namespace subdiv {
+
+QuadratureRule gauss_legendre(int n) {
+  if (n < 1) throw std::invalid_argument("gauss_legendre: order must be >= 1");
+  // Golub-Welsch: the nodes are the eigenvalues of the symmetric Jacobi matrix of the
+  // Legendre recurrence; each is then polished by Newton on P_n, and the weight taken as
+  // 2 / ((1 - x^2) P_n'(x)^2), which is more accurate than the eigenvector formula.
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(n, n);
+  for (int k = 1; k < n; ++k) J(k, k - 1) = J(k - 1, k) = k / std::sqrt(4.0 * k * k - 1.0);
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(J, Eigen::EigenvaluesOnly);
+  QuadratureRule rule;
+  for (int i = 0; i < n; ++i) {
+    double x = es.eigenvalues()(i), dp = 1;
+    for (int it = 0; it < 3; ++it) {
+      double p0 = 1, p1 = x;  // P_0, P_1
+      for (int k = 2; k <= n; ++k) {
+        double p2 = ((2 * k - 1) * x * p1 - (k - 1) * p0) / k;
+        p0 = p1;
+        p1 = p2;
+      }
+      dp = n * (x * p1 - p0) / (x * x - 1);  // P_n'(x)
+      x -= p1 / dp;
+    }
+    rule.nodes.push_back(0.5 * (x + 1));
+    rule.weights.push_back(1.0 / ((1 - x * x) * dp * dp));  // 2/(...) halved for [0,1]
+  }
+  return rule;
+}
+
+const char* integrand_name(Integrand i) {
+  switch (i) {
+    case Integrand::Area: return "area";
+    case Integrand::Volume: return "volume";
+    case Integrand::K: return "K";
+    case Integrand::H: return "H";
+    case Integrand::H2: return "H2";
+    case Integrand::ThinPlate: return "k1^2+k2^2";
+  }
+  return "?";
+}
+
+namespace {
+
+constexpr int kOrders[] = {4, 6, 8, 12, 16, 20, 24, 32};
+
+// Absolute resolution of patch parameters near an EV: a few ulps of numbers in [1, 4)
+// (n-gon sub-faces map to face coordinates up to about 3, at half scale).
+constexpr double kParamResolution = 16 * std::numeric_limits<double>::epsilon();
+
+struct Accum {
+  IntegralValues value{}, error{};
+  long evaluations = 0;
+  int deepest_ring = 0;
+  bool converged = true;
+  void add(const IntegralValues& v, const IntegralValues& e) {
+    for (int i = 0; i < kIntegrandCount; ++i) value[i] += v[i], error[i] += e[i];
+  }
+};
+
+// Integrands times the area element |Du x Dv| of the patch parameter, at one point.
+IntegralValues integrands(const LimitPoint& lp) {
+  const Differential d = differential(lp);
+  // |du x dv| * 4^depth, with du, dv scaled by a power of two first (no under/overflow).
+  const double m1 = std::max({std::abs(lp.du[0]), std::abs(lp.du[1]), std::abs(lp.du[2]),
+                              std::abs(lp.dv[0]), std::abs(lp.dv[1]), std::abs(lp.dv[2])});
+  IntegralValues f{};
+  if (!(m1 > 0) || d.degenerate || d.undefined_at_ev) return f;  // measure zero
+  const int e1 = std::ilogb(m1);
+  const Vec3 a = lp.du * std::ldexp(1.0, -e1), b = lp.dv * std::ldexp(1.0, -e1);
+  const double jac = std::ldexp(OpenMesh::cross(a, b).norm(), 2 * (e1 + lp.depth));
+  f[static_cast<int>(Integrand::Area)] = jac;
+  f[static_cast<int>(Integrand::Volume)] = OpenMesh::dot(lp.P, d.normal) * jac / 3;
+  f[static_cast<int>(Integrand::K)] = d.K * jac;
+  f[static_cast<int>(Integrand::H)] = d.H * jac;
+  f[static_cast<int>(Integrand::H2)] = d.H * d.H * jac;
+  f[static_cast<int>(Integrand::ThinPlate)] = (d.k1 * d.k1 + d.k2 * d.k2) * jac;
+  return f;
+}
+
+IntegralValues scaled(const IntegralValues& v, double f) {
+  IntegralValues out;
+  for (int i = 0; i < kIntegrandCount; ++i) out[i] = v[i] * f;
+  return out;
+}
+
+class PatchIntegrator {
+ public:
+  PatchIntegrator(const PatchSurface& s, const IntegrateOptions& o, const std::vector<QuadratureRule>& rules)
+      : surface_(s), opts_(o), rules_(rules) {}
+
+  // Tensor Gauss rule on [u0, u0+s] x [v0, v0+s]; `absval` receives int |f|.
+  IntegralValues quad(int patch, double u0, double v0, double s, const QuadratureRule& r,
+                      IntegralValues& absval, Accum& acc) const {
+    IntegralValues sum{};
+    absval = {};
+    const size_t n = r.nodes.size();
+    for (size_t i = 0; i < n; ++i) {
+      for (size_t j = 0; j < n; ++j) {
+        const double w = r.weights[i] * r.weights[j] * s * s;
+        IntegralValues f = integrands(surface_.evaluate(patch, u0 + s * r.nodes[i], v0 + s * r.nodes[j]));
+        for (int k = 0; k < kIntegrandCount; ++k) sum[k] += w * f[k], absval[k] += w * std::abs(f[k]);
+      }
+    }
+    acc.evaluations += static_cast<long>(n * n);
+    return sum;
+  }
+
+  // p-adaptive, then h-adaptive integration of a square with no EV on it. `near_ev`: the
+  // square is a ring tile (or part of one) next to an EV; see kParamResolution.
+  void regular_square(int patch, double u0, double v0, double s, const IntegralValues& budget, int split,
+                      Accum& acc, bool near_ev = false) const {
+    // Parameter rounding: the quadrature nodes are only placed to within kParamResolution
+    // (absolute, in patch coordinates), i.e. to a relative kParamResolution / s of the
+    // square, and the integrand is off by about that much relative to int |f|. Near an EV
+    // at a patch corner other than (0,0) (or an n-gon centre, at face coordinates 0.5,
+    // 1, 1.5, ...) the nodes are 1 - delta, and deep rings have s ~ 1e-7: the orders then
+    // disagree by ~1e-9 relative however often the square is split. Such differences are
+    // rounding, not quadrature error: accept them (and count them in the error).
+    const double noise = near_ev ? kParamResolution / s : 0.0;
+    IntegralValues absval, prev = quad(patch, u0, v0, s, rules_[0], absval, acc);
+    for (size_t k = 1; k < rules_.size(); ++k) {
+      IntegralValues cur = quad(patch, u0, v0, s, rules_[k], absval, acc), err;
+      bool finite = true;
+      for (double x : cur) finite = finite && std::isfinite(x);
+      if (!finite) {  // non-integrable or broken input: refining would not help
+        acc.add(cur, cur);
+        acc.converged = false;
+        return;
+      }
+      bool ok = true;
+      for (int i = 0; i < kIntegrandCount; ++i) {
+        err[i] = std::abs(cur[i] - prev[i]);
+        // Rounding floor: differences at the level of eps * int |f| are noise.
+        ok = ok && err[i] <= std::max({budget[i], 1e-14 * absval[i], noise * absval[i]});
+      }
+      if (ok) {
+        acc.add(cur, err);
+        return;
+      }
+      if (static_cast<int>(k) + 1 == static_cast<int>(rules_.size()) && split >= opts_.max_split) {
+        acc.add(cur, err);
+        acc.converged = false;
+        return;
+      }
+      prev = cur;
+    }
+    const double h = s / 2;
+    const IntegralValues child = scaled(budget, 0.25);
+    for (int q = 0; q < 4; ++q)
+      regular_square(patch, u0 + h * (q & 1), v0 + h * (q >> 1), h, child, split + 1, acc, near_ev);
+  }
+
+  // A square with the EV at its corner `corner` (0: (u0,v0), 1: (u0+s,v0), 2: (u0+s,v0+s),
+  // 3: (u0,v0+s)): Stam's rings plus the geometric tail.
+  void ev_square(int patch, double u0, double v0, double s, const EvCorner& ev, int corner,
+                 const IntegralValues& budget, Accum& acc) const {
+    const bool flip_u = corner == 1 || corner == 2, flip_v = corner == 2 || corner == 3;
+    const double lam = ev.lambda, mu = ev.mu;
+    const double r0 = lam * lam, r1 = std::max(mu, r0), r2 = std::max({mu * mu / r0, mu, r0});
+    IntegralValues ratio;
+    for (int i = 0; i < kIntegrandCount; ++i) {
+      auto which = static_cast<Integrand>(i);
+      double r = which == Integrand::Area || which == Integrand::Volume ? r0 : which == Integrand::H ? r1 : r2;
+      ratio[i] = std::clamp(r, 0.0, 0.9999);
+    }
+    IntegralValues total_abs{}, previous{}, before{};
+    for (int n = 1; n <= opts_.max_ring_depth; ++n) {
+      const double h = std::ldexp(s, -n);
+      Accum ring;
+      // Tiles of [0,2h]^2 minus [0,h]^2 in coordinates with the EV at the origin.
+      const double tiles[3][2] = {{h, 0}, {h, h}, {0, h}};
+      for (const auto& t : tiles) {
+        const double tu = flip_u ? u0 + s - t[0] - h : u0 + t[0];
+        const double tv = flip_v ? v0 + s - t[1] - h : v0 + t[1];
+        // Half the budget for the rings (ring n gets 2^-n of it), half for the tail.
+        regular_square(patch, tu, tv, h, scaled(budget, std::ldexp(1.0, -n - 1) / 3), 0, ring, true);
+      }
+      acc.evaluations += ring.evaluations;
+      acc.converged = acc.converged && ring.converged;
+      acc.add(ring.value, ring.error);
+      acc.deepest_ring = std::max(acc.deepest_ring, n);
+      bool finite = true;
+      for (double x : ring.value) finite = finite && std::isfinite(x);
+      if (!finite) {
+        acc.converged = false;
+        return;
+      }
+      // Tail sum_{m>n} c_m = c_n r/(1-r) for a geometric sequence. Its error: the tail
+      // itself, or, once the measured ratios c_n/c_(n-1) of the last two rings agree with
+      // r, the difference between the tails from the measured and the eigenvalue ratio.
+      bool done = n >= 3;
+      IntegralValues tail, tail_err;
+      for (int i = 0; i < kIntegrandCount; ++i) {
+        const double c = ring.value[i], r = ratio[i];
+        total_abs[i] += std::abs(c);
+        tail[i] = c * r / (1 - r);
+        tail_err[i] = std::abs(tail[i]);
+        if (n >= 4 && previous[i] != 0 && before[i] != 0) {
+          double worst = 0;
+          for (double rho : {c / previous[i], previous[i] / before[i]})
+            worst = std::max(worst, rho < 1 ? std::abs(c * (rho / (1 - rho) - r / (1 - r))) : INFINITY);
+          tail_err[i] = std::min(tail_err[i], worst);
+        }
+        done = done && tail_err[i] <= std::max(budget[i] / 2, 1e-15 * total_abs[i]);
+      }
+      if (done || n == opts_.max_ring_depth) {
+        acc.add(tail, tail_err);
+        if (!done) acc.converged = false;
+        return;
+      }
+      before = previous;
+      previous = ring.value;
+    }
+  }
+
+  void patch(int p, const IntegralValues& budget, Accum& acc) const {
+    std::array<EvCorner, 4> corners{};
+    if (surface_.corners) corners = surface_.corners(p);
+    bool any_ev = false;
+    for (const auto& c : corners) any_ev = any_ev || c.is_ev;
+    if (!any_ev) {
+      regular_square(p, 0, 0, 1, budget, 0, acc);
+      return;
+    }
+    // Quadrants, each holding at most one EV corner.
+    const double quad_origin[4][2] = {{0, 0}, {0.5, 0}, {0.5, 0.5}, {0, 0.5}};
+    for (int c = 0; c < 4; ++c) {
+      if (corners[c].is_ev)
+        ev_square(p, quad_origin[c][0], quad_origin[c][1], 0.5, corners[c], c, scaled(budget, 0.25), acc);
+      else
+        regular_square(p, quad_origin[c][0], quad_origin[c][1], 0.5, scaled(budget, 0.25), 1, acc);
+    }
+  }
+
+ private:
+  const PatchSurface& surface_;
+  const IntegrateOptions& opts_;
+  const std::vector<QuadratureRule>& rules_;
+};
+
+}  // namespace
+
+SurfaceIntegrals integrate_surface(const PatchSurface& surface, const IntegrateOptions& opts) {
+  if (!(opts.tol > 0)) throw std::invalid_argument("integrate: tolerance must be > 0");
+  std::vector<QuadratureRule> rules;
+  for (int n : kOrders)
+    if (n <= std::max(opts.max_order, kOrders[1])) rules.push_back(gauss_legendre(n));
+  const int np = surface.n_patches;
+  std::vector<Accum> per_patch(static_cast<size_t>(std::max(np, 0)));
+  PatchIntegrator integrator(surface, opts, rules);
+  // Scale of each integral, max(1, int |f| dA), from a coarse pass (order 4 per patch);
+  // each patch gets an equal share of tol * scale.
+  std::vector<IntegralValues> coarse(static_cast<size_t>(std::max(np, 0)));
+  auto coarse_body = [&](int p) {
+    Accum ignored;
+    integrator.quad(p, 0, 0, 1, rules[0], coarse[p], ignored);
+  };
+  if (opts.parallel)
+    tbb::parallel_for(0, np, coarse_body);
+  else
+    for (int p = 0; p < np; ++p) coarse_body(p);
+  IntegralValues budget;
+  for (int i = 0; i < kIntegrandCount; ++i) {
+    double scale = 0;
+    for (const auto& c : coarse) scale += c[i];
+    budget[i] = opts.tol * std::max(1.0, scale) / std::max(np, 1);
+  }
+  auto body = [&](int p) { integrator.patch(p, budget, per_patch[p]); };
+  if (opts.parallel)
+    tbb::parallel_for(0, np, body);
+  else
+    for (int p = 0; p < np; ++p) body(p);
+  SurfaceIntegrals out;
+  for (const Accum& a : per_patch) {  // fixed order: deterministic sums
+    for (int i = 0; i < kIntegrandCount; ++i) out.value[i] += a.value[i], out.error[i] += a.error[i];
+    out.evaluations += a.evaluations;
+    out.deepest_ring = std::max(out.deepest_ring, a.deepest_ring);
+    out.converged = out.converged && a.converged;
+  }
+  return out;
+}
+
+int euler_characteristic(const Mesh& mesh) {
+  const PolyMesh& m = mesh.poly;
+  auto is_hole = [&](PolyMesh::FaceHandle f) {
+    return f.is_valid() && f.idx() < static_cast<int>(mesh.face_hole.size()) && mesh.face_hole[f.idx()];
+  };
+  long faces = 0, edges = 0, vertices = 0;
+  for (auto f : m.faces()) faces += !is_hole(f);
+  for (auto e : m.edges()) {
+    auto f0 = m.face_handle(m.halfedge_handle(e, 0)), f1 = m.face_handle(m.halfedge_handle(e, 1));
+    edges += (f0.is_valid() && !is_hole(f0)) || (f1.is_valid() && !is_hole(f1));
+  }
+  for (auto v : m.vertices()) {
+    bool used = false;
+    for (auto f : m.vf_range(v)) used = used || !is_hole(f);
+    vertices += used;
+  }
+  return static_cast<int>(vertices - edges + faces);
+}
+
+bool is_closed(const Mesh& mesh) {
+  const PolyMesh& m = mesh.poly;
+  if (m.n_faces() == 0) return false;
+  for (auto f : m.faces())
+    if (f.idx() < static_cast<int>(mesh.face_hole.size()) && mesh.face_hole[f.idx()]) return false;
+  for (auto e : m.edges())
+    if (m.is_boundary(e)) return false;
+  return true;
+}
+
+std::vector<LimitPatch> limit_patches(const Mesh& mesh, const LimitEvaluator& eval) {
+  SchemeOptions scheme;
+  const Level level = level_from_mesh(mesh, &scheme);
+  VertexFaces vf;
+  vf.build(level);
+  // Smooth interior vertices: valence != 4 makes them EVs.
+  std::vector<char> smooth_interior(static_cast<size_t>(level.n_vertices), 1);
+  for (int e = 0; e < level.n_edges(); ++e)
+    if (level.edge_n_faces[e] != 2 || is_sharp(level.edge_sharp(e)))
+      smooth_interior[level.edge_verts[2 * e]] = smooth_interior[level.edge_verts[2 * e + 1]] = 0;
+  for (int v = 0; v < level.n_vertices; ++v)
+    if (is_sharp(level.vertex_sharp(v))) smooth_interior[v] = 0;
+  auto ev_corner = [&](int valence, bool smooth) {
+    EvCorner c;
+    if (!smooth || valence == 4 || valence < 3) return c;
+    const StamEigen& e = stam_eigen(valence);
+    c.is_ev = true;
+    c.lambda = e.lambda;
+    c.mu = e.mu;
+    return c;
+  };
+  // Corner k of face f: Stam's eigenvalues at smooth interior vertices; elsewhere (faces
+  // evaluated by iteration: boundaries, creases, darts, valence 2) the sector's own
+  // eigenvalues where it is irregular, and conservative ratios while semi-sharp tags decay.
+  auto corner_of_face = [&](int f, int k) {
+    const int v = level.face_verts[level.face_begin(f) + k];
+    const int valence = level.vertex_n_edges[v];
+    if (smooth_interior[v] && valence >= 3) return ev_corner(valence, true);
+    EvCorner c;
+    if (eval.face_method(f) != FaceMethod::Iterated) return c;
+    double lambda = 0.5, mu = 0.25;
+    const CornerKind kind = classify_corner(level, vf, scheme, f, k, lambda, mu);
+    if (kind == CornerKind::Regular) return c;
+    c.is_ev = true;
+    if (kind == CornerKind::Irregular) {
+      c.lambda = lambda;
+      c.mu = mu;
+    }
+    return c;
+  };
+  std::vector<LimitPatch> patches;
+  for (int f = 0; f < level.n_faces(); ++f) {
+    if (level.is_hole(f) || eval.face_method(f) == FaceMethod::Hole) continue;
+    const int n = level.face_size(f);
+    if (n == 4) {
+      LimitPatch p{f, -1, 0, 0, {}};
+      for (int c = 0; c < 4; ++c) p.corners[c] = corner_of_face(f, c);
+      patches.push_back(p);
+      continue;
+    }
+    // n-gon: sub-face k has corner 0 at vertex k and corner 2 at the face centre, an EV of
+    // valence n (Ptex / Bfr QUAD_SUBFACES), udim = 1 + isqrt(n - 1) sub-faces per row.
+    const int udim = 1 + static_cast<int>(std::sqrt(static_cast<double>(n - 1)) + 1e-9);
+    for (int k = 0; k < n; ++k) {
+      LimitPatch p{f, k, static_cast<double>(k % udim), static_cast<double>(k / udim), {}};
+      p.corners[0] = corner_of_face(f, k);
+      p.corners[2] = ev_corner(n, true);
+      patches.push_back(p);
+    }
+  }
+  return patches;
+}
+
+PatchSurface limit_patch_surface(const Mesh& mesh, const LimitEvaluator& eval) {
+  auto patches = std::make_shared<std::vector<LimitPatch>>(limit_patches(mesh, eval));
+  PatchSurface s;
+  s.n_patches = static_cast<int>(patches->size());
+  s.evaluate = [patches, &eval](int i, double u, double v) {
+    const LimitPatch& p = (*patches)[i];
+    if (p.sub < 0) return eval.evaluate(p.face, u, v);
+    // Sub-face parameter (u, v) in [0,1]^2 is half the face's: D' = D/2, so depth - 1.
+    LimitPoint lp = eval.evaluate(p.face, p.u0 + 0.5 * u, p.v0 + 0.5 * v);
+    lp.Du *= 0.5, lp.Dv *= 0.5, lp.Duu *= 0.25, lp.Duv *= 0.25, lp.Dvv *= 0.25;
+    lp.depth -= 1;
+    return lp;
+  };
+  s.corners = [patches](int i) { return (*patches)[i].corners; };
+  return s;
+}
+
+LimitIntegrals integrate_limit_surface(const Mesh& mesh, const IntegrateOptions& opts) {
+  LimitEvaluator eval(mesh);
+  LimitIntegrals out;
+  out.integrals = integrate_surface(limit_patch_surface(mesh, eval), opts);
+  out.euler_characteristic = euler_characteristic(mesh);
+  out.closed = is_closed(mesh);
+  for (int f = 0; f < eval.n_faces(); ++f)
+    if (eval.face_method(f) != FaceMethod::Hole && !eval.face_is_exact(f)) out.exact = false;
+  out.gauss_bonnet_residual = out.closed ? std::abs(out.integrals[Integrand::K] - 2 * M_PI * out.euler_characteristic)
+                                         : std::numeric_limits<double>::quiet_NaN();
+  return out;
+}
+
+}  // namespace subdiv

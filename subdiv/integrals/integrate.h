@@ -1,0 +1,113 @@
+// integrate: integrals over the limit surface (area, enclosed volume, total Gaussian and
+// mean curvature, Willmore energy int H^2, thin-plate energy int k1^2 + k2^2).
+//
+// Quadrature: tensor Gauss-Legendre on each patch, p-adaptive (successive orders are
+// compared) and h-adaptive (a patch whose orders do not agree is split in four). Around an
+// extraordinary vertex the integrands are singular (but integrable); there the patch is cut
+// into Stam's rings (J. Stam, "Exact Evaluation of Catmull-Clark Subdivision Surfaces at
+// Arbitrary Parameter Values", SIGGRAPH 1998): the three tiles of [0,2^-n+1]^2 minus
+// [0,2^-n]^2, n = 1, 2, ..., each a polynomial patch integrated as above. Ring contributions
+// decay geometrically with a ratio given by the eigenvalues of the subdivision matrix: with
+// lambda the subdominant eigenvalue and mu the next one, curvature grows like
+// (mu/lambda^2)^n and area shrinks like lambda^2n, so an integrand with curvature^p decays
+// like r_p = lambda^2 (mu/lambda^2)^p (we take the largest of the rates lambda^2, mu,
+// mu^2/lambda^2 that the product terms give). The tail after ring n is summed as the
+// geometric series c_n r/(1-r) and added; rings are added until its error (the tail itself,
+// or, once the measured ratios c_n/c_(n-1) agree with r, the difference between the tails
+// from the measured and the eigenvalue ratio) is below the tolerance. A ring tile next to
+// an EV away from the parameter origin has nodes 1 - delta, placed only to an ulp of 1: order
+// differences below that relative resolution count as converged (and go into the error).
+#pragma once
+
+#include "mesh/mesh.h"
+#include "subdiv/eval/limit_point.h"
+
+#include <array>
+#include <functional>
+#include <vector>
+
+namespace subdiv {
+
+// Gauss-Legendre rule with n points on [0, 1] (Golub-Welsch: eigenvalues of the Jacobi
+// matrix). Exact for polynomials of degree 2n - 1.
+struct QuadratureRule {
+  std::vector<double> nodes, weights;
+};
+QuadratureRule gauss_legendre(int n);
+
+// The integrated quantities, in a fixed order.
+enum class Integrand { Area, Volume, K, H, H2, ThinPlate };
+inline constexpr int kIntegrandCount = 6;
+using IntegralValues = std::array<double, kIntegrandCount>;
+const char* integrand_name(Integrand i);  // "area", "volume", "K", "H", "H2", "k1^2+k2^2"
+
+// An extraordinary corner of a patch: its eigenvalues set the rings' decay ratios.
+struct EvCorner {
+  bool is_ev = false;
+  double lambda = 0.5;  // subdominant eigenvalue
+  double mu = 0.25;     // largest eigenvalue after lambda (its own, not lambda^2)
+};
+
+// A surface given as patches over [0,1]^2. Corner c of a patch sits at (0,0), (1,0),
+// (1,1), (0,1) for c = 0..3. `evaluate` must be thread-safe.
+struct PatchSurface {
+  int n_patches = 0;
+  std::function<LimitPoint(int patch, double u, double v)> evaluate;
+  std::function<std::array<EvCorner, 4>(int patch)> corners;  // empty: no EV anywhere
+};
+
+struct IntegrateOptions {
+  // Target error of each integral, relative to max(1, int |f| dA) (|f| the integrand,
+  // estimated by a coarse pass): absolute for small integrals, relative for large ones.
+  double tol = 1e-8;
+  int max_order = 24;       // largest Gauss order tried before splitting a patch
+  int max_split = 5;        // h-refinement depth limit of a (sub)patch
+  int max_ring_depth = 400; // ring limit around an EV
+  bool parallel = true;     // patches in parallel (TBB)
+};
+
+struct SurfaceIntegrals {
+  IntegralValues value{};      // by Integrand
+  IntegralValues error{};      // estimated absolute error (order differences + tails)
+  long evaluations = 0;        // limit-surface evaluations used
+  int deepest_ring = 0;        // largest ring depth n used around an EV
+  bool converged = true;       // every patch met its tolerance share
+  double operator[](Integrand i) const { return value[static_cast<int>(i)]; }
+};
+
+// Integrate over a patch surface. Volume is (1/3) int P.n dA (meaningful when closed).
+SurfaceIntegrals integrate_surface(const PatchSurface& surface, const IntegrateOptions& opts = {});
+
+// Topology of the control mesh (hole faces removed): V - E + F, and whether it is closed
+// (no boundary edges, no holes), so that volume and Gauss-Bonnet apply.
+int euler_characteristic(const Mesh& mesh);
+bool is_closed(const Mesh& mesh);
+
+class LimitEvaluator;
+
+// One patch of the limit surface over [0,1]^2: a quad face (sub = -1) or quad sub-face `sub`
+// of an n-gon, whose patch parameter (u, v) is face parameter (u0 + u/2, v0 + v/2).
+struct LimitPatch {
+  int face = 0, sub = -1;
+  double u0 = 0, v0 = 0;
+  std::array<EvCorner, 4> corners{};
+};
+// The patches of limit_patch_surface() below, with their EV corners.
+std::vector<LimitPatch> limit_patches(const Mesh& mesh, const LimitEvaluator& eval);
+
+// The limit surface of a mesh as patches: one per quad face, n per n-gon (its quad
+// sub-faces in Bfr's layout, see limit_eval.h); hole faces are left out. EV corners come
+// from the topology (interior smooth vertices of valence != 4, n-gon centres) with the
+// eigenvalues of subdiv/eval/internal/stam_eigen.h. `eval` must outlive the returned surface.
+PatchSurface limit_patch_surface(const Mesh& mesh, const LimitEvaluator& eval);
+
+struct LimitIntegrals {
+  SurfaceIntegrals integrals;
+  int euler_characteristic = 0;
+  bool closed = false;               // volume and Gauss-Bonnet apply
+  bool exact = true;                 // every face evaluated exactly (else see limit_eval.h)
+  double gauss_bonnet_residual = 0;  // |int K dA - 2 pi chi|; NaN when not closed
+};
+LimitIntegrals integrate_limit_surface(const Mesh& mesh, const IntegrateOptions& opts = {});
+
+}  // namespace subdiv
