@@ -16,11 +16,11 @@
 // then /usr/bin/python3 bench/plot_accuracy.py (see docs/ACCURACY.md).
 #include "mesh/primitives.h"
 #include "mesh/mesh_io.h"
-#include "subdiv/differential.h"
-#include "subdiv/limit_eval.h"
-#include "subdiv/refine.h"
-#include "subdiv/stam_eigen.h"
-#include "subdiv/topology.h"
+#include "subdiv/eval/differential.h"
+#include "subdiv/eval/limit_eval.h"
+#include "subdiv/refine/refine.h"
+#include "subdiv/eval/internal/stam_eigen.h"
+#include "subdiv/refine/topology.h"
 
 #include <benchmark/benchmark.h>
 #include <opensubdiv/bfr/refinerSurfaceFactory.h>

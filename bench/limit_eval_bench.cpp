@@ -1,4 +1,4 @@
-// Exact limit evaluation (subdiv/limit_eval.h) against OpenSubdiv Bfr in the same process:
+// Exact limit evaluation (subdiv/eval/limit_eval.h) against OpenSubdiv Bfr in the same process:
 // 1,000,000 random (face, u, v) samples sorted by face, position + first + second
 // derivatives, on a 384- and a 24,576-face quad sphere (cube faces split 8x8 / 64x64 and
 // projected to the sphere: valence-3 EVs at the 8 corners) and on Spot. Also the setup
@@ -9,7 +9,7 @@
 //   build/bench/limit_eval_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include "mesh/mesh_io.h"
 #include "mesh/primitives.h"
-#include "subdiv/limit_eval.h"
+#include "subdiv/eval/limit_eval.h"
 #include "tests/subdiv/far_refiner.h"  // the tests' Far builder (header only: mesh + OpenSubdiv)
 
 #include <opensubdiv/bfr/refinerSurfaceFactory.h>

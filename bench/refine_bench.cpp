@@ -1,4 +1,4 @@
-// Uniform Catmull-Clark refinement: our CSR engine (subdiv/refine.h) against OpenSubdiv Far
+// Uniform Catmull-Clark refinement: our CSR engine (subdiv/refine/refine.h) against OpenSubdiv Far
 // (TopologyRefinerFactory + RefineUniform + PrimvarRefinerReal<double>::Interpolate) and
 // OpenMesh's CatmullClarkT, single-threaded, in the same run.
 //
@@ -12,7 +12,7 @@
 //   build/bench/refine_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true [--cold]
 #include "mesh/mesh.h"
 #include "mesh/mesh_io.h"
-#include "subdiv/refine.h"
+#include "subdiv/refine/refine.h"
 
 #include <OpenMesh/Tools/Subdivider/Uniform/CatmullClarkT.hh>
 #include <benchmark/benchmark.h>

@@ -1,4 +1,4 @@
-// Limit-surface tessellation (subdiv/tessellate.h).
+// Limit-surface tessellation (subdiv/tessellate/tessellate.h).
 //
 //   tessellate_bench --sweep=OUT.csv   "no more than the scene needs": triangles against the
 //       measured maximum deviation for uniform grids and adaptive tolerances 1e-2 .. 1e-5
@@ -10,8 +10,8 @@
 //       all cores; vertices/s as a counter.
 #include "mesh/mesh_io.h"
 #include "mesh/primitives.h"
-#include "subdiv/limit_eval.h"
-#include "subdiv/tessellate.h"
+#include "subdiv/eval/limit_eval.h"
+#include "subdiv/tessellate/tessellate.h"
 
 #include <benchmark/benchmark.h>
 

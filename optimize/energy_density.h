@@ -16,7 +16,7 @@
 // with A the shape operator in an orthonormal tangent frame (|A|_F^2 = k1^2 + k2^2).
 #pragma once
 
-#include "subdiv/limit_stencil.h"
+#include "subdiv/eval/limit_stencil.h"
 
 namespace subdiv::optimize {
 

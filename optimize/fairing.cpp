@@ -1,7 +1,7 @@
 #include "optimize/fairing.h"
 
 #include "optimize/internal/ceres_fairing.h"
-#include "subdiv/topology.h"
+#include "subdiv/refine/topology.h"
 
 #include <algorithm>
 #include <cmath>

@@ -19,7 +19,7 @@
 
 #include "mesh/mesh.h"
 #include "optimize/fairing_energy.h"
-#include "subdiv/integrate.h"
+#include "subdiv/integrals/integrate.h"
 
 #include <atomic>
 #include <functional>

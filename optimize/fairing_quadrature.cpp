@@ -1,8 +1,8 @@
 #include "optimize/fairing_quadrature.h"
 
 #include "optimize/energy_density.h"
-#include "subdiv/integrate.h"
-#include "subdiv/limit_eval.h"
+#include "subdiv/integrals/integrate.h"
+#include "subdiv/eval/limit_eval.h"
 
 #include <algorithm>
 #include <chrono>

@@ -18,7 +18,7 @@
 #pragma once
 
 #include "mesh/mesh.h"
-#include "subdiv/limit_stencil.h"
+#include "subdiv/eval/limit_stencil.h"
 
 #include <vector>
 

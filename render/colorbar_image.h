@@ -4,7 +4,7 @@
 #pragma once
 
 #include "render/colormap_tables.h"
-#include "subdiv/curvature_field.h"
+#include "subdiv/tessellate/curvature_field.h"
 
 #include <cstdint>
 #include <string>

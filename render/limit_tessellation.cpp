@@ -1,7 +1,7 @@
 #include "render/limit_tessellation.h"
 
-#include "subdiv/limit_eval.h"
-#include "subdiv/tessellate.h"
+#include "subdiv/eval/limit_eval.h"
+#include "subdiv/tessellate/tessellate.h"
 
 #include <algorithm>
 #include <cctype>

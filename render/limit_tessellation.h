@@ -1,5 +1,5 @@
 // limit_tessellation: the exact limit surface as render draws it, built by
-// subdiv::tessellate (subdiv/tessellate.h): Uniform (N x N per base face / n-gon sub-face)
+// subdiv::tessellate (subdiv/tessellate/tessellate.h): Uniform (N x N per base face / n-gon sub-face)
 // or Adaptive (to a tolerance), exact normals and, optionally, one curvature field per vertex.
 //
 // One tessellate() call in TessPrimitive::Quads: its polygons (regular cells as quads,

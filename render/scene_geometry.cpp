@@ -1,6 +1,6 @@
 #include "render/scene_geometry.h"
 
-#include "subdiv/refine.h"
+#include "subdiv/refine/refine.h"
 
 #include <algorithm>
 

@@ -17,7 +17,7 @@ struct SceneOptions {
   bool curvature = false;   // exact limit tessellation with a curvature field instead
   CurvatureField field = CurvatureField::Mean;
   int grid = 0;             // curvature: samples per face edge (0: max(8, 2^level))
-  // > 0: adaptive limit tessellation (subdiv/tessellate.h) to this deviation, relative to
+  // > 0: adaptive limit tessellation (subdiv/tessellate/tessellate.h) to this deviation, relative to
   // the control bounding-box diagonal, instead of `level`; normals and curvature exact.
   double tolerance = 0.0;
 };

@@ -7,9 +7,9 @@
 #include "apps/cli/point_flags.h"
 #include "mesh/mesh_io.h"
 #include "render/colorbar_image.h"
-#include "subdiv/curvature_field.h"
-#include "subdiv/limit_eval.h"
-#include "subdiv/tessellate.h"
+#include "subdiv/tessellate/curvature_field.h"
+#include "subdiv/eval/limit_eval.h"
+#include "subdiv/tessellate/tessellate.h"
 
 #include <nlohmann/json.hpp>
 

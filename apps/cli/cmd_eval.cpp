@@ -1,7 +1,7 @@
 // `subdiv eval IN (--at SAMPLES.csv | --grid N) -o OUT.csv`: exact limit-surface evaluation
-// (subdiv/limit_eval.h) at given (face, u, v) samples or on an N x N grid per face (per
+// (subdiv/eval/limit_eval.h) at given (face, u, v) samples or on an N x N grid per face (per
 // sub-face for n-gons), with the differential geometry of each point
-// (subdiv/differential.h). (u, v) is OpenSubdiv Bfr's parameterization of the face.
+// (subdiv/eval/differential.h). (u, v) is OpenSubdiv Bfr's parameterization of the face.
 // SAMPLES.csv has the header `face,u,v`; a bad row (not three numbers, face out of range,
 // a hole face, (u, v) outside the face's domain) is an error naming the row, and no output
 // is written. The `exact` column is 1 for exact evaluation, 0 for approximate; the `flags`
@@ -13,8 +13,8 @@
 #include "apps/cli/sample_csv.h"
 #include "mesh/atomic_file.h"
 #include "mesh/mesh_io.h"
-#include "subdiv/differential.h"
-#include "subdiv/limit_eval.h"
+#include "subdiv/eval/differential.h"
+#include "subdiv/eval/limit_eval.h"
 
 #include <cstdio>
 #include <fstream>

@@ -1,14 +1,14 @@
 // `subdiv integrate IN [--tol T] [--json]`: integrals over the exact limit surface (area,
 // enclosed volume, int K, int H, Willmore int H^2, thin plate int k1^2 + k2^2), the Euler
 // characteristic and, for closed meshes, the Gauss-Bonnet residual |int K dA - 2 pi chi|.
-// See subdiv/integrate.h for the quadrature (Gauss-Legendre, Stam's rings around EVs).
+// See subdiv/integrals/integrate.h for the quadrature (Gauss-Legendre, Stam's rings around EVs).
 // Exit status: 0; 1 for bad input; kExitUnconverged (3) when some integral did not reach the
 // tolerance or is not finite, unless --allow-unconverged (the report says which and why).
 // With infinitely sharp creases or corners the curvature concentrated on the crease curves is
 // not in int K dA, so the smooth Gauss-Bonnet residual is reported as not applicable.
 #include "apps/cli/commands.h"
 #include "mesh/mesh_io.h"
-#include "subdiv/integrate.h"
+#include "subdiv/integrals/integrate.h"
 
 #include <nlohmann/json.hpp>
 

@@ -1,5 +1,5 @@
 // `subdiv refine IN -l K -o OUT [--limit] [--binary] [--split-nonmanifold]`: uniform
-// Catmull-Clark refinement to level K with our own engine (subdiv/refine.h), matching
+// Catmull-Clark refinement to level K with our own engine (subdiv/refine/refine.h), matching
 // OpenSubdiv Far; --limit moves the last level's vertices to their limit positions
 // (-l 0 --limit: limit positions of the control vertices). OUT's extension picks the
 // format (.obj keeps the remaining crease/corner tags; .off/.ply drop them). Hole faces
@@ -7,8 +7,8 @@
 #include "apps/cli/commands.h"
 #include "apps/cli/guards.h"
 #include "mesh/mesh_io.h"
-#include "subdiv/refine.h"
-#include "subdiv/topology.h"
+#include "subdiv/refine/refine.h"
+#include "subdiv/refine/topology.h"
 
 #include <iostream>
 #include <memory>

@@ -1,5 +1,5 @@
 // `subdiv tessellate IN (--tolerance T | --grid N) -o OUT.ply|.obj|.off`: a tessellation of
-// the exact limit surface (subdiv/tessellate.h). PLY output carries per-vertex fields:
+// the exact limit surface (subdiv/tessellate/tessellate.h). PLY output carries per-vertex fields:
 // nx ny nz (always unit) K H k1 k2, principal directions d1x..d2z, face u v (where each vertex
 // was evaluated) and flags (apps/cli/point_flags.h: nan curvature at EVs, degenerate normals,
 // overflow, approximate points are marked). Prints triangles produced and the measured maximum deviation.
@@ -7,8 +7,8 @@
 #include "apps/cli/guards.h"
 #include "apps/cli/point_flags.h"
 #include "mesh/mesh_io.h"
-#include "subdiv/limit_eval.h"
-#include "subdiv/tessellate.h"
+#include "subdiv/eval/limit_eval.h"
+#include "subdiv/tessellate/tessellate.h"
 
 #include <nlohmann/json.hpp>
 

@@ -2,8 +2,8 @@
 
 #include "apps/cli/commands.h"
 #include "mesh/resource.h"
-#include "subdiv/refine.h"
-#include "subdiv/topology.h"
+#include "subdiv/refine/refine.h"
+#include "subdiv/refine/topology.h"
 
 #include <iostream>
 #include <stdexcept>

@@ -4,7 +4,7 @@
 // (fuzz/fuzz_samples.cpp), hence the stream overload.
 #pragma once
 
-#include "subdiv/limit_eval.h"
+#include "subdiv/eval/limit_eval.h"
 
 #include <istream>
 #include <string>

@@ -3,7 +3,7 @@
 // errors naming the row, with exit 1 and no output file.
 #include "cli_run.h"
 #include "mesh/mesh_io.h"
-#include "subdiv/limit_eval.h"
+#include "subdiv/eval/limit_eval.h"
 #include "test_paths.h"
 
 #include <gtest/gtest.h>

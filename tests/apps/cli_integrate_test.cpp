@@ -4,7 +4,7 @@
 #include "test_paths.h"
 
 #include "mesh/mesh_io.h"
-#include "subdiv/refine.h"
+#include "subdiv/refine/refine.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>

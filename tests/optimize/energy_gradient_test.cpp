@@ -8,8 +8,8 @@
 #include "mesh/primitives.h"
 #include "optimize/energy_density.h"
 #include "optimize/fairing_energy.h"
-#include "subdiv/differential.h"
-#include "subdiv/integrate.h"
+#include "subdiv/eval/differential.h"
+#include "subdiv/integrals/integrate.h"
 
 #include <ceres/jet.h>
 #include <gtest/gtest.h>

@@ -7,7 +7,7 @@
 #include "mesh/mesh_io.h"
 #include "mesh/primitives.h"
 #include "optimize/fairing.h"
-#include "subdiv/limit_eval.h"
+#include "subdiv/eval/limit_eval.h"
 
 #include <gtest/gtest.h>
 

@@ -4,7 +4,7 @@
 #pragma once
 
 #include "eval_test_meshes.h"
-#include "subdiv/limit_eval.h"
+#include "subdiv/eval/limit_eval.h"
 
 #include <opensubdiv/bfr/refinerSurfaceFactory.h>
 #include <opensubdiv/bfr/surface.h>

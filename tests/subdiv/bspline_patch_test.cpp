@@ -1,6 +1,6 @@
 // Bicubic B-spline patch: basis identities, linear precision, derivatives against
 // central finite differences.
-#include "subdiv/bspline_patch.h"
+#include "subdiv/eval/internal/bspline_patch.h"
 
 #include <gtest/gtest.h>
 

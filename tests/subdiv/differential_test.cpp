@@ -1,7 +1,7 @@
 // differential(): normals, fundamental forms and curvatures against closed-form values on
 // analytic surfaces (sphere, cylinder, saddle, torus), invariance under reparameterization
 // (the sub-tile scaling the evaluator applies near an EV), and the EV / overflow flags.
-#include "subdiv/differential.h"
+#include "subdiv/eval/differential.h"
 
 #include <gtest/gtest.h>
 

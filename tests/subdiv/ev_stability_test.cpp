@@ -4,12 +4,12 @@
 // and those are checked against the growth rate the eigenvalues predict; the normal
 // converges to the EV normal at the rate (mu/lambda)^n; and log|curvature| against
 // log(distance from the EV) has slope log(mu/lambda^2)/log(lambda) (the evaluator's own
-// eigenvalues, subdiv/stam_eigen.h). Also: planar control meshes with EVs have K = H = 0.
+// eigenvalues, subdiv/eval/internal/stam_eigen.h). Also: planar control meshes with EVs have K = H = 0.
 #include "mesh/mesh_io.h"
 #include "mesh/primitives.h"
-#include "subdiv/differential.h"
-#include "subdiv/limit_eval.h"
-#include "subdiv/stam_eigen.h"
+#include "subdiv/eval/differential.h"
+#include "subdiv/eval/limit_eval.h"
+#include "subdiv/eval/internal/stam_eigen.h"
 #include "test_paths.h"
 
 #include <gtest/gtest.h>

@@ -1,9 +1,9 @@
 // integrate: Gauss-Legendre rules, the adaptive and ring quadrature on analytic surfaces
 // with closed-form integrals, and (with the exact evaluator) Gauss-Bonnet on limit surfaces.
-#include "subdiv/integrate.h"
+#include "subdiv/integrals/integrate.h"
 
 #include "mesh/mesh_io.h"
-#include "subdiv/limit_eval.h"
+#include "subdiv/eval/limit_eval.h"
 #include "test_paths.h"
 
 #include <gtest/gtest.h>

@@ -6,8 +6,8 @@
 #include "bfr_compare.h"
 #include "eval_test_meshes.h"
 #include "mesh/mesh_io.h"
-#include "subdiv/differential.h"
-#include "subdiv/limit_eval.h"
+#include "subdiv/eval/differential.h"
+#include "subdiv/eval/limit_eval.h"
 #include "test_paths.h"
 
 #include <gtest/gtest.h>

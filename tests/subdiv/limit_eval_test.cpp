@@ -1,9 +1,9 @@
 // Exact limit evaluation: regular faces against a direct bicubic B-spline evaluation
 // (power-basis form, independent of bspline_patch), Stam's method against refinement with
 // the subdivision matrix plus limit masks, behaviour at and near extraordinary vertices.
-#include "subdiv/bspline_patch.h"
-#include "subdiv/limit_eval.h"
-#include "subdiv/stam_eigen.h"
+#include "subdiv/eval/internal/bspline_patch.h"
+#include "subdiv/eval/limit_eval.h"
+#include "subdiv/eval/internal/stam_eigen.h"
 
 #include <gtest/gtest.h>
 #include "test_mesh.h"

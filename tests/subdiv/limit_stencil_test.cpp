@@ -4,9 +4,9 @@
 #include "test_paths.h"
 
 #include "mesh/mesh_io.h"
-#include "subdiv/bspline_patch.h"
-#include "subdiv/limit_eval.h"
-#include "subdiv/limit_stencil.h"
+#include "subdiv/eval/internal/bspline_patch.h"
+#include "subdiv/eval/limit_eval.h"
+#include "subdiv/eval/limit_stencil.h"
 
 #include <gtest/gtest.h>
 

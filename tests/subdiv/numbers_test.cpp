@@ -4,8 +4,8 @@
 // every evaluated position and normal is finite, normals are unit, and curvature is finite
 // wherever it is defined (Differential::undefined_at_ev says where it is not).
 #include "mesh/mesh_io.h"
-#include "subdiv/differential.h"
-#include "subdiv/limit_eval.h"
+#include "subdiv/eval/differential.h"
+#include "subdiv/eval/limit_eval.h"
 #include "test_paths.h"
 
 #include <gtest/gtest.h>

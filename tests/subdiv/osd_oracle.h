@@ -10,7 +10,7 @@
 #include "test_mesh.h"
 #include "mesh/mesh.h"
 #include "mesh/mesh_io.h"
-#include "subdiv/refine.h"
+#include "subdiv/refine/refine.h"
 #include "test_paths.h"
 
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
 // Eigenstructure of the Catmull-Clark subdivision matrix around an EV (Stam 1998).
-#include "subdiv/stam_eigen.h"
+#include "subdiv/eval/internal/stam_eigen.h"
 
 #include <gtest/gtest.h>
 

@@ -1,10 +1,10 @@
-// Limit-surface tessellation (subdiv/tessellate.h): vertices exactly on the limit surface,
+// Limit-surface tessellation (subdiv/tessellate/tessellate.h): vertices exactly on the limit surface,
 // shared vertices consistent from both faces, watertight results with the input's Euler
 // characteristic, adaptive tolerance met by an independent dense sampling of the surface.
 #include "mesh/mesh_io.h"
-#include "subdiv/differential.h"
-#include "subdiv/limit_eval.h"
-#include "subdiv/tessellate.h"
+#include "subdiv/eval/differential.h"
+#include "subdiv/eval/limit_eval.h"
+#include "subdiv/tessellate/tessellate.h"
 #include "test_paths.h"
 
 #include <gtest/gtest.h>
