@@ -9,6 +9,14 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 add_compile_options(-Wall -Wextra)
+# CI builds with SUBDIV_STRICT: every warning below is an error in our code (third-party headers
+# are included as system headers and stay quiet).
+option(SUBDIV_STRICT "Warnings as errors: -Wall -Wextra -Wshadow -pedantic -Werror" OFF)
+if(SUBDIV_STRICT)
+  # maybe-uninitialized stays a warning: GCC 12 reports it inside OpenMesh's PropertyT<T>::push_back
+  # (a value-initialised T() inlined into std::vector), a known false positive of that compiler.
+  add_compile_options(-Wshadow -pedantic -Werror -Wno-error=maybe-uninitialized)
+endif()
 
 option(SUBDIV_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SUBDIV_BUILD_BENCH "Build the benchmarks" ON)
@@ -55,13 +63,14 @@ set(SUBDIV_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Shared read-on
 add_subdirectory(mesh)
 add_subdirectory(subdiv)
 add_subdirectory(optimize)
-if(SUBDIV_BUILD_RENDER)
-  add_subdirectory(render)
-endif()
+add_subdirectory(render)  # render_core always; the GL library `render` with SUBDIV_BUILD_RENDER
 add_subdirectory(apps)
 
 if(SUBDIV_BUILD_FUZZ)
   add_subdirectory(fuzz)
+endif()
+if(SUBDIV_BUILD_TESTS OR SUBDIV_BUILD_BENCH)
+  add_subdirectory(tests/support)  # subdiv_test_support: shared by tests and benchmarks
 endif()
 if(SUBDIV_BUILD_TESTS)
   enable_testing()

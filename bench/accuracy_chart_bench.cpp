@@ -14,6 +14,7 @@
 // Usage: accuracy_chart_bench --benchmark_out=bench/accuracy_chart.csv
 //          --benchmark_out_format=csv [--sweep_csv=bench/ev_sweep.csv]
 // then /usr/bin/python3 bench/plot_accuracy.py (see docs/ACCURACY.md).
+#include "far_refiner.h"  // the oracle builder tests use (tests/support)
 #include "mesh/primitives.h"
 #include "mesh/mesh_io.h"
 #include "subdiv/eval/differential.h"
@@ -68,23 +69,6 @@ struct Model {
   std::vector<Reference> ref;
   double scale = 1;  // bounding-box diagonal
 };
-
-std::unique_ptr<Far::TopologyRefiner> far_refiner(const Level& level) {
-  std::vector<int> counts, verts;
-  for (int f = 0; f < level.n_faces(); ++f) {
-    counts.push_back(level.face_size(f));
-    for (int k = 0; k < level.face_size(f); ++k) verts.push_back(level.face_verts[level.face_begin(f) + k]);
-  }
-  Far::TopologyDescriptor desc;
-  desc.numVertices = level.n_vertices;
-  desc.numFaces = static_cast<int>(counts.size());
-  desc.numVertsPerFace = counts.data();
-  desc.vertIndicesPerFace = verts.data();
-  Sdc::Options o;
-  o.SetVtxBoundaryInterpolation(Sdc::Options::VTX_BOUNDARY_EDGE_ONLY);
-  using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
-  return std::unique_ptr<Far::TopologyRefiner>(Factory::Create(desc, Factory::Options(Sdc::SCHEME_CATMARK, o)));
-}
 
 // Bfr surfaces (with their patch points) of the query faces, at one approximation level.
 struct BfrFaces {
@@ -162,7 +146,7 @@ std::unique_ptr<Model> load_model(const std::string& name, const std::string& pa
   m->name = name;
   m->mesh = read_mesh(path);
   m->level = level_from_mesh(m->mesh);
-  m->far = far_refiner(m->level);
+  m->far = subdiv::test::far_base_refiner(m->mesh);
   Vec3 lo(1e300, 1e300, 1e300), hi(-1e300, -1e300, -1e300);
   for (const Vec3& p : mesh_points(m->mesh)) {
     for (int i = 0; i < 3; ++i) m->points.push_back(p[i]), lo[i] = std::min(lo[i], p[i]), hi[i] = std::max(hi[i], p[i]);
@@ -278,7 +262,7 @@ Located locate(const Far::TopologyRefiner& r, int K, int face, double u, double 
 void bench_uniform(benchmark::State& state, const Model* m, int K) {
   Polygons refined = refine_uniform(m->mesh, K, RefineOptions{true});
   Far::TopologyRefiner* r = m->far.get();
-  std::unique_ptr<Far::TopologyRefiner> fine = far_refiner(m->level);
+  std::unique_ptr<Far::TopologyRefiner> fine = subdiv::test::far_base_refiner(m->mesh);
   Far::TopologyRefiner::UniformOptions uo(K);
   uo.fullTopologyInLastLevel = true;
   fine->RefineUniform(uo);

@@ -10,7 +10,7 @@
 #include "mesh/mesh_io.h"
 #include "mesh/primitives.h"
 #include "subdiv/eval/limit_eval.h"
-#include "tests/subdiv/far_refiner.h"  // the tests' Far builder (header only: mesh + OpenSubdiv)
+#include "far_refiner.h"  // the oracle builder tests use (tests/support)
 
 #include <opensubdiv/bfr/refinerSurfaceFactory.h>
 #include <opensubdiv/bfr/surface.h>

@@ -9,10 +9,10 @@
 //   --frames N  --tris 10000,100000,1000000  --size PX  --shadows none|hard|pcf|pcss
 //   --shading env|phong  --no-ground  --no-background  --forward (no deferred shading)
 //   --no-bake (ground shadows filtered per pixel)  --stat min (fastest frame, not the median)
-#include "render/env_map.h"
-#include "render/gl_context.h"
-#include "render/primitive_shapes.h"
-#include "render/renderer.h"
+#include "render/core/env_map.h"
+#include "render/gl/gl_context.h"
+#include "render/core/primitive_shapes.h"
+#include "render/gl/renderer.h"
 
 #include <epoxy/gl.h>
 

@@ -4,10 +4,10 @@
 // ignores the many trivially lit pixels), and the time to redraw the shadow map, for sizes 256 .. 4096.
 // Writes CSV to stdout (or the file named by argv[1]); bench/plot_shadow_agreement.py
 // turns it into docs/images/shadow_agreement.png.
-#include "render/gl_context.h"
-#include "render/primitive_shapes.h"
-#include "render/renderer.h"
-#include "render/shadow_reference.h"
+#include "render/gl/gl_context.h"
+#include "render/core/primitive_shapes.h"
+#include "render/gl/renderer.h"
+#include "render/core/shadow_reference.h"
 
 #include <epoxy/gl.h>
 

@@ -23,7 +23,7 @@ subdiv_add_fuzzer(fuzz_ply fuzz_ply.cpp)
 target_link_libraries(fuzz_ply PRIVATE mesh)
 
 # The loader's own file, not the whole renderer (no OpenGL needed).
-subdiv_add_fuzzer(fuzz_hdr fuzz_hdr.cpp ${CMAKE_SOURCE_DIR}/render/env_map.cpp)
+subdiv_add_fuzzer(fuzz_hdr fuzz_hdr.cpp ${CMAKE_SOURCE_DIR}/render/core/env_map.cpp)
 target_link_libraries(fuzz_hdr PRIVATE Eigen3::Eigen TBB::tbb)
 
 subdiv_add_fuzzer(fuzz_samples fuzz_samples.cpp ${CMAKE_SOURCE_DIR}/apps/cli/sample_csv.cpp)
@@ -34,7 +34,9 @@ endif()
 
 # Every command's option setup, with main() renamed so that the fuzzer's main is the entry point.
 file(GLOB FUZZ_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/apps/cli/*.cpp)
-if(NOT SUBDIV_BUILD_RENDER)
+if(SUBDIV_BUILD_RENDER)
+  list(FILTER FUZZ_CLI_SOURCES EXCLUDE REGEX "/cmd_no_renderer\\.cpp$")
+else()
   list(FILTER FUZZ_CLI_SOURCES EXCLUDE REGEX "/(cmd_render|cmd_sheet|render_options)\\.cpp$")
 endif()
 subdiv_add_fuzzer(fuzz_cli fuzz_cli.cpp ${FUZZ_CLI_SOURCES})
@@ -45,9 +47,7 @@ target_link_libraries(fuzz_cli PRIVATE mesh subdiv optimize nlohmann_json::nlohm
 if(TARGET CLI11::CLI11)
   target_link_libraries(fuzz_cli PRIVATE CLI11::CLI11)
 endif()
+target_link_libraries(fuzz_cli PRIVATE render_core)
 if(SUBDIV_BUILD_RENDER)
   target_link_libraries(fuzz_cli PRIVATE render)
-  target_compile_definitions(fuzz_cli PRIVATE SUBDIV_HAVE_RENDER=1)
-else()
-  target_link_libraries(fuzz_cli PRIVATE render_colormaps)
 endif()

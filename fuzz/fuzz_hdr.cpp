@@ -1,4 +1,4 @@
-// libFuzzer target: the Radiance .hdr environment-map loader (render/env_map.cpp) with
+// libFuzzer target: the Radiance .hdr environment-map loader (render/core/env_map.cpp) with
 // stb_image compiled into this target, so that its decoder is instrumented too. An accepted
 // map has the size its header declares, within kMaxEnvTexels, and only finite texels >= 0.
 #define STB_IMAGE_IMPLEMENTATION
@@ -6,7 +6,7 @@
 #include <stb/stb_image.h>
 
 #include "fuzz/fuzz_check.h"
-#include "render/env_map.h"
+#include "render/core/env_map.h"
 
 #include <cmath>
 #include <cstdint>

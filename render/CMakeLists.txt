@@ -1,24 +1,54 @@
-# render: OpenGL 4.5 core renderer through libepoxy. Headless contexts through EGL (Mesa
-# surfaceless platform, framebuffer objects), windows through GLFW; the same drawing code
-# serves both. Embree ray-traces reference shadow masks for the tests and benchmarks.
+# render: two libraries, split by what they need (docs/ARCHITECTURE.md).
+#
+#   render_core (core/)  no OpenGL: colour maps, the colour range, legends (colour bars), 8-bit
+#                        images and PNG files, HDR environment maps with their sampling,
+#                        prefiltering and SH projection, the Embree ray-traced shadow reference,
+#                        and the display geometry built from subdiv (surface meshes, limit
+#                        tessellations with their fields, the camera). Always built: the CLI's
+#                        geometry commands (`curvature` for its legend) link it.
+#   render       (gl/)   OpenGL 4.5 core through libepoxy: the headless EGL context, the GLFW
+#                        window, shader programs, GPU buffers, shadow maps, environment
+#                        lighting, the shading modules and the Renderer. Only with
+#                        SUBDIV_BUILD_RENDER (a GL stack present).
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
-pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
-pkg_check_modules(GLFW3 REQUIRED IMPORTED_TARGET glfw3)
-pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 find_package(embree 3 REQUIRED)
 find_package(glm QUIET CONFIG)
 find_library(STB_LIBRARY stb REQUIRED)
 find_path(STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb REQUIRED)
 
-file(GLOB RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_library(render STATIC ${RENDER_SOURCES})
-target_include_directories(render PUBLIC ${CMAKE_SOURCE_DIR})
-target_include_directories(render SYSTEM PUBLIC ${STB_INCLUDE_DIR})
-target_link_libraries(render PUBLIC mesh subdiv PkgConfig::EPOXY PkgConfig::EGL PkgConfig::GLFW3
-                      PkgConfig::IMGUI embree TBB::tbb ${STB_LIBRARY})
+set(RENDER_CORE_HEADERS
+  core/camera.h core/colormap.h core/color_scale.h core/color_bar.h core/env_map.h
+  core/env_prefilter.h core/sh_irradiance.h core/image.h core/limit_tessellation.h
+  core/primitive_shapes.h core/scene_geometry.h core/shadow_reference.h core/surface_mesh.h)
+set(RENDER_CORE_SOURCES
+  core/camera.cpp core/colormap.cpp core/colormap_tables.cpp core/color_scale.cpp core/color_bar.cpp core/env_map.cpp
+  core/env_prefilter.cpp core/sh_irradiance.cpp core/image.cpp core/limit_tessellation.cpp
+  core/primitive_shapes.cpp core/scene_geometry.cpp core/shadow_reference.cpp core/surface_mesh.cpp)
+add_library(render_core STATIC ${RENDER_CORE_SOURCES} ${RENDER_CORE_HEADERS})
+target_include_directories(render_core PUBLIC ${CMAKE_SOURCE_DIR})
+target_include_directories(render_core SYSTEM PUBLIC ${STB_INCLUDE_DIR})
+target_link_libraries(render_core PUBLIC mesh subdiv embree TBB::tbb ${STB_LIBRARY})
 if(TARGET glm::glm)
-  target_link_libraries(render PUBLIC glm::glm)
+  target_link_libraries(render_core PUBLIC glm::glm)
 endif()
 # glm: radians everywhere, depth range [-1, 1] (OpenGL default).
-target_compile_definitions(render PUBLIC GLM_FORCE_RADIANS)
+target_compile_definitions(render_core PUBLIC GLM_FORCE_RADIANS)
+
+if(SUBDIV_BUILD_RENDER)
+  pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
+  pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
+  pkg_check_modules(GLFW3 REQUIRED IMPORTED_TARGET glfw3)
+  pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+  set(RENDER_GL_HEADERS
+    gl/blinn_phong.h gl/curvature_shading.h gl/env_lighting.h gl/env_shading.h
+    gl/gl_context.h gl/gl_window.h gl/gpu_mesh.h gl/ground_bake.h gl/overlay.h gl/renderer.h
+    gl/shader_program.h gl/shading_choice.h gl/shading_module.h gl/shadow_map.h gl/surface_shader.h
+    gl/tone_map.h)
+  set(RENDER_GL_SOURCES
+    gl/blinn_phong.cpp gl/curvature_shading.cpp gl/env_lighting.cpp gl/env_shading.cpp
+    gl/gl_context.cpp gl/gl_window.cpp gl/gpu_mesh.cpp gl/ground_bake.cpp gl/overlay.cpp gl/renderer.cpp
+    gl/shader_program.cpp gl/shading_choice.cpp gl/shadow_map.cpp gl/surface_shader.cpp gl/tone_map.cpp)
+  add_library(render STATIC ${RENDER_GL_SOURCES} ${RENDER_GL_HEADERS})
+  target_link_libraries(render PUBLIC render_core PkgConfig::EPOXY PkgConfig::EGL PkgConfig::GLFW3
+                        PkgConfig::IMGUI)
+endif()

@@ -3,10 +3,11 @@
 // a limit tessellation coloured by a curvature field (PLY vertex colours, any mesh viewer),
 // its legend OUT-legend.png, and a summary of the field (where its extremes are).
 #include "apps/cli/commands.h"
+#include "apps/cli/tessellation_output.h"
 #include "apps/cli/guards.h"
 #include "apps/cli/point_flags.h"
 #include "mesh/mesh_io.h"
-#include "render/colorbar_image.h"
+#include "render/core/color_bar.h"
 #include "subdiv/tessellate/curvature_field.h"
 #include "subdiv/eval/limit_eval.h"
 #include "subdiv/tessellate/tessellate.h"
@@ -19,11 +20,6 @@
 #include <memory>
 
 namespace subdiv::cli {
-
-// cmd_tessellate.cpp
-TessellateOptions tessellate_options(double tolerance, int grid, bool quads, int max_level, int order);
-EvalOptions eval_options_for(const Mesh& mesh, const TessellateOptions& o);
-std::vector<PlyScalar> tessellation_fields(const Tessellation& t, FlagCounts* counts = nullptr);
 
 namespace {
 
@@ -47,17 +43,17 @@ nlohmann::json where(const Tessellation& t, int i) {
 
 int run_curvature(const CurvArgs& a) {
   if (lower_extension(a.output) != ".ply") throw CliError(a.output + ": output must be .ply (vertex colours)");
-  CurvatureKind kind;
+  CurvatureField kind;
   try {
-    kind = parse_curvature_kind(a.field);
+    kind = parse_curvature_field(a.field);
   } catch (const std::invalid_argument& e) {
     throw CliError(std::string("--field: ") + e.what());
   }
-  const bool is_signed = curvature_kind_signed(kind);
-  render::TableMap map = is_signed ? render::TableMap::CoolWarm : render::TableMap::Viridis;
+  const bool is_signed = curvature_field_signed(kind);
+  render::ColorMap map = is_signed ? render::ColorMap::CoolWarm : render::ColorMap::Viridis;
   if (!a.map.empty()) {
     try {
-      map = render::parse_table_map(a.map);
+      map = render::parse_color_map(a.map);
     } catch (const std::invalid_argument& e) {
       throw CliError(std::string("--map: ") + e.what());
     }
@@ -83,25 +79,29 @@ int run_curvature(const CurvArgs& a) {
   const Mesh mesh = read_mesh(a.input);
   const TessellateOptions o = tessellate_options(a.tolerance, a.grid, false, 14, 4);
   if (o.mode == TessMode::Uniform) check_tessellate_grid(mesh, o.grid, a.output, true);
-  const LimitEvaluator eval(mesh, eval_options_for(mesh, o));
+  const LimitEvaluator eval(mesh);
   const Tessellation t = tessellate(mesh, eval, o);
   const std::vector<double> values = curvature_values(t, kind);
   const FieldStats st = field_stats(values);
-  ColorScale scale;
+  render::ColorScale scale;
   try {
-    scale = make_color_scale(values, is_signed, a.log, a.percentile, explicit_range ? &lo : nullptr,
-                             explicit_range ? &hi : nullptr);
+    render::ScaleOptions so;
+    so.symmetric = is_signed;
+    so.log = a.log;
+    so.percentile = a.percentile;
+    if (explicit_range) so.range = std::make_pair(lo, hi);
+    scale = render::make_color_scale(values, so);
   } catch (const std::invalid_argument& e) {
     throw CliError(e.what());
   }
-  const render::ColorBarImage legend = render::make_color_bar(map, scale, curvature_kind_label(kind));
+  const render::ColorBar legend = render::color_bar_legend(map, scale, curvature_field_label(kind));
 
   WriteOptions w;
   w.binary = a.binary;
   w.vertex_scalars = tessellation_fields(t);
   w.vertex_scalars.push_back({"value", values, false});
   w.vertex_colors.resize(values.size());
-  for (size_t i = 0; i < values.size(); ++i) w.vertex_colors[i] = render::table_color8(map, scale_to_unit(scale, values[i]));
+  for (size_t i = 0; i < values.size(); ++i) w.vertex_colors[i] = render::color_map_color8(map, render::scale_to_unit(scale, values[i]));
   ensure_parent_dir(a.output);
   const std::string lpath = legend_path(a.output);
   render::write_color_bar_png(legend, lpath);
@@ -114,8 +114,8 @@ int run_curvature(const CurvArgs& a) {
                  {"bar", {{"x0", legend.bar_x0}, {"x1", legend.bar_x1}, {"top", legend.bar_top}, {"bottom", legend.bar_bottom}}},
                  {"ticks", nlohmann::json::array()}};
   for (auto& [v, s] : legend.ticks) j["legend"]["ticks"].push_back({{"value", v}, {"label", s}});
-  j["field"] = curvature_kind_name(kind);
-  j["map"] = render::table_map_name(map);
+  j["field"] = curvature_field_name(kind);
+  j["map"] = render::color_map_name(map);
   j["range"] = {{"lo", scale.lo}, {"hi", scale.hi}, {"log", scale.log}, {"symmetric_log_linear", scale.lin}};
   j["triangles"] = t.n_triangles();
   j["vertices"] = t.n_vertices();
@@ -137,14 +137,14 @@ int run_curvature(const CurvArgs& a) {
     return 0;
   }
   std::ostream& out = std::cout;
-  out << curvature_kind_label(kind) << " on " << t.n_triangles() << " triangles (" << t.n_vertices()
+  out << curvature_field_label(kind) << " on " << t.n_triangles() << " triangles (" << t.n_vertices()
       << " vertices, max deviation " << t.max_deviation.distance << ")\n";
   out << "values: " << st.count << " (undefined at EVs: " << st.undefined << ", overflowed: " << st.overflowed << ")\n";
   out << "min " << st.min << " at " << j["argmin"].dump() << "\nmax " << st.max << " at " << j["argmax"].dump() << "\n";
   out << "mean " << st.mean << "\npercentiles:";
   for (auto& [p, v] : st.percentiles) out << " p" << p << "=" << v;
   out << "\ncolour range [" << scale.lo << ", " << scale.hi << "]" << (scale.log ? " log" : "") << ", map "
-      << render::table_map_name(map) << "\nlegend: " << lpath << "\n";
+      << render::color_map_name(map) << "\nlegend: " << lpath << "\n";
   return 0;
 }
 

@@ -4,10 +4,11 @@
 #include "apps/cli/commands.h"
 #include "apps/cli/render_options.h"
 #include "mesh/resource.h"
-#include "render/renderer.h"
-#include "render/scene_geometry.h"
-#include "render/shading_choice.h"
+#include "render/gl/renderer.h"
+#include "render/core/scene_geometry.h"
+#include "render/gl/shading_choice.h"
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -20,7 +21,8 @@ namespace {
 
 struct RenderArgs {
   std::string input, output = "", size = "512x512", shading = "phong", shadows = "pcf", env, camera, light;
-  std::string range;
+  std::string range, map;
+  bool log = false;
   int level = 2, turntable = 0, samples = 4, shadow_map = 2048, grid = 0;
   double tolerance = 0.0, exposure = 1.0, light_size = 0.04, light_intensity = 2.5, env_rotation = 0.0;
   bool limit = false, cage = false, wire = false, no_ground = false, linear = false;
@@ -95,7 +97,23 @@ int run_render(const RenderArgs& a) {
   if (!a.range.empty()) {
     auto r = parse_numbers(a.range, 2, "--range");
     if (!(r[1] > r[0])) throw CliError("--range: expected MIN,MAX with MIN < MAX");
-    s.field_range = {r[0], r[1]};
+    ScaleOptions scale;
+    scale.range = std::make_pair(double(r[0]), double(r[1]));
+    scale.log = a.log;
+    scale.symmetric = curvature_field_signed(choice.field);
+    try {
+      s.field_scale = make_color_scale({}, scale);
+    } catch (const std::invalid_argument& e) {
+      throw CliError(std::string("--range: ") + e.what());
+    }
+  }
+  s.field_log = a.log;
+  if (!a.map.empty()) {
+    try {
+      s.color_map = parse_color_map(a.map);
+    } catch (const std::invalid_argument& e) {
+      throw CliError(std::string("--map: ") + e.what());
+    }
   }
   if (a.shadow_map < 16 || a.shadow_map > 16384) throw CliError("--shadow-map: expected 16..16384 texels");
 
@@ -166,7 +184,7 @@ SUBDIV_REGISTER_COMMAND(render, "render", "Render a mesh to PNG headlessly (Open
                  "Adaptive limit tessellation to this deviation (relative to the bbox diagonal) instead of --level")
       ->excludes(level);
   sub.add_flag("--limit", args->limit, "Move the level's vertices to the limit surface");
-  sub.add_option("--shading", args->shading, "phong | curvature[:mean|gaussian|k1|k2] | env | mirror | prt");
+  sub.add_option("--shading", args->shading, "phong | curvature[:mean|gauss|k1|k2|maxabs|willmore] | env | mirror | prt");
   sub.add_option("--shadows", args->shadows, "none | hard | pcf | pcss (default pcf)");
   sub.add_option("--shadow-map", args->shadow_map, "Shadow map size in texels, 16..16384 (default 2048)")
       ->check(CLI::Range(16, 16384));
@@ -182,6 +200,8 @@ SUBDIV_REGISTER_COMMAND(render, "render", "Render a mesh to PNG headlessly (Open
       ->check(CLI::Range(1e-6, 1e6));
   sub.add_flag("--linear", args->linear, "Linear tone curve instead of filmic");
   sub.add_option("--range", args->range, "Curvature colour range MIN,MAX (default: robust auto range)");
+  sub.add_option("--map", args->map, "Curvature colour map coolwarm | viridis | magma (default: coolwarm for signed fields, viridis for maxabs/willmore)");
+  sub.add_flag("--log", args->log, "Curvature on a log scale (symmetric log for signed fields)");
   sub.add_option("--grid", args->grid, "Curvature: limit samples per face edge, 1..1024 (default max(8, 2^level))")
       ->check(CLI::Range(1, 1024));
   sub.add_flag("--cage", args->cage, "Overlay the control cage");

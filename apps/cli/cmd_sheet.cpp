@@ -1,13 +1,13 @@
 // `subdiv sheet IN -o OUT.png`: a contact sheet of one model, rendered headlessly: the
 // control cage, subdivision levels 1-3 with their wireframes, the limit surface coloured
-// by mean curvature (with its colour bar) and a lit presentation render. With --after
+// by a curvature field (--field, default mean; with its colour bar) and a lit presentation render. With --after
 // FAIRED.obj (the same cage after `subdiv optimize` or `subdiv smooth`) a third row shows the
-// before/after pair in mean curvature on one colour range, and the faired surface lit.
+// before/after pair in that field on one colour range, and the faired surface lit.
 #include "apps/cli/commands.h"
 #include "apps/cli/render_options.h"
 #include "mesh/mesh_io.h"
-#include "render/renderer.h"
-#include "render/scene_geometry.h"
+#include "render/gl/renderer.h"
+#include "render/core/scene_geometry.h"
 
 #include <iostream>
 #include <memory>
@@ -16,7 +16,7 @@ namespace subdiv::cli {
 namespace {
 
 struct SheetArgs {
-  std::string input, output, env, camera, after;
+  std::string input, output, env, camera, after, field = "mean";
   int tile = 320;
 };
 
@@ -27,6 +27,12 @@ int run_sheet(const SheetArgs& a) {
   float az = 35, el = 20;
   if (!a.camera.empty() && std::sscanf(a.camera.c_str(), "%f,%f", &az, &el) != 2)
     throw CliError("--camera: expected AZ,EL in degrees, got '" + a.camera + "'");
+  CurvatureField field;
+  try {
+    field = parse_curvature_field(a.field);
+  } catch (const std::invalid_argument& e) {
+    throw CliError(std::string("--field: ") + e.what());
+  }
   const RenderInputs in = load_render_inputs(a.input, a.env);
   const Mesh& mesh = in.mesh;
 
@@ -71,11 +77,11 @@ int run_sheet(const SheetArgs& a) {
   }
   s = base;
   try {
-    SceneGeometry g = build_scene(mesh, SceneOptions{3, false, true, CurvatureField::Mean, 0});
+    SceneGeometry g = build_scene(mesh, SceneOptions{3, false, true, field, 0});
     s.shading = Shading::Curvature;
     s.tone_map.curve = ToneMapCurve::Linear;
     s.field_label = g.field_label;
-    s.caption = "limit surface, mean curvature";
+    s.caption = "limit surface, " + curvature_field_label(field);
     panel(4, g, s, false);
   } catch (const std::runtime_error& e) {
     // The exact evaluator may be missing from this build: show the limit positions instead.
@@ -91,17 +97,17 @@ int run_sheet(const SheetArgs& a) {
   panel(5, build_scene(mesh, SceneOptions{3, true, false, CurvatureField::Mean, 0}), s, false);
 
   if (!a.after.empty()) {  // before / after on the range of the input
-    SceneGeometry before = build_scene(mesh, SceneOptions{3, false, true, CurvatureField::Mean, 0});
-    SceneGeometry after = build_scene(faired, SceneOptions{3, false, true, CurvatureField::Mean, 0});
+    SceneGeometry before = build_scene(mesh, SceneOptions{3, false, true, field, 0});
+    SceneGeometry after = build_scene(faired, SceneOptions{3, false, true, field, 0});
     r.set_surface(before.surface);
     s = base;
     s.shading = Shading::Curvature;
     s.tone_map.curve = ToneMapCurve::Linear;
     s.field_label = before.field_label;
-    s.field_range = r.auto_field_range();
-    s.caption = "before: mean curvature";
+    s.field_scale = r.auto_field_scale();
+    s.caption = "before: " + curvature_field_label(field);
     panel(6, before, s, false);
-    s.caption = "after: mean curvature (same range)";
+    s.caption = "after: " + curvature_field_label(field) + " (same range)";
     panel(7, after, s, false);
     s = base;
     s.shadows.mode = ShadowMode::Pcss;
@@ -123,6 +129,7 @@ SUBDIV_REGISTER_COMMAND(sheet, "sheet", "Contact sheet: cage, levels 1-3, limit 
       ->check(CLI::Range(32, 4096));
   sub.add_option("--env", args->env, "Environment map (.hdr) for the presentation panel");
   sub.add_option("--camera", args->camera, "Camera azimuth,elevation in degrees (default 35,20)");
+  sub.add_option("--field", args->field, "Curvature field of the curvature panels: mean | gauss | k1 | k2 | maxabs | willmore (default mean)");
   sub.add_option("--after", args->after, "The same cage faired (subdiv optimize/smooth): adds a before/after row");
   return [args]() { return run_sheet(*args); };
 });

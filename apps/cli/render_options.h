@@ -5,8 +5,8 @@
 
 #include "apps/cli/commands.h"
 #include "mesh/mesh.h"
-#include "render/env_map.h"
-#include "render/gl_context.h"
+#include "render/core/env_map.h"
+#include "render/gl/gl_context.h"
 
 #include <memory>
 #include <string>

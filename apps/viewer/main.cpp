@@ -18,12 +18,12 @@
 // freshly drawn UI panel.
 #include "apps/viewer/frame_player.h"
 #include "mesh/mesh_io.h"
-#include "render/env_map.h"
-#include "render/gl_context.h"
-#include "render/gl_window.h"
-#include "render/renderer.h"
-#include "render/scene_geometry.h"
-#include "render/shading_choice.h"
+#include "render/core/env_map.h"
+#include "render/gl/gl_context.h"
+#include "render/gl/gl_window.h"
+#include "render/gl/renderer.h"
+#include "render/core/scene_geometry.h"
+#include "render/gl/shading_choice.h"
 
 #include <CLI/CLI.hpp>
 #include <epoxy/gl.h>
@@ -47,7 +47,9 @@ using namespace subdiv;
 using namespace subdiv::render;
 
 const char* kShadingNames[] = {"phong", "curvature", "env", "mirror"};
-const char* kFieldNames[] = {"mean", "gaussian", "k1", "k2"};
+const char* kFieldNames[] = {"mean", "gauss", "k1", "k2", "maxabs", "willmore"};  // CurvatureField order
+constexpr int kFieldCount = int(sizeof(kFieldNames) / sizeof(kFieldNames[0]));
+static_assert(kFieldCount == int(sizeof(kCurvatureFields) / sizeof(kCurvatureFields[0])));
 const char* kShadowNames[] = {"none", "hard", "pcf", "pcss"};
 
 // Input events seen (any GLFW callback): the idle loop wakes on them and redraws the panel.
@@ -108,8 +110,9 @@ struct Viewer {
                  float(s.show_background_env), float(s.deferred_shading), float(s.ground_bake_size),
                  s.light_azimuth_deg, s.light_elevation_deg, s.light_intensity, s.env_rotation_deg, s.env_intensity,
                  s.albedo.x, s.albedo.y, s.albedo.z, s.roughness, s.ground_albedo.x, s.ground_albedo.y,
-                 s.ground_albedo.z, s.tone_map.exposure, float(int(s.tone_map.curve)), float(int(s.color_map)),
-                 s.field_range.min, s.field_range.max, float(s.show_color_bar), camera.target.x, camera.target.y,
+                 s.ground_albedo.z, s.tone_map.exposure, float(int(s.tone_map.curve)),
+                 float(s.color_map ? int(*s.color_map) : -1), float(s.field_scale ? s.field_scale->lo : 0.0),
+                 float(s.field_scale ? s.field_scale->hi : 0.0), float(s.field_log), float(s.show_color_bar), camera.target.x, camera.target.y,
                  camera.target.z, camera.radius, camera.azimuth_deg, camera.elevation_deg, camera.distance,
                  camera.fov_y_deg};
     k.text = s.field_label + '\n' + s.caption;
@@ -145,7 +148,7 @@ struct Viewer {
       renderer->set_wire(g.wire);
       ++geometry_version;
       settings.field_label = g.field_label;
-      if (auto_range && o.curvature) settings.field_range = renderer->auto_field_range();
+      if (auto_range && o.curvature) settings.field_scale = renderer->auto_field_scale(settings.field_log);
     } catch (const std::exception& e) {
       status = e.what();
       geometry_failed = true;
@@ -168,7 +171,7 @@ struct Viewer {
         set_shading(Shading((int(settings.shading) + 1) % n));
         break;
       }
-      case GLFW_KEY_F: field = CurvatureField((int(field) + 1) % 4), dirty_geometry = true; break;
+      case GLFW_KEY_F: field = CurvatureField((int(field) + 1) % kFieldCount), dirty_geometry = true; break;
       case GLFW_KEY_L: settings.light_azimuth_deg += shift ? -15.0f : 15.0f; break;
       case GLFW_KEY_E: settings.env_rotation_deg += shift ? -15.0f : 15.0f; break;
       case GLFW_KEY_O: open_popup = true; break;
@@ -215,10 +218,18 @@ struct Viewer {
     if (ImGui::Combo("shading", &shading, kShadingNames, renderer->has_environment() ? 4 : 2)) set_shading(Shading(shading));
     if (settings.shading == Shading::Curvature) {
       int f = int(field);
-      if (ImGui::Combo("field", &f, kFieldNames, 4)) field = CurvatureField(f), dirty_geometry = true;
+      if (ImGui::Combo("field", &f, kFieldNames, kFieldCount)) field = CurvatureField(f), dirty_geometry = true;
       ImGui::Checkbox("auto range", &auto_range);
-      if (auto_range) settings.field_range = renderer->auto_field_range();
-      ImGui::DragFloatRange2("range", &settings.field_range.min, &settings.field_range.max, 0.01f);
+      ImGui::SameLine();
+      ImGui::Checkbox("log", &settings.field_log);
+      ColorScale scale = auto_range || !settings.field_scale ? renderer->auto_field_scale(settings.field_log) : *settings.field_scale;
+      float lo = float(scale.lo), hi = float(scale.hi);
+      if (ImGui::DragFloatRange2("range", &lo, &hi, 0.01f) && hi > lo && (!scale.log || scale.lin > 0 || lo > 0)) {
+        auto_range = false;
+        scale.lo = lo, scale.hi = hi;
+        if (scale.lin > 0) scale.lin = 1e-3 * std::max(std::abs(scale.lo), std::abs(scale.hi));
+      }
+      settings.field_scale = scale;
     }
     int shadows = int(settings.shadows.mode);
     if (ImGui::Combo("shadows", &shadows, kShadowNames, 4)) settings.shadows.mode = ShadowMode(shadows);
@@ -505,10 +516,10 @@ int main(int argc, char** argv) {
     if (stats)
       std::printf("subdiv-view stats: frames %d, interactive (1x) renders %d, refined (%dx) renders %d, idle frames %d\n",
                   frame, n_interactive, v.settings.samples, n_refined, n_idle);
-    auto median = [](std::vector<double> x) {
-      if (x.empty()) return 0.0;
-      std::nth_element(x.begin(), x.begin() + std::ptrdiff_t(x.size() / 2), x.end());
-      return x[x.size() / 2];
+    auto median = [](std::vector<double> ms) {
+      if (ms.empty()) return 0.0;
+      std::nth_element(ms.begin(), ms.begin() + std::ptrdiff_t(ms.size() / 2), ms.end());
+      return ms[ms.size() / 2];
     };
     if (stats)
       std::printf("subdiv-view timing: %zu triangles, median frame interactive %.2f ms, refined %.2f ms, idle %.2f ms\n",

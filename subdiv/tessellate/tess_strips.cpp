@@ -376,8 +376,8 @@ class StripSearch {
     std::stable_sort(order.begin(), order.end(),
                      [&](Pattern x, Pattern y) { return pattern_triangles(x, a, b) < pattern_triangles(y, a, b); });
     for (Pattern p : order)
-      if (planner_.build(f, a, b, p, true).max_dev() <= tol_) return {true, p, pattern_triangles(p, a, b)};
-    return {false, Pattern::Grid, 0};
+      if (planner_.build(f, a, b, p, true).max_dev() <= tol_) return {true, p, pattern_triangles(p, a, b), {}};
+    return {false, Pattern::Grid, 0, {}};
   }
   bool try_uniform(int c) {
     count_.assign(faces_of_.size(), c);

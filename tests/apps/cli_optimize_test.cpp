@@ -75,8 +75,11 @@ TEST(CliOptimize, SmoothPresetKeepsTheBoundaryAndLowersThinPlate) {
                                   test::Stderr::Merge);
   ASSERT_EQ(r.status, 0) << r.out;
   const Mesh a = read_mesh(in), b = read_mesh(out);
-  for (auto v : a.poly.vertices())
-    if (a.poly.is_boundary(v)) EXPECT_EQ(a.poly.point(v), b.poly.point(v));
+  for (auto v : a.poly.vertices()) {
+    if (a.poly.is_boundary(v)) {
+      EXPECT_EQ(a.poly.point(v), b.poly.point(v));
+    }
+  }
   std::ifstream report(d / "r.json");
   const nlohmann::json j = nlohmann::json::parse(report);
   EXPECT_LT(double(j["energies_after"]["thinplate"]), double(j["energies_before"]["thinplate"]));

@@ -43,8 +43,11 @@ TEST(Primitives, StarDiskCountsValencesAndPlane) {
       const auto centre = m.poly.vertex_handle(0);
       EXPECT_EQ(int(m.poly.valence(centre)), n);
       EXPECT_EQ(*m.poly.fv_ccw_range(m.poly.face_handle(0)).begin(), centre);
-      for (auto v : m.poly.vertices())
-        if (v != centre && !m.poly.is_boundary(v)) EXPECT_EQ(m.poly.valence(v), 4u);
+      for (auto v : m.poly.vertices()) {
+        if (v != centre && !m.poly.is_boundary(v)) {
+          EXPECT_EQ(m.poly.valence(v), 4u);
+        }
+      }
     }
     const subdiv::Vec3 ex(0, 0.6, 0.8), ey(1, 0, 0), normal = OpenMesh::cross(ex, ey);
     const subdiv::Mesh flat = subdiv::make_star_disk(n, 2, subdiv::StarDiskShape::PlanarJittered, ex, ey);

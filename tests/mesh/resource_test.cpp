@@ -11,13 +11,16 @@
 
 using namespace subdiv;
 
+// The exact reference: 128-bit integers (a GCC/Clang extension, hence __extension__ under -pedantic).
+__extension__ typedef __int128 int128_ref;
+
 TEST(Resource, SaturatingArithmeticEqualsExactArithmeticCapped) {
   std::mt19937_64 rng(7);
   for (int i = 0; i < 100000; ++i) {
     const int sa = static_cast<int>(rng() % 62), sb = static_cast<int>(rng() % 62);
     const std::int64_t a = static_cast<std::int64_t>(rng() >> (64 - sa - 1)), b = static_cast<std::int64_t>(rng() >> (64 - sb - 1));
-    const __int128 cap = kSizeCap;
-    const __int128 p = static_cast<__int128>(a) * b, s = static_cast<__int128>(a) + b;
+    const int128_ref cap = kSizeCap;
+    const int128_ref p = static_cast<int128_ref>(a) * b, s = static_cast<int128_ref>(a) + b;
     EXPECT_EQ(sat_mul(a, b), static_cast<std::int64_t>(p < cap ? p : cap)) << a << " * " << b;
     EXPECT_EQ(sat_add(a, b), static_cast<std::int64_t>(s < cap ? s : cap)) << a << " + " << b;
   }

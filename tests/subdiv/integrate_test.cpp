@@ -256,7 +256,7 @@ TEST(GaussBonnet, Spot) {
 
 // Every closed shape of ../shared/models/opensubdiv without creases or corners (all faces
 // are evaluated exactly), but the two above. The large ones (more than 50 faces: catmark_righthanded,
-// catmark_smoothtris0/1, 30-40 s each) run only with SUBDIV_LONG_TESTS=1.
+// catmark_smoothtris0/1, 30-40 s each) run in GaussBonnetLong (CTest label `long`).
 void gauss_bonnet_opensubdiv_shapes(bool large) {
   const std::string dir = subdiv::test::shared_dir() + "/models/opensubdiv";
   std::vector<std::string> paths;
@@ -294,9 +294,8 @@ TEST(GaussBonnet, ClosedUncreasedOpenSubdivShapes) {
   gauss_bonnet_opensubdiv_shapes(false);
 }
 
-TEST(GaussBonnet, LargeClosedUncreasedOpenSubdivShapes) {
+// About 2 minutes: CTest label `long` (ctest -L long).
+TEST(GaussBonnetLong, LargeClosedUncreasedOpenSubdivShapes) {
   SUBDIV_REQUIRE_SHARED();
-  const char* env = std::getenv("SUBDIV_LONG_TESTS");
-  if (!env || std::string(env) != "1") GTEST_SKIP() << "set SUBDIV_LONG_TESTS=1 (about 2 minutes)";
   gauss_bonnet_opensubdiv_shapes(true);
 }

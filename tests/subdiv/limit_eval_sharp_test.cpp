@@ -89,7 +89,9 @@ TEST(LimitEvalSharp, TaggedShapesAgainstBfr) {
     const Mesh m = read_mesh(shared_dir() + "/models/opensubdiv/" + name + ".obj");
     LimitEvaluator ours(m);
     for (int f = 0; f < ours.n_faces(); ++f)
-      if (ours.face_method(f) != FaceMethod::Hole) ASSERT_TRUE(ours.face_is_exact(f)) << "face " << f;
+      if (ours.face_method(f) != FaceMethod::Hole) {
+        ASSERT_TRUE(ours.face_is_exact(f)) << "face " << f;
+      }
     const Diff d2 = compare(m, ours, 2, 3), d6 = compare(m, ours, 6, 3), d10 = compare(m, ours, 10, 3);
     std::printf("%-26s %6d %6d %9.2g %9.2g %9.2g | %9.2g %9.2g %9.2g %9.2g\n", name, ours.n_faces(),
                 ours.stats().iterated_faces, d10.regular_P, d10.regular_D1, d10.regular_D2, d2.irregular_P,
@@ -262,12 +264,16 @@ TEST(LimitEvalSharp, StabilityTowardsIrregularVertices) {
           for (int k = 0; k < 3; ++k) {
             ASSERT_TRUE(std::isfinite(p.P[k]) && std::isfinite(d.normal[k])) << "t = 1e-" << e;
             ASSERT_FALSE(std::isnan(p.Du[k]) || std::isnan(p.Dv[k]) || std::isnan(p.Duu[k]) || std::isnan(p.Dvv[k]));
-            if (!p.overflow) ASSERT_TRUE(std::isfinite(p.Du[k]) && std::isfinite(p.Duu[k])) << "t = 1e-" << e;
+            if (!p.overflow) {
+              ASSERT_TRUE(std::isfinite(p.Du[k]) && std::isfinite(p.Duu[k])) << "t = 1e-" << e;
+            }
           }
           ASSERT_FALSE(std::isnan(d.K) || std::isnan(d.H)) << "t = 1e-" << e;
           degenerate += d.degenerate;
           ++points;
-          if (e >= 20) EXPECT_LT((p.P - at.P).norm(), 1e-12);
+          if (e >= 20) {
+            EXPECT_LT((p.P - at.P).norm(), 1e-12);
+          }
         }
         auto normal_error = [&](double t) {
           const Differential d = differential(ours.evaluate(f, cu == 1 ? 1 - t : t, cv == 1 ? 1 - t : t));

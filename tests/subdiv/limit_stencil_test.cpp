@@ -130,17 +130,11 @@ TEST(LimitStencil, EqualsEvaluatorOnOwnModels) {
   EXPECT_GT(worst.compared, 300);
 }
 
-bool long_tests() {
-  const char* env = std::getenv("SUBDIV_LONG_TESTS");
-  return env && std::string(env) == "1";
-}
-
-// Every OpenSubdiv shape the reader takes (9 non-manifold ones it refuses) and Spot. The
-// valence-360 pole needs 122 probes of a 2.8 s evaluator build (about 7 minutes): it runs with
-// SUBDIV_LONG_TESTS=1, where it agrees to 5e-13 (the evaluator's own conditioning at valence
-// 360, with its 728 x 728 eigenbasis).
-TEST(LimitStencil, EqualsEvaluatorOnAllOpenSubdivShapesAndSpot) {
-  SUBDIV_REQUIRE_SHARED();
+// Every OpenSubdiv shape the reader takes (9 non-manifold ones it refuses) and Spot, against
+// the evaluator: all of them (`pole360`: only the valence-360 poles, which need 122 probes of a
+// 2.8 s evaluator build, about 7 minutes, and agree to 5e-13, the evaluator's own conditioning at
+// valence 360 with its 728 x 728 eigenbasis) or all but those.
+void compare_shared_shapes(bool pole360_only) {
   Worst worst;
   int shapes = 0, unreadable = 0;
   std::vector<std::string> files;
@@ -150,10 +144,7 @@ TEST(LimitStencil, EqualsEvaluatorOnAllOpenSubdivShapesAndSpot) {
   files.push_back(test::shared_dir() + "/models/meshes/spot_control_mesh.obj");
   for (const std::string& f : files) {
     const bool pole360 = f.find("pole360") != std::string::npos;
-    if (pole360 && !long_tests()) {
-      std::printf("skipped %s (7 minutes; SUBDIV_LONG_TESTS=1 runs it)\n", f.c_str());
-      continue;
-    }
+    if (pole360 != pole360_only) continue;
     Mesh m;
     try {
       m = read_mesh(f);
@@ -167,7 +158,18 @@ TEST(LimitStencil, EqualsEvaluatorOnAllOpenSubdivShapesAndSpot) {
   std::printf("shapes %d (unreadable %d), points %ld, worst relative P %.2e Du %.2e Dv %.2e Duu %.2e Duv %.2e Dvv %.2e\n",
               shapes, unreadable, worst.compared, worst.value[0], worst.value[1], worst.value[2], worst.value[3],
               worst.value[4], worst.value[5]);
-  EXPECT_GE(shapes, 60);
+  EXPECT_GE(shapes, pole360_only ? 1 : 60);
+}
+
+// The valence-360 poles run in LimitStencilLong (CTest label `long`: ctest -L long).
+TEST(LimitStencil, EqualsEvaluatorOnAllOpenSubdivShapesAndSpot) {
+  SUBDIV_REQUIRE_SHARED();
+  compare_shared_shapes(false);
+}
+
+TEST(LimitStencilLong, EqualsEvaluatorOnValence360Poles) {
+  SUBDIV_REQUIRE_SHARED();
+  compare_shared_shapes(true);
 }
 
 TEST(LimitStencil, ChartExponentScalesDerivativesByPowersOfTwo) {

@@ -21,8 +21,6 @@ Mesh scaled(Mesh m, double s) {
   return m;
 }
 
-double rel(double a, double b) { return std::abs(a - b) / std::max({std::abs(a), std::abs(b), 1e-300}); }
-
 // Samples of every face: an (n+1) x (n+1) grid (in the first sub-face of n-gons), corners included.
 template <class F>
 void for_samples(const LimitEvaluator& e, F f, int n = 4) {
@@ -98,7 +96,8 @@ TEST(Numbers, Pole360StaysFinite) {
     const Differential d = differential(p);
     EXPECT_NEAR(d.normal.norm(), 1.0, 1e-9) << "corner of face " << f;
     for (int c = 0; c < 3; ++c) EXPECT_TRUE(std::isfinite(p.P[c])) << "corner of face " << f;
-    if (!d.undefined_at_ev)
+    if (!d.undefined_at_ev) {
       for (double x : {d.K, d.H}) EXPECT_TRUE(std::isfinite(x) || d.overflow) << "corner of face " << f;
+    }
   }
 }

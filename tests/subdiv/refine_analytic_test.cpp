@@ -1,7 +1,7 @@
 // Analytic properties of uniform refinement: planarity, the bicubic B-spline limit mask on
 // a regular grid, element counts (Euler characteristic, 4^K growth), the memory guard.
 #include "subdiv/refine/limit_mask.h"
-#include "subdiv/osd_oracle.h"
+#include "osd_oracle.h"
 
 #include <random>
 

@@ -2,7 +2,7 @@
 // tests check against OpenSubdiv), --limit, -l 0 --limit, formats, and one-line errors
 // with exit status 1 and no output file.
 #include "cli_run.h"
-#include "subdiv/osd_oracle.h"
+#include "osd_oracle.h"
 
 namespace subdiv::test {
 namespace {

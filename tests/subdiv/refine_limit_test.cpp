@@ -9,7 +9,7 @@
 // do, and are compared with Far's refined positions, whose distance to the limit shrinks
 // geometrically: |ours - x_k| <= 3 |x_k - x_{k-1}| (subdominant eigenvalue <= 3/4).
 #include "subdiv/refine/limit_mask.h"
-#include "subdiv/osd_oracle.h"
+#include "osd_oracle.h"
 
 #include <iostream>
 

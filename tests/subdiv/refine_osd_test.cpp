@@ -1,6 +1,6 @@
 // Our uniform refinement against OpenSubdiv Far: same counts, same face-vertex lists and
 // hole flags, positions within 1e-12 of the bounding-box diagonal, for K = 1..4.
-#include "subdiv/osd_oracle.h"
+#include "osd_oracle.h"
 
 #include <iostream>
 

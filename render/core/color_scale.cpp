@@ -1,0 +1,72 @@
+#include "render/core/color_scale.h"
+
+#include "subdiv/tessellate/curvature_field.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace subdiv::render {
+
+ColorScale make_color_scale(const std::vector<double>& values, const ScaleOptions& o) {
+  ColorScale s;
+  s.log = o.log;
+  if (o.range) {
+    s.lo = o.range->first;
+    s.hi = o.range->second;
+  } else if (o.symmetric) {
+    std::vector<double> mag(values.size());
+    std::transform(values.begin(), values.end(), mag.begin(), [](double x) { return std::abs(x); });
+    const double m = field_percentile(mag, 100 - o.percentile);  // NaN when nothing is finite
+    s.hi = m > 0 ? m : 1;
+    s.lo = -s.hi;
+  } else {
+    s.lo = field_percentile(values, o.percentile);
+    s.hi = field_percentile(values, 100 - o.percentile);
+    if (std::isnan(s.lo)) s.lo = 0, s.hi = 1;
+    if (o.log && !(s.lo > 0)) {  // smallest positive value at or above the percentile
+      double low = 0;
+      for (double x : values)
+        if (std::isfinite(x) && x > 0 && (low == 0 || x < low)) low = x;
+      s.lo = low > 0 ? std::max(low, s.hi * 1e-12) : 1e-12;
+    }
+    if (!(s.hi > s.lo)) s.hi = s.lo + (s.lo != 0 ? std::abs(s.lo) : 1.0);
+  }
+  if (!(std::isfinite(s.lo) && std::isfinite(s.hi) && s.hi > s.lo)) throw std::invalid_argument("empty colour range");
+  if (o.log && !o.symmetric && !(s.lo > 0)) throw std::invalid_argument("log scale needs a range above 0");
+  if (o.log && o.symmetric) s.lin = 1e-3 * std::max(std::abs(s.lo), std::abs(s.hi));
+  return s;
+}
+
+namespace {
+double symlog(double x, double c) { return std::copysign(std::log10(1 + std::abs(x) / c), x); }
+double symexp(double y, double c) { return std::copysign(c * (std::pow(10.0, std::abs(y)) - 1), y); }
+}  // namespace
+
+double scale_to_unit(const ColorScale& s, double x) {
+  if (std::isnan(x)) return x;
+  double t;
+  if (!s.log) {
+    t = (x - s.lo) / (s.hi - s.lo);
+  } else if (s.lin > 0) {
+    const double a = symlog(s.lo, s.lin), b = symlog(s.hi, s.lin);
+    t = std::isinf(x) ? (x > 0 ? 1 : 0) : (symlog(x, s.lin) - a) / (b - a);
+  } else {
+    t = x <= 0 ? 0 : (std::log10(x) - std::log10(s.lo)) / (std::log10(s.hi) - std::log10(s.lo));
+  }
+  return std::clamp(std::isnan(t) ? (x > 0 ? 1.0 : 0.0) : t, 0.0, 1.0);
+}
+
+double unit_to_scale(const ColorScale& s, double t) {
+  t = std::clamp(t, 0.0, 1.0);
+  if (t == 0) return s.lo;
+  if (t == 1) return s.hi;
+  if (!s.log) return s.lo + t * (s.hi - s.lo);
+  if (s.lin > 0) {
+    const double a = symlog(s.lo, s.lin), b = symlog(s.hi, s.lin);
+    return symexp(a + t * (b - a), s.lin);
+  }
+  return std::pow(10.0, std::log10(s.lo) + t * (std::log10(s.hi) - std::log10(s.lo)));
+}
+
+}  // namespace subdiv::render

@@ -1,0 +1,42 @@
+// color_scale: which values a colour map spans, and how (linear or logarithmic): the one
+// range type of the `curvature` command, the renderer's curvature shading and colour bar, the
+// contact sheet and the viewer.
+//
+// A range is explicit, or robust: the [p, 100 - p] percentiles of the finite values (curvature
+// spikes at extraordinary vertices and creases would otherwise take the whole map), or, for
+// signed fields, symmetric: +-(100 - p)-th percentile of |value|, so that zero sits at the
+// centre of a diverging map. Log scales: log10 between lo > 0 and hi for magnitudes; a
+// symmetric log (linear within +-lin around zero, lin = 1e-3 of the range) for signed fields.
+#pragma once
+
+#include <optional>
+#include <utility>
+#include <vector>
+
+namespace subdiv::render {
+
+struct ColorScale {
+  double lo = 0, hi = 1;
+  bool log = false;
+  double lin = 0;  // signed log scale: the linear threshold (0: plain log10)
+};
+
+struct ScaleOptions {
+  bool symmetric = false;   // a signed field: range centred on zero
+  bool log = false;         // logarithmic mapping
+  double percentile = 1;    // robust range: p and 100 - p, p in [0, 50)
+  std::optional<std::pair<double, double>> range;  // explicit lo, hi (then percentile unused)
+};
+
+//! \brief The scale of `values` (non-finite ones ignored) under `o`. With no finite value the
+//! range is [-1, 1] (symmetric) or [0, 1].
+//! \throw std::invalid_argument for an empty or non-finite range, or a log scale of a range that
+//! does not lie above 0 (magnitudes)
+ColorScale make_color_scale(const std::vector<double>& values, const ScaleOptions& o);
+
+//! \brief [0, 1] for a value (clamped, +-inf to the ends); NaN stays NaN (the neutral colour).
+double scale_to_unit(const ColorScale& s, double value);
+//! \brief Inverse of scale_to_unit on [0, 1] (legend ticks).
+double unit_to_scale(const ColorScale& s, double t);
+
+}  // namespace subdiv::render

@@ -1,0 +1,30 @@
+// shadow_reference: ray-traced visibility of the directional key light with Embree, the
+// independent reference the shadow-map tests and benchmarks compare against.
+#pragma once
+
+#include "render/core/surface_mesh.h"
+
+#include <glm/glm.hpp>
+
+#include <memory>
+#include <vector>
+
+namespace subdiv::render {
+
+class RayShadowReference {
+ public:
+  explicit RayShadowReference(const SurfaceMesh& occluders);
+  ~RayShadowReference();
+  RayShadowReference(const RayShadowReference&) = delete;
+  RayShadowReference& operator=(const RayShadowReference&) = delete;
+
+  // For each point: 1 if the ray from it towards the light (unit `to_light`, starting at
+  // t = t_near) hits an occluder, else 0. TBB-parallel.
+  std::vector<char> occluded(const std::vector<glm::vec3>& points, const glm::vec3& to_light, float t_near) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace subdiv::render

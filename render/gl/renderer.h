@@ -1,0 +1,158 @@
+// renderer: draws a scene (object surface, optional cage and wireframe overlays, a ground
+// disc that receives the key light's shadows, a background) with one shading module into
+// offscreen framebuffers: multisampled linear HDR -> resolve -> exposure + tone map + sRGB
+// into 8-bit -> 2D overlays (colour bar, labels). The same code serves the headless EGL
+// front end (read_image) and GLFW windows (blit_to). Needs a current OpenGL 4.5 context.
+//
+// Work is only redone when its inputs change: the shadow map when light, geometry or map
+// size change; the ground's shadow visibility (GroundBake) with the shadow map or its
+// settings; the environment's cube map, prefiltering and SH only in set_environment().
+//
+// The object is shaded deferred by default: a cheap pass writes the interpolated surface
+// point into a single-sample G-buffer, then the shading module runs once per pixel. Under
+// llvmpipe the forward shader ran for every 4x4 block a small triangle touched and, with
+// MSAA (no early depth test there), for hidden fragments too. With MSAA the object is then
+// rasterised again into the multisampled target with a shader that only copies the pixel's
+// colour, so edges keep their sample coverage (shading is per pixel, not per sample).
+#pragma once
+
+#include "render/core/camera.h"
+#include "render/core/color_scale.h"
+#include "render/core/colormap.h"
+#include "render/gl/env_lighting.h"
+#include "render/gl/ground_bake.h"
+#include "render/core/image.h"
+#include "render/gl/shadow_map.h"
+#include "render/core/surface_mesh.h"
+#include "render/gl/surface_shader.h"
+#include "render/gl/tone_map.h"
+
+#include <glm/glm.hpp>
+
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace subdiv::render {
+
+class ShadingModule;
+class Overlay;
+class CurvatureShading;
+
+enum class Shading { Phong, Curvature, Env, Mirror };
+
+struct RenderSettings {
+  int width = 512, height = 512;
+  int samples = 4;  // MSAA samples (clamped to what the driver offers; 1 = off)
+  Shading shading = Shading::Phong;
+  ShadowSettings shadows;
+  bool show_cage = false, show_wire = false, show_ground = true;
+  bool show_background_env = true;  // env background when a map is loaded (not for curvature)
+  // false: shade the object forward at every fragment (the pre-deferred path, slower).
+  bool deferred_shading = true;
+  // Ground shadows from a size x size baked visibility texture; 0: filter per pixel.
+  int ground_bake_size = 1024;
+  // Key light: direction from azimuth / elevation (degrees, same convention as Camera).
+  float light_azimuth_deg = -35.0f, light_elevation_deg = 55.0f;
+  float light_intensity = 2.5f;  // irradiance at normal incidence (linear)
+  float env_rotation_deg = 0.0f, env_intensity = 1.0f;
+  glm::vec3 albedo{0.60f, 0.50f, 0.40f};  // linear
+  float roughness = 0.45f;
+  glm::vec3 ground_albedo{0.35f, 0.35f, 0.35f};
+  ToneMapSettings tone_map;
+  // Curvature shading: the colour map (unset: CoolWarm for a signed field, Viridis for a
+  // magnitude) and the scale (unset: auto_field_scale(field_log), the robust range of the field).
+  std::optional<ColorMap> color_map;
+  std::optional<ColorScale> field_scale;
+  bool field_log = false;
+  bool show_color_bar = true;
+  std::string field_label = "field";
+  std::string caption;  // optional text at the top left
+
+  glm::vec3 to_light() const;
+};
+
+// Per-pixel result of the shadow probe pass (see Renderer::probe_ground_shadows).
+struct ShadowProbe {
+  int width = 0, height = 0;
+  std::vector<glm::vec4> pixels;  // row 0 = top; xyz world position, w as below
+  static constexpr float kObject = -1.0f, kBackground = -2.0f;  // else w = visibility in [0,1]
+};
+
+class Renderer {
+ public:
+  Renderer();
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  void set_surface(const SurfaceMesh& surface);  // also places the ground under it
+  void set_cage(const LineSet& cage);
+  void set_wire(const LineSet& wire);
+  void set_environment(const EnvMap& map, const EnvLightingOptions& opts = {});
+  bool has_environment() const { return env_.loaded(); }
+  const EnvLighting& environment() const { return env_; }
+
+  void render(const Camera& camera, const RenderSettings& s);
+  Image read_image() const;      // last frame, 8-bit sRGB
+  FloatImage read_hdr() const;   // last frame, linear HDR before exposure and tone map
+  // Copies the last frame into framebuffer `fbo` (0 = window) of size w x h.
+  void blit_to(unsigned fbo, int w, int h) const;
+
+  // One sample a pixel, no MSAA: where the ground is seen, its world position and the key
+  // light's visibility by the shadow map (s.shadows.mode decides the filter).
+  ShadowProbe probe_ground_shadows(const Camera& camera, const RenderSettings& s);
+
+  // What the camera should frame: the surface and, once set, the cage.
+  const Bounds& bounds() const { return frame_bounds_; }
+  const Bounds& surface_bounds() const { return bounds_; }
+  const SurfaceMesh& surface() const { return surface_; }
+  // The surface field's robust scale: the 5th..95th percentiles, symmetric for a signed field
+  // (color_scale.h), logarithmic when asked. Computed once per surface and option.
+  ColorScale auto_field_scale(bool log = false) const;
+  ColorScale field_scale(const RenderSettings& s) const { return s.field_scale ? *s.field_scale : auto_field_scale(s.field_log); }
+  ColorMap color_map(const RenderSettings& s) const;
+  int shadow_map_redraws() const { return shadow_.redraw_count(); }
+  int ground_bakes() const { return ground_bake_.redraw_count(); }
+  int environment_loads() const { return env_.load_count(); }
+  size_t n_triangles() const { return surface_.n_triangles(); }
+
+ private:
+  struct Targets;
+  ShadingModule& module_for(Shading s);
+  // Surface program specialised for one draw (see SurfaceVariant in surface_shader.h).
+  ShaderProgram& program_for(Shading s, const SurfaceVariant& v);
+  void ensure_targets(int w, int h, int samples);
+  void update_shadow_map(const RenderSettings& s);
+  // Re-bakes the ground's visibility if needed; false: filter per pixel this frame.
+  bool update_ground_bake(const RenderSettings& s, bool map_redrawn);
+  void set_common(ShaderProgram& p, const Camera& camera, const RenderSettings& s, float aspect);
+  // Shades the object into the HDR target (forward or deferred, see the header comment).
+  void draw_object(ShaderProgram& surf, const Camera& camera, const RenderSettings& s, float aspect, bool offset);
+  Bounds ground_bounds() const;
+  void place_ground(const Bounds& b);
+
+  SurfaceMesh surface_;
+  mutable std::optional<ColorScale> auto_scale_[2];  // auto_field_scale(false / true), per surface
+  Bounds bounds_, frame_bounds_;
+  GpuMesh surface_gpu_, ground_gpu_, cage_gpu_, wire_gpu_;
+  unsigned surface_version_ = 0;
+  int closed_ = 0;
+  bool map_redrawn_last_frame_ = false;  // closed_orientation(surface_): back faces may be culled
+  glm::vec3 ground_center_{0.0f};
+  float ground_radius_ = 1.0f;
+  size_t ground_inner_indices_ = 0;  // ground_gpu_: opaque inner disc first, then the fading ring
+  ShadowMap shadow_;
+  GroundBake ground_bake_;
+  EnvLighting env_;
+  ToneMapPass tone_map_;
+  std::unique_ptr<Overlay> overlay_;
+  std::map<Shading, std::unique_ptr<ShadingModule>> modules_;
+  std::map<int, ShaderProgram> programs_;  // key: see program_for
+  ShaderProgram background_, lines_, probe_, gbuffer_, coverage_copy_;
+  unsigned empty_vao_ = 0;
+  std::unique_ptr<Targets> targets_;
+};
+
+}  // namespace subdiv::render

@@ -1,0 +1,129 @@
+// `subdiv render` and `subdiv sheet` end to end: images of the asked size, frames for
+// --turntable, and bad input giving one line, exit 1 and no output file.
+#include "cli_run.h"
+#include "gl_test_context.h"
+#include "render/core/image.h"
+#include "test_paths.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+using namespace subdiv;
+namespace fs = std::filesystem;
+
+namespace {
+std::string cli() { return subdiv::test::bin_dir() + "/subdiv"; }
+
+double luminance_stddev(const render::Image& img) {
+  double s = 0, s2 = 0, n = double(img.width) * img.height;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      double l = (img.at(x, y)[0] + img.at(x, y)[1] + img.at(x, y)[2]) / 3.0;
+      s += l, s2 += l * l;
+    }
+  return std::sqrt(std::max(0.0, s2 / n - (s / n) * (s / n)));
+}
+}  // namespace
+
+TEST(RenderCli, WritesPngOfRequestedSize) {
+  SUBDIV_REQUIRE_GL();
+  std::string dir = test::temp_dir("cli_size"), cube = test::write_test_cube(dir);
+  auto r = test::run_shell(cli() + " render " + cube + " -o " + dir + "/out.png --size 96x64 --level 2 --cage --wire", test::Stderr::Merge);
+  ASSERT_EQ(r.status, 0) << r.out;
+  render::Image img = render::read_png(dir + "/out.png");
+  EXPECT_EQ(img.width, 96);
+  EXPECT_EQ(img.height, 64);
+  EXPECT_GT(luminance_stddev(img), 5.0);
+  fs::remove_all(dir);
+}
+
+TEST(RenderCli, ToleranceAndCurvatureRender) {
+  SUBDIV_REQUIRE_GL();
+  std::string dir = test::temp_dir("cli_tol"), cube = test::write_test_cube(dir);
+  for (std::string args : {"--tolerance 0.01", "--tolerance 0.01 --shading curvature:gaussian",
+                           "--level 1 --shading curvature:k1 --range -1,2"}) {
+    auto r = test::run_shell(cli() + " render " + cube + " -o " + dir + "/t.png --size 64x64 " + args, test::Stderr::Merge);
+    ASSERT_EQ(r.status, 0) << args << ": " << r.out;
+    EXPECT_GT(luminance_stddev(render::read_png(dir + "/t.png")), 5.0) << args;
+  }
+  fs::remove_all(dir);
+}
+
+TEST(RenderCli, TurntableWritesNumberedFrames) {
+  SUBDIV_REQUIRE_GL();
+  std::string dir = test::temp_dir("cli_turn"), cube = test::write_test_cube(dir);
+  auto r = test::run_shell(cli() + " render " + cube + " -o " + dir + "/spin.png --size 48x48 --turntable 3", test::Stderr::Merge);
+  ASSERT_EQ(r.status, 0) << r.out;
+  for (int i = 0; i < 3; ++i) EXPECT_TRUE(fs::exists(dir + "/spin_00" + std::to_string(i) + ".png"));
+  EXPECT_FALSE(fs::exists(dir + "/spin_003.png"));
+  // The camera turns: frames differ.
+  auto a = render::read_png(dir + "/spin_000.png"), b = render::read_png(dir + "/spin_001.png");
+  EXPECT_NE(a.rgba, b.rgba);
+  fs::remove_all(dir);
+}
+
+TEST(RenderCli, BadInputGivesOneLineAndNoFile) {
+  std::string dir = test::temp_dir("cli_bad"), cube = test::write_test_cube(dir), out = dir + "/out.png";
+  struct Case { std::string args, expect; };
+  for (const Case& c : {Case{"--size 12", "--size"}, Case{"--shading prt", "not available yet"},
+                        Case{"--shading glass", "unknown shading"}, Case{"--shadows soft", "unknown shadow mode"},
+                        Case{"--camera 1,2", "--camera"}, Case{"--tolerance 2", "--tolerance"}, Case{"--tolerance 0.01 --level 2", "excludes"},
+                        Case{"--shading env", "--env"}, Case{"--level -1", "--level"}}) {
+    auto r = test::run_shell(cli() + " render " + cube + " -o " + out + " " + c.args, test::Stderr::Merge);
+    EXPECT_EQ(r.status, 1) << c.args << ": " << r.out;
+    EXPECT_NE(r.out.find(c.expect), std::string::npos) << c.args << ": " << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << c.args << ": " << r.out;
+    EXPECT_FALSE(fs::exists(out)) << c.args;
+  }
+  auto r = test::run_shell(cli() + " render " + dir + "/missing.obj -o " + out, test::Stderr::Merge);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.out.find("missing.obj"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(out));
+  fs::remove_all(dir);
+}
+
+TEST(RenderCli, SheetHasSixPanels) {
+  SUBDIV_REQUIRE_GL();
+  std::string dir = test::temp_dir("cli_sheet"), cube = test::write_test_cube(dir);
+  auto r = test::run_shell(cli() + " sheet " + cube + " -o " + dir + "/sheet.png --tile 64", test::Stderr::Merge);
+  ASSERT_EQ(r.status, 0) << r.out;
+  render::Image img = render::read_png(dir + "/sheet.png");
+  EXPECT_EQ(img.width, 3 * 64);
+  EXPECT_EQ(img.height, 2 * 64);
+  // Every panel shows something (the object over a background).
+  for (int p = 0; p < 6; ++p) {
+    render::Image tile(64, 64);
+    for (int y = 0; y < 64; ++y)
+      for (int x = 0; x < 64; ++x) std::copy_n(img.at((p % 3) * 64 + x, (p / 3) * 64 + y), 4, tile.at(x, y));
+    EXPECT_GT(luminance_stddev(tile), 5.0) << "panel " << p;
+  }
+  fs::remove_all(dir);
+}
+
+// One curvature vocabulary (subdiv/tessellate/curvature_field.h): every field renders, on a
+// linear or log scale and any colour map, and the contact sheet takes every field too. The
+// colour bar sits at the right edge: its panel is lighter than the background there.
+TEST(RenderCli, EveryCurvatureFieldRenders) {
+  SUBDIV_REQUIRE_GL();
+  std::string dir = test::temp_dir("cli_fields"), cube = test::write_test_cube(dir);
+  for (const std::string field : {"mean", "gauss", "k1", "k2", "maxabs", "willmore"}) {
+    for (const std::string extra : {"", " --log --map magma"}) {
+      const std::string out = dir + "/" + field + ".png";
+      auto r = test::run_shell(cli() + " render " + cube + " -o " + out + " --size 96x96 --level 1 --shading curvature:" +
+                                   field + extra,
+                               test::Stderr::Merge);
+      ASSERT_EQ(r.status, 0) << field << extra << ": " << r.out;
+      render::Image img = render::read_png(out);
+      EXPECT_GT(luminance_stddev(img), 5.0) << field << extra;
+    }
+  }
+  auto bad = test::run_shell(cli() + " render " + cube + " -o " + dir + "/x.png --shading curvature:nope", test::Stderr::Merge);
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_NE(bad.out.find("mean, gauss, k1, k2, maxabs, willmore"), std::string::npos) << bad.out;
+  auto sheet = test::run_shell(cli() + " sheet " + cube + " -o " + dir + "/sheet.png --tile 48 --field willmore", test::Stderr::Merge);
+  EXPECT_EQ(sheet.status, 0) << sheet.out;
+  fs::remove_all(dir);
+}
