@@ -15,6 +15,7 @@ set(SUBDIV_PUBLIC_HEADERS
   tessellate/tessellate.h  # uniform / adaptive limit tessellation
   tessellate/curvature_field.h  # a curvature field over a tessellation, its statistics
   integrals/integrate.h    # area, volume, total curvature, Willmore energy, Gauss-Bonnet
+  integrals/gauss_bonnet.h # crease, boundary and corner terms of Gauss-Bonnet (piecewise smooth)
 )
 set(SUBDIV_PRIVATE_HEADERS
   refine/internal/local_level.h
@@ -36,7 +37,7 @@ set(SUBDIV_SOURCES
   eval/internal/stam_patch.cpp
   tessellate/tessellate.cpp tessellate/tess_uniform.cpp tessellate/tess_adaptive.cpp
   tessellate/tess_strips.cpp tessellate/tess_common.cpp tessellate/curvature_field.cpp
-  integrals/integrate.cpp
+  integrals/integrate.cpp integrals/gauss_bonnet.cpp
 )
 add_library(subdiv STATIC ${SUBDIV_SOURCES} ${SUBDIV_PUBLIC_HEADERS} ${SUBDIV_PRIVATE_HEADERS})
 target_include_directories(subdiv PUBLIC ${CMAKE_SOURCE_DIR})

@@ -56,6 +56,15 @@ const char* integrand_name(Integrand i) {
   return "?";
 }
 
+std::string patch_issue_text(unsigned char issue) {
+  std::string s;
+  auto add = [&](const char* w) { s += (s.empty() ? "" : ", ") + std::string(w); };
+  if (issue & kIssueNotFinite) add("an integrand is not finite");
+  if (issue & kIssueOrderLimit) add("Gauss orders disagree at the order and split limits");
+  if (issue & kIssueRingLimit) add("EV rings above the tolerance at the ring depth limit");
+  return s;
+}
+
 namespace {
 
 constexpr int kOrders[] = {4, 6, 8, 12, 16, 20, 24, 32};
@@ -69,6 +78,7 @@ struct Accum {
   long evaluations = 0;
   int deepest_ring = 0;
   bool converged = true;
+  unsigned char issue = 0;  // PatchIssue bits
   void add(const IntegralValues& v, const IntegralValues& e) {
     for (int i = 0; i < kIntegrandCount; ++i) value[i] += v[i], error[i] += e[i];
   }
@@ -142,6 +152,7 @@ class PatchIntegrator {
       if (!finite) {  // non-integrable or broken input: refining would not help
         acc.add(cur, cur);
         acc.converged = false;
+        acc.issue |= kIssueNotFinite;
         return;
       }
       bool ok = true;
@@ -157,6 +168,7 @@ class PatchIntegrator {
       if (static_cast<int>(k) + 1 == static_cast<int>(rules_.size()) && split >= opts_.max_split) {
         acc.add(cur, err);
         acc.converged = false;
+        acc.issue |= kIssueOrderLimit;
         return;
       }
       prev = cur;
@@ -194,12 +206,14 @@ class PatchIntegrator {
       }
       acc.evaluations += ring.evaluations;
       acc.converged = acc.converged && ring.converged;
+      acc.issue |= ring.issue;
       acc.add(ring.value, ring.error);
       acc.deepest_ring = std::max(acc.deepest_ring, n);
       bool finite = true;
       for (double x : ring.value) finite = finite && std::isfinite(x);
       if (!finite) {
         acc.converged = false;
+        acc.issue |= kIssueNotFinite;
         return;
       }
       // Tail sum_{m>n} c_m = c_n r/(1-r) for a geometric sequence. Its error: the tail
@@ -222,7 +236,7 @@ class PatchIntegrator {
       }
       if (done || n == opts_.max_ring_depth) {
         acc.add(tail, tail_err);
-        if (!done) acc.converged = false;
+        if (!done) acc.converged = false, acc.issue |= kIssueRingLimit;
         return;
       }
       before = previous;
@@ -288,7 +302,11 @@ SurfaceIntegrals integrate_surface(const PatchSurface& surface, const IntegrateO
   else
     for (int p = 0; p < np; ++p) body(p);
   SurfaceIntegrals out;
+  out.patch_issue.reserve(per_patch.size());
+  out.patch_error.reserve(per_patch.size());
   for (const Accum& a : per_patch) {  // fixed order: deterministic sums
+    out.patch_issue.push_back(a.issue);
+    out.patch_error.push_back(a.error);
     for (int i = 0; i < kIntegrandCount; ++i) out.value[i] += a.value[i], out.error[i] += a.error[i];
     out.evaluations += a.evaluations;
     out.deepest_ring = std::max(out.deepest_ring, a.deepest_ring);
@@ -410,12 +428,20 @@ LimitIntegrals integrate_limit_surface(const Mesh& mesh, const IntegrateOptions&
   LimitEvaluator eval(mesh);
   LimitIntegrals out;
   out.integrals = integrate_surface(limit_patch_surface(mesh, eval), opts);
-  out.euler_characteristic = euler_characteristic(mesh);
   out.closed = is_closed(mesh);
   for (int f = 0; f < eval.n_faces(); ++f)
     if (eval.face_method(f) != FaceMethod::Hole && !eval.face_is_exact(f)) out.exact = false;
-  out.gauss_bonnet_residual = out.closed ? std::abs(out.integrals[Integrand::K] - 2 * M_PI * out.euler_characteristic)
-                                         : std::numeric_limits<double>::quiet_NaN();
+  for (const LimitPatch& p : limit_patches(mesh, eval)) out.patch_face.push_back(p.face);
+  GaussBonnetOptions gb;
+  gb.tol = opts.tol * 1e-3;
+  gb.parallel = opts.parallel;
+  out.gauss_bonnet = gauss_bonnet_terms(mesh, eval, gb);
+  const GaussBonnetTerms& t = out.gauss_bonnet;
+  out.euler_characteristic = t.chi_surface;
+  out.piecewise_smooth = t.crease_edges + t.boundary_edges + t.corner_vertices + t.dart_vertices > 0;
+  out.gauss_bonnet_total = out.integrals[Integrand::K] + t.boundary_sum();
+  out.gauss_bonnet_residual = t.applicable ? std::abs(out.gauss_bonnet_total - 2 * M_PI * t.chi_pieces)
+                                           : std::numeric_limits<double>::quiet_NaN();
   return out;
 }
 

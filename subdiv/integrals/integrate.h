@@ -21,9 +21,11 @@
 
 #include "mesh/mesh.h"
 #include "subdiv/eval/limit_point.h"
+#include "subdiv/integrals/gauss_bonnet.h"
 
 #include <array>
 #include <functional>
+#include <string>
 #include <vector>
 
 namespace subdiv {
@@ -66,12 +68,25 @@ struct IntegrateOptions {
   bool parallel = true;     // patches in parallel (TBB)
 };
 
+// Why a patch did not converge (bits of SurfaceIntegrals::patch_issue).
+enum PatchIssue : unsigned char {
+  kIssueNotFinite = 1,    // an integrand is not finite there (non-integrable or broken input)
+  kIssueOrderLimit = 2,   // Gauss orders still disagree at max_order after max_split splits
+  kIssueRingLimit = 4,    // EV rings still above the tolerance at max_ring_depth
+};
+//! One line naming the causes in `issue` ("order and split limits reached, ...").
+std::string patch_issue_text(unsigned char issue);
+
 struct SurfaceIntegrals {
   IntegralValues value{};      // by Integrand
   IntegralValues error{};      // estimated absolute error (order differences + tails)
   long evaluations = 0;        // limit-surface evaluations used
   int deepest_ring = 0;        // largest ring depth n used around an EV
   bool converged = true;       // every patch met its tolerance share
+  // Per patch (PatchSurface index): why it did not converge (PatchIssue bits, 0: it did)
+  // and its estimated absolute error, so that a report can say where and why.
+  std::vector<unsigned char> patch_issue;
+  std::vector<IntegralValues> patch_error;
   double operator[](Integrand i) const { return value[static_cast<int>(i)]; }
 };
 
@@ -103,11 +118,22 @@ PatchSurface limit_patch_surface(const Mesh& mesh, const LimitEvaluator& eval);
 
 struct LimitIntegrals {
   SurfaceIntegrals integrals;
-  int euler_characteristic = 0;
-  bool closed = false;               // volume and Gauss-Bonnet apply
+  int euler_characteristic = 0;      // chi of the integrated (non-hole) faces
+  bool closed = false;               // volume applies
   bool exact = true;                 // every face evaluated exactly (else see limit_eval.h)
-  double gauss_bonnet_residual = 0;  // |int K dA - 2 pi chi|; NaN when not closed
+  bool piecewise_smooth = false;     // infinitely sharp creases or corners, or a boundary
+  // Crease, boundary and corner terms (gauss_bonnet.h); for a smooth closed surface all zero.
+  GaussBonnetTerms gauss_bonnet;
+  std::vector<int> patch_face;       // control face of each patch of integrals.patch_*
+  // int K dA + gauss_bonnet.boundary_sum(), the left side of the (generalised) identity.
+  double gauss_bonnet_total = 0;
+  // |gauss_bonnet_total - 2 pi chi(pieces)| (chi(pieces) = chi(S) for a smooth closed
+  // surface); NaN when not applicable (non-manifold edges).
+  double gauss_bonnet_residual = 0;
 };
+//! Integrals over the limit surface of `mesh` plus the Gauss-Bonnet terms.
+//! \param mesh control mesh
+//! \param opts quadrature options (opts.tol / 1000, absolute, is the target of the edge terms)
 LimitIntegrals integrate_limit_surface(const Mesh& mesh, const IntegrateOptions& opts = {});
 
 }  // namespace subdiv

@@ -114,12 +114,36 @@ TEST_F(CliBadCorpus, EveryOtherInputThroughItsOption) {
     const std::string path = (dir / e.file).string();
     std::vector<std::string> commands;
     if (e.key == "--at") commands = {"eval {in} --at '" + path + "' -o {out}/e.csv"};
+    if (e.key == "--fix-file")
+      commands = {"optimize {in} --fix-file '" + path + "' --max-iter 1 -q -o {out}/o.obj",
+                  "smooth {in} --fix-file '" + path + "' --max-iter 1 -q -o {out}/s.obj"};
     if (e.key == "--env" && have_command("render"))
       commands = {"render {in} --size 16x16 --env '" + path + "' -o {out}/i.png",
                   "sheet {in} --tile 32 --env '" + path + "' -o {out}/s.png"};
     for (const auto& c : commands) expect_refused(fill(c, cube, out), {e.file, e.part}), ++checked;
   }
-  EXPECT_GE(checked, 6);
+  EXPECT_GE(checked, 12);
+}
+
+// optimize / smooth arguments (energy specs, --keep, selections) from other/arguments.txt.
+TEST_F(CliBadCorpus, OptimizeArgumentsAreRefused) {
+  std::ifstream in(fs::path(test::source_dir()) / "tests/data/bad/other/arguments.txt");
+  std::string line;
+  int checked = 0;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> f;
+    for (size_t at = 0;;) {
+      const size_t bar = line.find('|', at);
+      f.push_back(line.substr(at, bar - at));
+      if (bar == std::string::npos) break;
+      at = bar + 1;
+    }
+    ASSERT_EQ(f.size(), 4u) << line;
+    expect_refused(fill(f[0] + " {in} " + f[2] + " --max-iter 1 -q -o {out}/o.obj", test::model(f[1]), out), {f[3]});
+    ++checked;
+  }
+  EXPECT_GE(checked, 10);
 }
 
 TEST_F(CliBadCorpus, DirectoryInputSaysItIsADirectory) {

@@ -90,6 +90,26 @@ add_other("env_truncated.hdr", b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 64 +X 
           "cannot read")
 add_other("env_huge.hdr", "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 30000 +X 30000\n", "--env",
           "30000 x 30000 texels, more than")
+# optimize / smooth: files read by --fix-file (against models/cube.obj, 8 vertices).
+add_other("fix_bad_line.txt", "0, 1\n# corners\n2 x7\n", "--fix-file", "fix_bad_line.txt:3:")
+add_other("fix_out_of_range.txt", "0\n99\n", "--fix-file", "fix_out_of_range.txt:2:")
+add_other("fix_empty.txt", "# no index\n\n", "--fix-file", "no vertex index in the file")
+
+# optimize / smooth arguments that must be refused (other/arguments.txt: COMMAND|MODEL|ARGS|MESSAGE-PART,
+# MODEL a file of models/, the command run as `subdiv COMMAND MODEL ARGS -o OUT`).
+arguments = [
+    "optimize|cube.obj|--energy willmore=abc|--energy willmore=abc: weight of 'willmore' is not a finite number",
+    "optimize|cube.obj|--energy nosuch=1|unknown energy 'nosuch'",
+    "optimize|cube.obj|--energy area=-1|weight of 'area' is negative",
+    "optimize|cube.obj|--energy willmore|'willmore' is not NAME=WEIGHT",
+    "optimize|cube.obj|--energy area=0,willmore=0|no energy term has a positive weight",
+    "optimize|cube.obj|--energy willmore=inf|weight of 'willmore' is not a finite number",
+    "optimize|cube.obj|--keep sideways|--keep: sideways not in {none,volume,area}",
+    "optimize|plane_grid.obj|--keep volume|volume",
+    "optimize|cube.obj|--fix all|no free vertex",
+    "smooth|cube.obj|--strength 0|--strength",
+    "smooth|cube.obj|--fix 0-99|out of range",
+]
 
 os.makedirs(OTHER, exist_ok=True)
 for folder in (HERE, OTHER):
@@ -103,6 +123,10 @@ with open(os.path.join(OTHER, "expected.txt"), "w") as f:
     f.write("# FILE OPTION MESSAGE-PART: every command taking OPTION must refuse FILE with one line containing\n")
     f.write("# MESSAGE-PART, exit 1 and no output. Written by tests/data/make_bad_corpus.py.\n")
     f.write("".join(e + "\n" for e in other_expected))
+with open(os.path.join(OTHER, "arguments.txt"), "w") as f:
+    f.write("# COMMAND|MODEL|ARGS|MESSAGE-PART: `subdiv COMMAND models/MODEL ARGS -o OUT` must fail with one line\n")
+    f.write("# containing MESSAGE-PART, exit 1 and no output. Written by tests/data/make_bad_corpus.py.\n")
+    f.write("".join(e + "\n" for e in arguments))
 for name, data in files.items():
     with open(os.path.join(HERE, name), "wb") as f:
         f.write(data)

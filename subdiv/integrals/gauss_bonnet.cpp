@@ -1,0 +1,420 @@
+#include "subdiv/integrals/gauss_bonnet.h"
+
+#include "subdiv/eval/differential.h"
+#include "subdiv/eval/limit_eval.h"
+#include "subdiv/integrals/integrate.h"
+#include "subdiv/refine/topology.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+
+namespace subdiv {
+
+bool has_infinitely_sharp_features(const Mesh& mesh) {
+  for (double s : mesh.edge_sharpness)
+    if (s >= kInfiniteSharpness) return true;
+  for (double s : mesh.vertex_sharpness)
+    if (s >= kInfiniteSharpness) return true;
+  return false;
+}
+
+namespace {
+
+// Patch corner c at kCorner[c]; the edge from corner c to c + 1 is patch edge c.
+constexpr double kCorner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+// The two parameter tangents at the end of the evaluations' polynomial pieces (see header).
+constexpr double kTauFine = 1.0 / (1ull << 36), kTauCoarse = 1.0 / (1ull << 30);
+
+// One face edge on G seen from one face, as patch edges (two halves for an n-gon's edge).
+struct EdgeSide {
+  int patch = 0, patch_edge = 0, face = 0, face_edge = 0;
+  bool boundary = false;
+};
+
+struct Topology {
+  Level L;
+  std::vector<int> nf;       // non-hole faces on each edge
+  std::vector<char> in_g;    // edge of the crease graph G
+  std::vector<int> first_patch;  // by face; -1 for holes
+};
+
+int find(std::vector<int>& parent, int x) {
+  while (parent[x] != x) x = parent[x] = parent[parent[x]];
+  return x;
+}
+
+// Geodesic curvature integrand c''.(N x c') / |c'|^2 at t along patch edge j (the patch on the left).
+double kg_integrand(const PatchSurface& s, int patch, int j, double t, bool& bad) {
+  const double u = j == 0 ? t : j == 1 ? 1 : j == 2 ? 1 - t : 0;
+  const double v = j == 0 ? 0 : j == 1 ? t : j == 2 ? 1 : 1 - t;
+  const LimitPoint lp = s.evaluate(patch, u, v);
+  const Differential d = differential(lp);
+  const bool along_u = j == 0 || j == 2;
+  const double sign = j < 2 ? 1.0 : -1.0;
+  const Vec3 d1 = along_u ? lp.du : lp.dv, d2 = along_u ? lp.duu : lp.dvv;
+  const double len2 = d1.sqrnorm();
+  // A chart that folds at a corner (interior angle pi, e.g. a one-face piece between two
+  // crease edges) keeps its normal; only a missing normal or tangent is a failure.
+  if (!(len2 > 0) || !std::isfinite(len2) || !(d.normal.sqrnorm() > 0.5)) {
+    bad = true;  // the caller decides whether the point matters
+    return 0;
+  }
+  return sign * std::ldexp(OpenMesh::dot(d2, OpenMesh::cross(d.normal, d1)) / len2, lp.depth);
+}
+
+struct EdgeResult {
+  double value = 0, error = 0;
+  long evaluations = 0;
+  bool ok = true, bad_point = false;
+};
+
+class EdgeQuadrature {
+ public:
+  EdgeQuadrature(const PatchSurface& s, const GaussBonnetOptions& o)
+      : s_(s), o_(o), r8_(gauss_legendre(8)), r16_(gauss_legendre(16)) {}
+
+  // [t0, 1 - t0] by adaptive quadrature, the two end pieces of length t0 = 2^-26 by the
+  // value at their inner end (the integrand is bounded and converges at the corners, but
+  // closer to an irregular vertex than about 1e-9 its evaluation loses digits: at 1e-12 from
+  // a crease vertex it is off by 10 %). Their error: t0 |f(t0) - f(2 t0)|.
+  EdgeResult integrate(int patch, int j, double tol) const {
+    EdgeResult r;
+    const double t0 = 1.0 / (1 << 26);
+    r.value = interval(patch, j, t0, 1 - t0, tol, 0, r);
+    for (double end : {t0, 1 - t0}) {
+      bool bad = false;
+      const double f0 = kg_integrand(s_, patch, j, end, bad);
+      const double f1 = kg_integrand(s_, patch, j, end < 0.5 ? 2 * t0 : 1 - 2 * t0, bad);
+      r.evaluations += 2;
+      r.bad_point = r.bad_point || bad;
+      r.value += t0 * f0;
+      r.error += t0 * std::abs(f1 - f0);
+    }
+    return r;
+  }
+
+ private:
+  double rule(int patch, int j, double a, double b, const QuadratureRule& q, double& absval, EdgeResult& r) const {
+    double sum = 0;
+    absval = 0;
+    for (size_t i = 0; i < q.nodes.size(); ++i) {
+      // A node that rounds onto a folding corner has no normal: it counts only on an interval
+      // above 2^-30 (below, (b - a) sup |f| is far under the tolerance).
+      bool bad = false;
+      const double f = kg_integrand(s_, patch, j, a + (b - a) * q.nodes[i], bad);
+      if (bad && b - a > 1.0 / (1u << 30)) r.bad_point = true;
+      sum += q.weights[i] * f;
+      absval += q.weights[i] * std::abs(f);
+    }
+    r.evaluations += static_cast<long>(q.nodes.size());
+    return sum * (b - a);
+  }
+
+  // Orders 8 and 16 compared; bisection where they differ by more than tol * (b - a).
+  double interval(int patch, int j, double a, double b, double tol, int depth, EdgeResult& r) const {
+    double abs8, abs16;
+    const double i8 = rule(patch, j, a, b, r8_, abs8, r), i16 = rule(patch, j, a, b, r16_, abs16, r);
+    const double diff = std::abs(i16 - i8);
+    if (!std::isfinite(i16)) {
+      r.ok = false;
+      r.error = INFINITY;
+      return i16;
+    }
+    // Accepted: within tol per unit length; at the rounding floor (1e-13 of int |f|); or below
+    // tol / 1000 in absolute terms (next to a folding corner the normal, from du x dv with du
+    // and dv nearly parallel, carries a rounding error ~ eps / t that no bisection removes;
+    // at most 2 max_split such intervals per edge, so their sum stays below the tolerance).
+    if (diff <= std::max({tol * (b - a), 1e-13 * abs16 * (b - a), 1e-3 * tol})) {
+      r.error += diff;
+      return i16;
+    }
+    if (depth >= o_.max_split || r.evaluations >= o_.max_evaluations) {
+      r.ok = false;
+      r.error += diff;
+      return i16;
+    }
+    const double m = 0.5 * (a + b);
+    return interval(patch, j, a, m, tol, depth + 1, r) + interval(patch, j, m, b, tol, depth + 1, r);
+  }
+
+  const PatchSurface& s_;
+  const GaussBonnetOptions& o_;
+  QuadratureRule r8_, r16_;
+};
+
+Topology build_topology(const Mesh& mesh, const LimitEvaluator& eval, const std::vector<LimitPatch>& patches) {
+  Topology t;
+  t.L = level_from_mesh(mesh);
+  const Level& L = t.L;
+  t.nf.assign(L.n_edges(), 0);
+  for (int f = 0; f < L.n_faces(); ++f) {
+    if (L.is_hole(f) || eval.face_method(f) == FaceMethod::Hole) continue;
+    for (int i = L.face_begin(f), e = i + L.face_size(f); i < e; ++i) ++t.nf[L.face_edges[i]];
+  }
+  t.in_g.assign(L.n_edges(), 0);
+  for (int e = 0; e < L.n_edges(); ++e) t.in_g[e] = t.nf[e] == 1 || (t.nf[e] == 2 && is_infinite(L.edge_sharp(e)));
+  t.first_patch.assign(L.n_faces(), -1);
+  for (int p = static_cast<int>(patches.size()) - 1; p >= 0; --p) t.first_patch[patches[p].face] = p;
+  return t;
+}
+
+// The sides of the edges of G, as patch edges.
+std::vector<EdgeSide> edge_sides(const Topology& t) {
+  const Level& L = t.L;
+  std::vector<EdgeSide> sides;
+  for (int f = 0; f < L.n_faces(); ++f) {
+    const int p0 = t.first_patch[f], n = L.face_size(f);
+    if (p0 < 0) continue;
+    for (int i = 0; i < n; ++i) {
+      const int e = L.face_edges[L.face_begin(f) + i];
+      if (!t.in_g[e]) continue;
+      const bool boundary = t.nf[e] == 1;
+      if (n == 4) {
+        sides.push_back({p0, i, f, i, boundary});
+      } else {  // sub-face i: vertex i to the edge midpoint; sub-face i + 1: midpoint to vertex i + 1
+        sides.push_back({p0 + i, 0, f, i, boundary});
+        sides.push_back({p0 + (i + 1) % n, 3, f, i, boundary});
+      }
+    }
+  }
+  return sides;
+}
+
+void integrate_edges(const Topology& t, const PatchSurface& s, const GaussBonnetOptions& o, GaussBonnetTerms& out) {
+  const std::vector<EdgeSide> sides = edge_sides(t);
+  std::vector<EdgeResult> res(sides.size());
+  EdgeQuadrature quad(s, o);
+  const double tol = o.tol / std::max<size_t>(sides.size(), 1);
+  auto body = [&](size_t k) { res[k] = quad.integrate(sides[k].patch, sides[k].patch_edge, tol); };
+  if (o.parallel)
+    tbb::parallel_for(size_t(0), sides.size(), body);
+  else
+    for (size_t k = 0; k < sides.size(); ++k) body(k);
+  for (size_t k = 0; k < sides.size(); ++k) {  // fixed order: deterministic sums
+    const EdgeResult& r = res[k];
+    (sides[k].boundary ? out.kg_boundary : out.kg_creases) += r.value;
+    (sides[k].boundary ? out.kg_boundary_error : out.kg_creases_error) += r.error;
+    out.evaluations += r.evaluations;
+    if (!r.ok || r.bad_point) {
+      out.converged = false;
+      char buf[200];
+      std::snprintf(buf, sizeof buf, "face %d edge %d (%s): geodesic curvature %s", sides[k].face, sides[k].face_edge,
+                    sides[k].boundary ? "boundary" : "crease",
+                    r.bad_point ? "undefined at some point (degenerate tangent)"
+                                : "quadrature did not meet its tolerance within the bisection limit");
+      out.unconverged.push_back(buf);
+    }
+  }
+}
+
+// Unit limit tangent at patch corner c along the patch edge towards corner c + step (1 or 3).
+Vec3 corner_tangent(const PatchSurface& s, int patch, int c, int step, double tau, long& evals) {
+  const int o = (c + step) % 4;
+  const double du = kCorner[o][0] - kCorner[c][0], dv = kCorner[o][1] - kCorner[c][1];
+  const LimitPoint lp = s.evaluate(patch, kCorner[c][0] + tau * du, kCorner[c][1] + tau * dv);
+  ++evals;
+  const Vec3 d1 = du * lp.du + dv * lp.dv;
+  const Vec3 d2 = du * du * lp.duu + 2 * du * dv * lp.duv + dv * dv * lp.dvv;
+  Vec3 tangent = d1 - std::ldexp(tau, lp.depth) * d2;  // c'(0) = c'(tau) - tau c''(tau) + O(tau^2)
+  const double len = tangent.norm();
+  return len > 0 ? tangent / len : tangent;
+}
+
+double angle_between(const Vec3& a, const Vec3& b) {
+  return std::atan2(OpenMesh::cross(a, b).norm(), OpenMesh::dot(a, b));
+}
+
+// A face corner at a measured vertex: the limit tangents of its out-edge (to the next
+// corner) and in-edge (to the previous), at kTauFine and kTauCoarse, and an approximate normal.
+struct CornerData {
+  Vec3 out[2], in[2], normal{0, 0, 0};
+  double angle = 0, error = 0;  // angle between the tangents, |fine - coarse|
+};
+
+CornerData face_corner(const Topology& t, const PatchSurface& s, int f, int i, long& evals) {
+  const bool quad = t.L.face_size(f) == 4;
+  const int patch = t.first_patch[f] + (quad ? 0 : i), c = quad ? i : 0;
+  CornerData d;
+  double a[2];
+  for (int k = 0; k < 2; ++k) {
+    const double tau = k ? kTauCoarse : kTauFine;
+    d.out[k] = corner_tangent(s, patch, c, 1, tau, evals);
+    d.in[k] = corner_tangent(s, patch, c, 3, tau, evals);
+    a[k] = angle_between(d.out[k], d.in[k]);
+  }
+  d.angle = a[0];
+  d.error = std::abs(a[1] - a[0]);
+  // Normal just inside the corner (its sign orients the wedge's angle).
+  const double inset = 1e-6, cu = kCorner[c][0], cv = kCorner[c][1];
+  const LimitPoint lp = s.evaluate(patch, cu + (cu > 0.5 ? -inset : inset), cv + (cv > 0.5 ? -inset : inset));
+  ++evals;
+  d.normal = differential(lp).normal;
+  return d;
+}
+
+// Interior angle of a wedge from the tangent `from` (its first edge) counter-clockwise about
+// `normal` to `to` (its last edge), the turn count taken from `approx` (the sum of its face angles).
+double wedge_angle(const Vec3& from, const Vec3& to, const Vec3& normal, double approx) {
+  const Vec3 c = OpenMesh::cross(from, to);
+  const double sgn = OpenMesh::dot(c, normal) < 0 ? -1.0 : 1.0;
+  double a = std::atan2(sgn * c.norm(), OpenMesh::dot(from, to));
+  if (a < 0) a += 2 * M_PI;
+  return a + 2 * M_PI * std::round((approx - a) / (2 * M_PI));
+}
+
+// The wedges (pieces' corners) at the measured vertices: interior angle the sum of the face
+// angles, or, where the wedge has several faces and both its edges are infinitely sharp (cubic
+// B-spline curves, whose tangents the extrapolation gets exactly), the angle between those.
+void wedge_terms(const Topology& t, const std::vector<int>& corners, const std::vector<int>& corner_face,
+                 const std::vector<CornerData>& data, std::vector<int>& parent, const std::vector<int>& n_g,
+                 const GaussBonnetOptions& o, GaussBonnetTerms& out) {
+  const Level& L = t.L;
+  struct Wedge {
+    double sum = 0, error = 0;
+    int faces = 0, first = -1, last = -1;  // corners (indices into `corners`) on its G edges
+  };
+  std::vector<Wedge> w(L.face_verts.size());
+  std::vector<int> roots;
+  for (size_t k = 0; k < corners.size(); ++k) {
+    const int r = find(parent, corners[k]), f = corner_face[k], b = L.face_begin(f), n = L.face_size(f);
+    const int i = corners[k] - b;
+    Wedge& x = w[r];
+    if (x.faces++ == 0) roots.push_back(r);
+    x.sum += data[k].angle;
+    x.error += data[k].error;
+    const int out_edge = L.face_edges[b + i], in_edge = L.face_edges[b + (i + n - 1) % n];
+    if (t.in_g[out_edge] && is_infinite(L.edge_sharp(out_edge))) x.first = static_cast<int>(k);
+    if (t.in_g[in_edge] && is_infinite(L.edge_sharp(in_edge))) x.last = static_cast<int>(k);
+  }
+  for (int r : roots) {
+    Wedge& x = w[r];
+    const int v = L.face_verts[r];
+    double angle = x.sum, error = x.error;
+    if (x.faces > 1 && x.first >= 0 && x.last >= 0 && n_g[v] >= 2) {
+      const CornerData &a = data[x.first], &b = data[x.last];
+      angle = wedge_angle(a.out[0], b.in[0], a.normal, x.sum);
+      error = std::abs(wedge_angle(a.out[1], b.in[1], a.normal, x.sum) - angle);
+    }
+    out.corner_angles += (n_g[v] == 0 ? 2 * M_PI : M_PI) - angle;
+    out.corner_error += error;
+    if (!(error <= 100 * o.tol) || !std::isfinite(angle)) {
+      out.converged = false;
+      char buf[200];
+      std::snprintf(buf, sizeof buf, "vertex %d: corner angle %.12g not converged (tangents at 2^-30 and 2^-36 differ by %.2g)",
+                    v, angle, error);
+      out.unconverged.push_back(buf);
+    }
+  }
+}
+
+// Corner and cone terms; also counts chi(G)'s vertices.
+void corner_terms(const Topology& t, const PatchSurface& s, const GaussBonnetOptions& o, GaussBonnetTerms& out) {
+  const Level& L = t.L;
+  const int nc = static_cast<int>(L.face_verts.size());
+  std::vector<int> parent(nc);
+  std::iota(parent.begin(), parent.end(), 0);
+  // Join the corners at each end of a smooth (non-G) edge shared by two faces: wedges.
+  std::vector<std::vector<std::pair<int, int>>> edge_corners(L.n_edges());  // (corner index, vertex)
+  for (int f = 0; f < L.n_faces(); ++f) {
+    if (t.first_patch[f] < 0) continue;
+    const int b = L.face_begin(f), n = L.face_size(f);
+    for (int i = 0; i < n; ++i) {
+      edge_corners[L.face_edges[b + i]].push_back({b + i, L.face_verts[b + i]});
+      edge_corners[L.face_edges[b + i]].push_back({b + (i + 1) % n, L.face_verts[b + (i + 1) % n]});
+    }
+  }
+  for (int e = 0; e < L.n_edges(); ++e) {
+    if (t.in_g[e]) continue;
+    const auto& ec = edge_corners[e];
+    for (size_t x = 0; x < ec.size(); ++x)
+      for (size_t y = x + 1; y < ec.size(); ++y)
+        if (ec[x].second == ec[y].second) parent[find(parent, ec[x].first)] = find(parent, ec[y].first);
+  }
+  std::vector<int> n_g(L.n_vertices, 0), n_inf(L.n_vertices, 0);
+  for (int e = 0; e < L.n_edges(); ++e) {
+    if (!t.in_g[e]) continue;
+    for (int k = 0; k < 2; ++k) {
+      ++n_g[L.edge_verts[2 * e + k]];
+      n_inf[L.edge_verts[2 * e + k]] += is_infinite(L.edge_sharp(e));
+    }
+  }
+  std::vector<char> measured(L.n_vertices, 0);
+  for (int v = 0; v < L.n_vertices; ++v) {
+    const bool corner = is_infinite(L.vertex_sharp(v));
+    out.chi_crease_graph += n_g[v] > 0;  // V_G (the caller subtracts E_G)
+    if (!corner && n_g[v] == 0) continue;                      // smooth: angles sum to 2 pi
+    if (!corner && n_g[v] == 2 && n_inf[v] == 2) continue;     // crease vertex: interior angles pi
+    if (!corner && n_g[v] == 1 && n_inf[v] == 1) {             // dart: one corner of angle 2 pi
+      out.corner_angles -= M_PI;
+      ++out.dart_vertices;
+      continue;
+    }
+    measured[v] = 1;
+    ++out.corner_vertices;
+    out.cone_vertices += n_g[v] == 0;
+  }
+  // Sum the face angles of every wedge at the measured vertices.
+  std::vector<int> corners;
+  for (int f = 0; f < L.n_faces(); ++f)
+    if (t.first_patch[f] >= 0)
+      for (int i = 0; i < L.face_size(f); ++i)
+        if (measured[L.face_verts[L.face_begin(f) + i]]) corners.push_back(L.face_begin(f) + i);
+  std::vector<CornerData> data(corners.size());
+  std::vector<long> evals(corners.size(), 0);
+  std::vector<int> corner_face(corners.size());
+  for (size_t k = 0; k < corners.size(); ++k)
+    corner_face[k] = L.face_offsets.empty() ? corners[k] / 4
+                                            : static_cast<int>(std::upper_bound(L.face_offsets.begin(), L.face_offsets.end(),
+                                                                                corners[k]) - L.face_offsets.begin()) - 1;
+  auto body = [&](size_t k) {
+    const int f = corner_face[k];
+    data[k] = face_corner(t, s, f, corners[k] - L.face_begin(f), evals[k]);
+  };
+  if (o.parallel)
+    tbb::parallel_for(size_t(0), corners.size(), body);
+  else
+    for (size_t k = 0; k < corners.size(); ++k) body(k);
+  wedge_terms(t, corners, corner_face, data, parent, n_g, o, out);
+  for (long e : evals) out.evaluations += e;
+}
+
+}  // namespace
+
+GaussBonnetTerms gauss_bonnet_terms(const Mesh& mesh, const LimitEvaluator& eval, const GaussBonnetOptions& opts) {
+  GaussBonnetTerms out;
+  const std::vector<LimitPatch> patches = limit_patches(mesh, eval);
+  const Topology t = build_topology(mesh, eval, patches);
+  const Level& L = t.L;
+  long faces = 0, edges = 0, vertices = 0;
+  std::vector<char> used(L.n_vertices, 0);
+  for (int f = 0; f < L.n_faces(); ++f) {
+    if (t.first_patch[f] < 0) continue;
+    ++faces;
+    for (int i = L.face_begin(f), e = i + L.face_size(f); i < e; ++i) used[L.face_verts[i]] = 1;
+  }
+  for (char u : used) vertices += u;
+  for (int e = 0; e < L.n_edges(); ++e) {
+    edges += t.nf[e] > 0;
+    if (t.nf[e] > 2) {
+      out.applicable = false;
+      out.not_applicable = "non-manifold edge (more than two faces): the surface has no consistent sides there";
+    }
+    if (t.in_g[e]) {
+      --out.chi_crease_graph;
+      ++(t.nf[e] == 1 ? out.boundary_edges : out.crease_edges);
+    }
+  }
+  out.chi_surface = static_cast<int>(vertices - edges + faces);
+  if (!out.applicable) return out;
+  const PatchSurface s = limit_patch_surface(mesh, eval);
+  integrate_edges(t, s, opts, out);
+  corner_terms(t, s, opts, out);
+  out.chi_pieces = out.chi_surface - out.chi_crease_graph;
+  return out;
+}
+
+}  // namespace subdiv
