@@ -26,8 +26,6 @@ namespace {
 
 // Patch corner c at kCorner[c]; the edge from corner c to c + 1 is patch edge c.
 constexpr double kCorner[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
-// The two parameter tangents at the end of the evaluations' polynomial pieces (see header).
-constexpr double kTauFine = 1.0 / (1ull << 36), kTauCoarse = 1.0 / (1ull << 30);
 
 // One face edge on G seen from one face, as patch edges (two halves for an n-gon's edge).
 struct EdgeSide {
@@ -228,83 +226,59 @@ double angle_between(const Vec3& a, const Vec3& b) {
   return std::atan2(OpenMesh::cross(a, b).norm(), OpenMesh::dot(a, b));
 }
 
-// A face corner at a measured vertex: the limit tangents of its out-edge (to the next
-// corner) and in-edge (to the previous), at kTauFine and kTauCoarse, and an approximate normal.
-struct CornerData {
-  Vec3 out[2], in[2], normal{0, 0, 0};
-  double angle = 0, error = 0;  // angle between the tangents, |fine - coarse|
-};
-
-CornerData face_corner(const Topology& t, const PatchSurface& s, int f, int i, long& evals) {
+// Angle of face f at its corner i: between the limit tangents of its out-edge (to the next
+// corner) and in-edge. The tangents c'(tau) - tau c''(tau) at tau_k = 2^-(20+k) give angles
+// a_k that converge geometrically (exactly at once along B-spline pieces; like (mu/lambda)^k
+// along smooth edges at an irregular corner, lambda, mu its leading eigenvalues): Aitken's
+// delta-squared of a_0..a_2 and of a_3..a_5, the second returned, their difference the error.
+double face_corner_angle(const Topology& t, const PatchSurface& s, int f, int i, double& error, long& evals) {
   const bool quad = t.L.face_size(f) == 4;
   const int patch = t.first_patch[f] + (quad ? 0 : i), c = quad ? i : 0;
-  CornerData d;
-  double a[2];
-  for (int k = 0; k < 2; ++k) {
-    const double tau = k ? kTauCoarse : kTauFine;
-    d.out[k] = corner_tangent(s, patch, c, 1, tau, evals);
-    d.in[k] = corner_tangent(s, patch, c, 3, tau, evals);
-    a[k] = angle_between(d.out[k], d.in[k]);
+  double a[6];
+  for (int k = 0; k < 6; ++k) {
+    const double tau = std::ldexp(1.0, -20 - k);
+    a[k] = angle_between(corner_tangent(s, patch, c, 1, tau, evals), corner_tangent(s, patch, c, 3, tau, evals));
   }
-  d.angle = a[0];
-  d.error = std::abs(a[1] - a[0]);
-  // Normal just inside the corner (its sign orients the wedge's angle).
-  const double inset = 1e-6, cu = kCorner[c][0], cv = kCorner[c][1];
-  const LimitPoint lp = s.evaluate(patch, cu + (cu > 0.5 ? -inset : inset), cv + (cv > 0.5 ? -inset : inset));
-  ++evals;
-  d.normal = differential(lp).normal;
-  return d;
-}
-
-// Interior angle of a wedge from the tangent `from` (its first edge) counter-clockwise about
-// `normal` to `to` (its last edge), the turn count taken from `approx` (the sum of its face angles).
-double wedge_angle(const Vec3& from, const Vec3& to, const Vec3& normal, double approx) {
-  const Vec3 c = OpenMesh::cross(from, to);
-  const double sgn = OpenMesh::dot(c, normal) < 0 ? -1.0 : 1.0;
-  double a = std::atan2(sgn * c.norm(), OpenMesh::dot(from, to));
-  if (a < 0) a += 2 * M_PI;
-  return a + 2 * M_PI * std::round((approx - a) / (2 * M_PI));
+  auto aitken = [](double x0, double x1, double x2) {
+    const double d1 = x2 - x1, d2 = x2 - 2 * x1 + x0;
+    return std::abs(d2) > 1e-300 && std::abs(d1) < std::abs(x1 - x0) ? x2 - d1 * d1 / d2 : x2;
+  };
+  const double first = aitken(a[0], a[1], a[2]), second = aitken(a[3], a[4], a[5]);
+  error = std::abs(second - first);
+  return second;
 }
 
 // The wedges (pieces' corners) at the measured vertices: interior angle the sum of the face
-// angles, or, where the wedge has several faces and both its edges are infinitely sharp (cubic
-// B-spline curves, whose tangents the extrapolation gets exactly), the angle between those.
-void wedge_terms(const Topology& t, const std::vector<int>& corners, const std::vector<int>& corner_face,
-                 const std::vector<CornerData>& data, std::vector<int>& parent, const std::vector<int>& n_g,
+// angles. (Not the angle between the wedge's two crease tangents: at a corner vertex a wedge of
+// several faces need not have one tangent plane; on catmark_inf_crease1 that angle misses the
+// identity by 0.17 where the face sum closes it.)
+void wedge_terms(const Topology& t, const std::vector<int>& corners, const std::vector<double>& angle,
+                 const std::vector<double>& error, std::vector<int>& parent, const std::vector<int>& n_g,
                  const GaussBonnetOptions& o, GaussBonnetTerms& out) {
   const Level& L = t.L;
   struct Wedge {
     double sum = 0, error = 0;
-    int faces = 0, first = -1, last = -1;  // corners (indices into `corners`) on its G edges
+    int faces = 0;
   };
   std::vector<Wedge> w(L.face_verts.size());
   std::vector<int> roots;
   for (size_t k = 0; k < corners.size(); ++k) {
-    const int r = find(parent, corners[k]), f = corner_face[k], b = L.face_begin(f), n = L.face_size(f);
-    const int i = corners[k] - b;
+    const int r = find(parent, corners[k]);
     Wedge& x = w[r];
     if (x.faces++ == 0) roots.push_back(r);
-    x.sum += data[k].angle;
-    x.error += data[k].error;
-    const int out_edge = L.face_edges[b + i], in_edge = L.face_edges[b + (i + n - 1) % n];
-    if (t.in_g[out_edge] && is_infinite(L.edge_sharp(out_edge))) x.first = static_cast<int>(k);
-    if (t.in_g[in_edge] && is_infinite(L.edge_sharp(in_edge))) x.last = static_cast<int>(k);
+    x.sum += angle[k];
+    x.error += error[k];
   }
   for (int r : roots) {
     Wedge& x = w[r];
     const int v = L.face_verts[r];
-    double angle = x.sum, error = x.error;
-    if (x.faces > 1 && x.first >= 0 && x.last >= 0 && n_g[v] >= 2) {
-      const CornerData &a = data[x.first], &b = data[x.last];
-      angle = wedge_angle(a.out[0], b.in[0], a.normal, x.sum);
-      error = std::abs(wedge_angle(a.out[1], b.in[1], a.normal, x.sum) - angle);
-    }
+    const double angle = x.sum, error = x.error;
     out.corner_angles += (n_g[v] == 0 ? 2 * M_PI : M_PI) - angle;
     out.corner_error += error;
     if (!(error <= 100 * o.tol) || !std::isfinite(angle)) {
       out.converged = false;
       char buf[200];
-      std::snprintf(buf, sizeof buf, "vertex %d: corner angle %.12g not converged (tangents at 2^-30 and 2^-36 differ by %.2g)",
+      std::snprintf(buf, sizeof buf, "vertex %d: corner angle %.12g not converged (extrapolations from 2^-20..2^-22 and 2^-23..2^-25 differ by %.2g)",
                     v, angle, error);
       out.unconverged.push_back(buf);
     }
@@ -363,7 +337,7 @@ void corner_terms(const Topology& t, const PatchSurface& s, const GaussBonnetOpt
     if (t.first_patch[f] >= 0)
       for (int i = 0; i < L.face_size(f); ++i)
         if (measured[L.face_verts[L.face_begin(f) + i]]) corners.push_back(L.face_begin(f) + i);
-  std::vector<CornerData> data(corners.size());
+  std::vector<double> angle(corners.size()), error(corners.size());
   std::vector<long> evals(corners.size(), 0);
   std::vector<int> corner_face(corners.size());
   for (size_t k = 0; k < corners.size(); ++k)
@@ -372,13 +346,13 @@ void corner_terms(const Topology& t, const PatchSurface& s, const GaussBonnetOpt
                                                                                 corners[k]) - L.face_offsets.begin()) - 1;
   auto body = [&](size_t k) {
     const int f = corner_face[k];
-    data[k] = face_corner(t, s, f, corners[k] - L.face_begin(f), evals[k]);
+    angle[k] = face_corner_angle(t, s, f, corners[k] - L.face_begin(f), error[k], evals[k]);
   };
   if (o.parallel)
     tbb::parallel_for(size_t(0), corners.size(), body);
   else
     for (size_t k = 0; k < corners.size(); ++k) body(k);
-  wedge_terms(t, corners, corner_face, data, parent, n_g, o, out);
+  wedge_terms(t, corners, angle, error, parent, n_g, o, out);
   for (long e : evals) out.evaluations += e;
 }
 

@@ -26,10 +26,10 @@
 // vertex, or three or more infinitely sharp edges), at the ends of hole boundaries and where
 // rules mix, the interior angle of each piece (the faces between two edges of G) is the sum
 // of its faces' corner angles, each the angle between the limit tangents of the face's two
-// edges at the vertex: c'(tau) - tau c''(tau) along each edge (exact for the polynomial
-// pieces that crease curves and regular patches are made of), at tau = 2^-30 and 2^-36, the
-// difference taken as the error. An infinitely sharp corner with no sharp edge is a cone
-// point: its term is 2 pi minus the sum of all its face angles.
+// edges at the vertex: from c'(tau) - tau c''(tau) along each edge at tau = 2^-20 .. 2^-25,
+// Aitken-extrapolated (the angles converge geometrically, like (mu/lambda)^k at an irregular
+// corner), the difference of two extrapolations taken as the error. An infinitely sharp
+// corner with no sharp edge is a cone point: its term is 2 pi minus the sum of its face angles.
 #pragma once
 
 #include "mesh/mesh.h"

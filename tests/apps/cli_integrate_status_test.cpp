@@ -1,12 +1,15 @@
 // `subdiv integrate` exit status and report on piecewise-smooth limits: the creased cube (an
-// infinitely sharp crease and corner of sharpness 10) has curvature concentrated on its crease
-// curves, so the smooth Gauss-Bonnet residual is reported as not applicable; an integral that
-// is not finite or did not converge gives exit 3 with the reason, or 0 with --allow-unconverged.
+// infinitely sharp crease and corner of sharpness 10) gets the generalised Gauss-Bonnet terms
+// (kg along both sides of the crease, corner angles); an integral that is not finite or did not
+// converge gives exit 3 with the reason naming the faces (and the vertex whose corner angle did
+// not converge), or 0 with --allow-unconverged.
 #include "cli_run.h"
 #include "test_paths.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+
+#include <cmath>
 
 
 using namespace subdiv;
@@ -16,18 +19,49 @@ TEST(CliIntegrateStatus, SharpFeaturesAndConvergence) {
   const std::string cube = "'" + test::model("creased_cube.obj") + "'";
   const test::CliRun r = test::run_subdiv("integrate " + cube + " --tol 1e-6 --json", test::Stderr::Capture);
   const auto j = nlohmann::json::parse(r.out);
-  EXPECT_TRUE(j["gauss_bonnet_residual"].is_null()) << r.out;
+  ASSERT_TRUE(j["gauss_bonnet_residual"].is_number()) << r.out;
+  const auto& gb = j["gauss_bonnet"];
+  EXPECT_EQ(gb["crease_edges"].get<int>(), 1) << r.out;      // edge 0-4
+  EXPECT_EQ(gb["dart_vertices"].get<int>(), 1) << r.out;     // its end at vertex 4
+  EXPECT_EQ(gb["chi_pieces"].get<int>(), 1) << r.out;        // chi 2 - chi(G) 1: a slit sphere
+  EXPECT_NEAR(gb["two_pi_chi"].get<double>(), 2 * M_PI, 1e-15);
+  EXPECT_NEAR(gb["total"].get<double>(), gb["int_K_dA"].get<double>() + gb["int_kg_ds_creases"].get<double>() +
+                                             gb["int_kg_ds_boundary"].get<double>() + gb["corner_angles"].get<double>(),
+              1e-12);
+  EXPECT_FALSE(gb["converged"].get<bool>()) << r.out;
+  EXPECT_NE(gb["unconverged"][0].get<std::string>().find("vertex 0: corner angle"), std::string::npos) << r.out;
   // The sharpness-10 corner makes H^2 and k1^2+k2^2 diverge (about 6e29 with an error estimate of
   // 20 %): before, this printed "converged: no" and exited 0.
   EXPECT_FALSE(j["converged"].get<bool>()) << r.out;
   EXPECT_EQ(r.status, 3) << r.err;
   EXPECT_NE(r.err.find("not converged"), std::string::npos) << r.err;
-  EXPECT_NE(j["unconverged_reason"].get<std::string>().find("H2 has error estimate"), std::string::npos) << r.out;
+  const std::string why = j["unconverged_reason"].get<std::string>();
+  EXPECT_NE(why.find("H2 has error estimate"), std::string::npos) << r.out;
+  EXPECT_NE(why.find("largest at face 0"), std::string::npos) << why;  // where: a face at the corner
+  EXPECT_NE(why.find("gauss-bonnet vertex 0"), std::string::npos) << why;
   EXPECT_EQ(test::run_subdiv("integrate " + cube + " --tol 1e-6 --json --allow-unconverged").status, 0);
   const test::CliRun text = test::run_subdiv("integrate " + cube + " --tol 1e-6 --allow-unconverged");
-  EXPECT_NE(text.out.find("gauss-bonnet residual: not applicable"), std::string::npos) << text.out;
+  EXPECT_EQ(text.status, 0);
+  EXPECT_NE(text.out.find("int kg ds, creases (2 sides):"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("2 pi chi(pieces):"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("converged: no: "), std::string::npos) << text.out;
   // A smooth closed mesh converges: exit 0 and a residual.
   const test::CliRun smooth = test::run_subdiv("integrate '" + test::model("cube.obj") + "' --tol 1e-10 --json");
   EXPECT_EQ(smooth.status, 0);
   EXPECT_LE(nlohmann::json::parse(smooth.out)["gauss_bonnet_residual"].get<double>(), 1e-9);
+}
+
+// A flat open grid (interpolateboundary edge-only, the default: smooth corners): the identity
+// closes (exit 0) with the boundary term alone, the boundary being a closed convex plane curve
+// whose tangent turns once: int kg ds = 2 pi, int K dA = 0, no corner.
+TEST(CliIntegrateStatus, OpenSurfaceGaussBonnetTerms) {
+  const test::CliRun r = test::run_subdiv("integrate '" + test::model("plane_grid.obj") + "' --tol 1e-10 --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto gb = nlohmann::json::parse(r.out)["gauss_bonnet"];
+  EXPECT_EQ(gb["boundary_edges"].get<int>(), 16);
+  EXPECT_EQ(gb["chi_pieces"].get<int>(), 1);
+  EXPECT_NEAR(gb["int_kg_ds_boundary"].get<double>(), 2 * M_PI, 1e-10);
+  EXPECT_NEAR(gb["int_K_dA"].get<double>(), 0.0, 1e-12);
+  EXPECT_EQ(gb["corner_angles"].get<double>(), 0.0);
+  EXPECT_LE(gb["residual"].get<double>(), 1e-9) << r.out;
 }

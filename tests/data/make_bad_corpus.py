@@ -106,7 +106,7 @@ arguments = [
     "optimize|cube.obj|--energy willmore=inf|weight of 'willmore' is not a finite number",
     "optimize|cube.obj|--keep sideways|--keep: sideways not in {none,volume,area}",
     "optimize|plane_grid.obj|--keep volume|volume",
-    "optimize|cube.obj|--fix all|no free vertex",
+    "optimize|cube.obj|--fix all|every vertex is fixed: nothing to optimise",
     "smooth|cube.obj|--strength 0|--strength",
     "smooth|cube.obj|--fix 0-99|out of range",
 ]
