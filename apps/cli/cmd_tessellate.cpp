@@ -3,6 +3,8 @@
 // nx ny nz (always unit) K H k1 k2, principal directions d1x..d2z, face u v (where each vertex
 // was evaluated) and flags (apps/cli/point_flags.h: nan curvature at EVs, degenerate normals,
 // overflow, approximate points are marked). Prints triangles produced and the measured maximum deviation.
+// Exit 3 (file written) when --tolerance is not met within --max-level, naming the face of the
+// largest deviation, unless --allow-unconverged.
 #include "apps/cli/commands.h"
 #include "apps/cli/guards.h"
 #include "apps/cli/point_flags.h"
@@ -13,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <iostream>
 #include <limits>
@@ -119,9 +122,23 @@ struct TessArgs {
   std::string input, output;
   double tolerance = 0;
   int grid = 0;
-  bool quads = false, binary = false, json = false;
+  bool quads = false, binary = false, json = false, allow_unconverged = false;
   int max_level = 14, order = 4;
 };
+
+constexpr int kExitUnconverged = 3;  // as integrate: the result did not reach what was asked
+
+// Why an adaptive tessellation is not within --tolerance ("" when it is, or for --grid).
+std::string unconverged_reason(const TessellateOptions& o, const Tessellation& t, double rel, int max_level) {
+  if (o.mode != TessMode::Adaptive || t.tolerance_met) return "";
+  const auto& d = t.max_deviation;
+  char buf[320];
+  std::snprintf(buf, sizeof buf,
+                "tolerance %g not met: --max-level %d reached; largest deviation %.3g (%.3g of the bbox diagonal) at face %d "
+                "(u, v) = (%.6g, %.6g)",
+                o.tolerance, max_level, d.distance, rel, d.face, d.u, d.v);
+  return buf;
+}
 
 int run_tessellate(const TessArgs& a) {
   const std::string ext = lower_extension(a.output);
@@ -145,6 +162,14 @@ int run_tessellate(const TessArgs& a) {
   std::map<int, int> levels;
   for (int l : t.face_level)
     if (l >= 0) ++levels[l];
+  const std::string why = unconverged_reason(o, t, rel, a.max_level);
+  const int status = why.empty() || a.allow_unconverged ? 0 : kExitUnconverged;
+  auto tell = [&]() {
+    if (status)
+      std::cerr << "subdiv: tessellate: " << a.input << ": not converged: " << why << " (" << a.output
+                << " written; exit " << status << "; --allow-unconverged accepts it)\n";
+    return status;
+  };
   if (a.json) {
     nlohmann::json j;
     j["input"] = a.input;
@@ -165,8 +190,9 @@ int run_tessellate(const TessArgs& a) {
     nlohmann::json lv = nlohmann::json::object();
     for (auto [l, n] : levels) lv[std::to_string(l)] = n;
     j["face_levels"] = lv;
+    if (!why.empty()) j["unconverged_reason"] = why;
     std::cout << j.dump(2) << "\n";
-    return 0;
+    return tell();
   }
   std::cout << "triangles: " << t.n_triangles() << " (" << t.n_polygons() << " polygons, " << t.n_vertices()
             << " vertices)\n";
@@ -187,7 +213,8 @@ int run_tessellate(const TessArgs& a) {
   std::cout << "approximate vertices: " << t.approximate_vertices << "\n";
   if (!flagged.summary().empty()) std::cout << "flagged vertices: " << flagged.summary() << " (PLY flags field)\n";
   std::cout << "time: " << secs << " s\n";
-  return 0;
+  std::cout.flush();
+  return tell();
 }
 
 std::function<int()> setup_tessellate(CLI::App& sub) {
@@ -202,6 +229,8 @@ std::function<int()> setup_tessellate(CLI::App& sub) {
   sub.add_flag("--quads", a->quads, "Keep regular cells as quads (transition cells are triangles)");
   sub.add_flag("--binary", a->binary, "Binary PLY");
   sub.add_flag("--json", a->json, "Print a JSON summary");
+  sub.add_flag("--allow-unconverged", a->allow_unconverged,
+               "exit 0 also when --tolerance is not met within --max-level (else exit 3; the file is written either way)");
   sub.add_option("--max-level", a->max_level, "Adaptive: cells at most 2^L times finer than the root grid (1..14, default 14)")
       ->check(CLI::Range(1, 14));
   sub.add_option("--measure-order", a->order, "Barycentric sample order of the deviation check (2..16, default 4)")

@@ -117,3 +117,39 @@ TEST_F(CliHardening, TessellationPlyFlagsTheEvPoints) {
   EXPECT_EQ(unflagged_nan, 0);
   EXPECT_EQ(bad_normals, 0);
 }
+
+// An adaptive tessellation that cannot reach --tolerance within --max-level is a result that did
+// not converge: exit 3 with one line naming the face of the largest deviation and the reason
+// (the file is written: it is the finest tessellation the level allows); 0 with
+// --allow-unconverged; a tolerance that is met exits 0 with nothing on stderr.
+TEST_F(CliHardening, TessellateToleranceNotMetExitsThreeAndSaysWhere) {
+  const std::string cube = "'" + test::model("cube.obj") + "'", ply = "'" + (out / "t.ply").string() + "'";
+  const test::CliRun r = test::run_subdiv("tessellate " + cube + " --tolerance 1e-9 --max-level 1 -o " + ply + " --json",
+                                          test::Stderr::Capture);
+  EXPECT_EQ(r.status, 3) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  for (const char* part : {"not converged: tolerance 1e-09 not met: --max-level 1 reached", "at face ", "--allow-unconverged"})
+    EXPECT_NE(r.err.find(part), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("\"unconverged_reason\""), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(out / "t.ply"));
+  EXPECT_EQ(test::run_subdiv("tessellate " + cube + " --tolerance 1e-9 --max-level 1 -o " + ply + " --allow-unconverged").status, 0);
+  const test::CliRun ok = test::run_subdiv("tessellate " + cube + " --tolerance 1e-2 -o " + ply, test::Stderr::Capture);
+  EXPECT_EQ(ok.status, 0) << ok.err;
+  EXPECT_TRUE(ok.err.empty()) << ok.err;
+}
+
+// integrate names the faces whose patches did not converge and why (catmark_pyramid_creases0 at
+// --tol 1e-10: face 4, at the semi-sharp (3.0) creases, where the Gauss orders still disagree at
+// the split limit), exits 3, and 0 with --allow-unconverged.
+TEST_F(CliHardening, IntegrateUnconvergedNamesTheFaces) {
+  const std::string shared = test::shared_dir();
+  if (shared.empty()) GTEST_SKIP() << "../shared is absent";
+  const std::string in = "'" + shared + "/models/opensubdiv/catmark_pyramid_creases0.obj'";
+  const test::CliRun r = test::run_subdiv("integrate " + in + " --tol 1e-10", test::Stderr::Capture);
+  EXPECT_EQ(r.status, 3) << r.out;
+  EXPECT_NE(r.out.find("converged: no: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("face 4: Gauss orders disagree at the order and split limits"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("largest at face 4"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("not converged (exit 3; --allow-unconverged accepts it)"), std::string::npos) << r.err;
+  EXPECT_EQ(test::run_subdiv("integrate " + in + " --tol 1e-10 --allow-unconverged").status, 0);
+}
