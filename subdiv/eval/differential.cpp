@@ -35,6 +35,11 @@ void set_curvature_undefined(Differential& d) {
 
 }  // namespace
 
+// Numerics: the first and second derivatives are scaled by powers of two (exact) before
+// any product is formed, the shape operator is taken in an orthonormal tangent frame
+// (a symmetric 2x2 matrix, whose eigenvalues k = H +- sqrt(((a-c)/2)^2 + b^2) need no
+// cancelling H^2 - K), and the scale factor is applied last in the log domain: curvature
+// whose true magnitude exceeds the double range saturates to +-inf with `overflow` set.
 Differential differential(const LimitPoint& p) {
   Differential d;
   if (p.at_ev) {

@@ -1,27 +1,33 @@
-// differential: differential geometry of the limit surface at one evaluated point.
-//
-// Normal, tangent frame, first and second fundamental forms, Gaussian and mean curvature,
-// principal curvatures and directions (do Carmo, "Differential Geometry of Curves and
-// Surfaces", 3.3). Everything is computed from the derivatives in the evaluated sub-tile's
-// own parameterization (LimitPoint::du, dv and the curvature-safe second derivatives
-// duu_c, duv_c, dvv_c; duu, duv, dvv when those are all zero), which stay representable
-// near an extraordinary vertex; curvature does not depend on the parameterization.
-//
-// Numerics: the first and second derivatives are scaled by powers of two (exact) before
-// any product is formed, the shape operator is taken in an orthonormal tangent frame
-// (a symmetric 2x2 matrix, whose eigenvalues k = H +- sqrt(((a-c)/2)^2 + b^2) need no
-// cancelling H^2 - K), and the scale factor is applied last in the log domain: curvature
-// whose true magnitude exceeds the double range saturates to +-inf with `overflow` set.
-//
-// Conventions: n = du x dv / |du x dv| (outward for counter-clockwise faces seen from
-// outside); H = (k1 + k2) / 2 with the sign that gives H = +1/r on a sphere of radius r with
-// outward normals (so H = -<Laplace-Beltrami x, n> / 2); k1 >= k2.
+//! \file
+//! differential: differential geometry of the limit surface at one evaluated point, what the
+//! curvature maps, the tessellation's per-vertex fields and the integrals (total curvature,
+//! Willmore energy) are made of.
+//!
+//! From a LimitPoint (limit_point.h) differential() gives the normal, a tangent frame, the first
+//! and second fundamental forms, Gaussian and mean curvature, principal curvatures and
+//! directions (M. do Carmo, "Differential Geometry of Curves and Surfaces", 1976, 3.3).
+//! Everything is computed from the derivatives in the evaluated sub-tile's own
+//! parameterization (LimitPoint::du, dv and the curvature-safe second derivatives duu_c,
+//! duv_c, dvv_c; duu, duv, dvv when those are all zero), which stay representable near an
+//! extraordinary vertex; curvature does not depend on the parameterization.
+//!
+//! Accuracy: derivatives are rescaled by exact powers of two before any product is formed and
+//! no cancelling H^2 - K is formed (the method is described in differential.cpp), so the result
+//! is as accurate as the derivatives it is given (docs/ACCURACY.md); curvature whose true
+//! magnitude exceeds the double range saturates to +-inf with `overflow` set.
+//!
+//! Conventions: n = du x dv / |du x dv| (outward for counter-clockwise faces seen from
+//! outside); H = (k1 + k2) / 2 with the sign that gives H = +1/r on a sphere of radius r with
+//! outward normals (so H = -<Laplace-Beltrami x, n> / 2); k1 >= k2. Curvatures are in inverse
+//! mesh length units (K in inverse squared units).
 #pragma once
 
 #include "subdiv/eval/limit_point.h"
 
 namespace subdiv {
 
+//! \brief Differential geometry at one limit point. At an extraordinary vertex only the normal
+//! and tangent frame are defined (undefined_at_ev); elsewhere nothing is NaN.
 struct Differential {
   Vec3 normal{0, 0, 0};  // unit normal; LimitPoint::normal_at_ev at an extraordinary vertex
   Vec3 tangent_u{0, 0, 0}, tangent_v{0, 0, 0};  // orthonormal frame: du direction, normal x it
@@ -42,7 +48,10 @@ struct Differential {
                                  // and not meaningful
 };
 
-// Differential geometry at an evaluated limit point. Never NaN off an EV.
+//! \brief Differential geometry at an evaluated limit point.
+//! \param p  a point from LimitEvaluator::evaluate (or any LimitPoint with consistent du, dv,
+//!           duu.., depth; at_ev and normal_at_ev are honoured).
+//! \return never NaN off an EV; see Differential's flags for EVs, overflow and degenerate charts.
 Differential differential(const LimitPoint& p);
 
 }  // namespace subdiv

@@ -1,20 +1,29 @@
-// limit_point: one evaluated point of the Catmull-Clark limit surface.
-//
-// Near an extraordinary vertex the derivatives with respect to the base face's (u,v) grow
-// without bound (like (2 lambda)^n at subdivision depth n). The evaluator therefore also
-// returns the derivatives in the parameterization of the sub-tile it evaluated (d*), which
-// are always representable; differential geometry (normal, curvature) is computed from
-// those, since it does not depend on the parameterization. D* = d* scaled by 2^depth
-// (first derivatives) or 4^depth (second): they saturate to +-inf when the true value
-// exceeds the double range, and `overflow` says so.
+//! \file
+//! limit_point: one evaluated point of the Catmull-Clark limit surface, what
+//! LimitEvaluator::evaluate (limit_eval.h) returns and what differential.h, limit_stencil.h,
+//! the tessellation and the integrals consume: the position, first and second partial
+//! derivatives in two parameterizations, and how exact the point is.
+//!
+//! Parameterization: (u, v) is the base face's Bfr parameterization (OpenSubdiv Bfr; quads
+//! [0,1]^2 with corners 0..3 at (0,0), (1,0), (1,1), (0,1), n-gons tiled by quad sub-faces,
+//! see limit_eval.h). Derivatives are with respect to those u, v, in the mesh's length units.
+//!
+//! Near an extraordinary vertex (EV) the derivatives with respect to the base face's (u,v)
+//! grow without bound (like (2 lambda)^n at subdivision depth n, lambda the subdominant
+//! eigenvalue of Stam 1998). The evaluator therefore also returns the derivatives in the
+//! parameterization of the sub-tile it evaluated (d*), which are always representable;
+//! differential geometry (normal, curvature) is computed from those, since it does not depend
+//! on the parameterization. D* = d* scaled by 2^depth (first derivatives) or 4^depth (second):
+//! they saturate to +-inf when the true value exceeds the double range, and `overflow` says so.
 #pragma once
 
 #include "mesh/mesh.h"
 
 namespace subdiv {
 
+//! \brief Position and derivatives of the limit surface at one (face, u, v).
 struct LimitPoint {
-  Vec3 P{0, 0, 0};
+  Vec3 P{0, 0, 0};  // position on the limit surface
   // With respect to the base face's (u, v) (Bfr's parameterization of the face).
   Vec3 Du{0, 0, 0}, Dv{0, 0, 0}, Duu{0, 0, 0}, Duv{0, 0, 0}, Dvv{0, 0, 0};
   // With respect to the evaluated sub-tile's own parameterization; always finite.

@@ -107,6 +107,8 @@ LimitStencilTable build_limit_stencils(const Mesh& mesh, const std::vector<Limit
 
   std::vector<int> colour;
   const int C = colour_vertices(V, T.support_offsets_, T.support_, colour);
+  // ceil(C/3) evaluator builds, whatever the mesh's size: about 6 to 10 on quad meshes (the
+  // figure once given in limit_stencil.h; docs/OPTIMIZE.md reports 16-40 colours, 6-14 builds).
   const int probes = (C + 2) / 3;
   T.stats_.colours = C;
   T.stats_.probes = probes;

@@ -80,6 +80,9 @@ void check_refine_memory(const Level& base, int levels, std::int64_t avail, cons
   }
 }
 
+// two_tasks computes each level's connectivity and points as two concurrent tasks (TBB), which
+// is all the parallelism two cores (the development machine's) can use; on those shared cores it
+// helps only where the levels are large (docs/BENCHMARKS.md, column "ours, 2 tasks").
 void UniformRefiner::refine(const Level& base, const std::vector<Vec3>& points, const SchemeOptions& options,
                             int levels, bool two_tasks) {
   last_ = &base;

@@ -1,11 +1,20 @@
-// refine: uniform Catmull-Clark refinement, our own implementation, matching OpenSubdiv
-// Far (TopologyRefiner::RefineUniform + PrimvarRefiner::Interpolate) for the options the
-// mesh's tags ask for: n-gons, boundary interpolation, infinitely sharp and semi-sharp
-// creases (uniform and Chaikin), corners, holes.
-//
-// Vertex order follows Far's: each level lists the child vertices of the parent's vertices
-// (same index), then of its faces, then of its edges; faces by parent face and corner. So vertex i
-// of our level K is vertex i of Far's level K.
+//! \file
+//! refine: uniform Catmull-Clark refinement of a Mesh, K levels at once, with optional exact
+//! limit positions; what `subdiv refine` and the display meshes use. Our own implementation
+//! (refine_level.h on the CSR Level of topology.h), matching OpenSubdiv Far
+//! (TopologyRefiner::RefineUniform + PrimvarRefiner::Interpolate, and Far::PrimvarRefiner::Limit
+//! for limit=true) for the options the mesh's tags ask for: n-gons, boundary interpolation,
+//! infinitely sharp and semi-sharp creases (uniform and Chaikin), corners, holes.
+//! Algorithm: Catmull & Clark 1978 with the crease rules of DeRose, Kass & Truong 1998
+//! (Sdc::Scheme<CATMARK>); limit positions by limit_mask.h.
+//!
+//! Conventions:
+//! - Vertex order follows Far's: each level lists the child vertices of the parent's vertices
+//!   (same index), then of its faces, then of its edges; faces by parent face and corner. So
+//!   vertex i of our level K is vertex i of Far's level K, and base vertex i keeps index i.
+//! - Refined faces are quads, corners counter-clockwise like the base faces.
+//! - Memory is checked before anything is allocated (check_refine_memory against
+//!   mesh/resource.h's memory_budget()); sizes are bytes.
 #pragma once
 
 #include "mesh/mesh.h"
@@ -18,41 +27,75 @@
 
 namespace subdiv {
 
+//! Options of refine_uniform.
 struct RefineOptions {
-  bool limit = false;  // move the last level's vertices to their exact limit positions
+  bool limit = false;  //!< move the last level's vertices to their exact limit positions (limit_mask.h)
 };
 
-// Refine `levels` times (0 allowed: with limit=true that gives the control vertices' limit
-// positions). Returns the last level as Polygons: hole faces omitted (all vertices kept,
-// so indices match Far's), the remaining sharpness of creases/corners carried as tags.
-// Throws std::runtime_error (one line) when the output would not fit in available memory.
+//! \brief Refine `mesh` uniformly `levels` times and return the last level.
+//! \param mesh    the control mesh with its tags (creases, corners, holes, boundary and crease
+//!                method, triangle rule).
+//! \param levels  number of refinement steps; 0 returns the control mesh itself (with
+//!                limit=true: the control vertices moved to their limit positions).
+//! \param opts    see RefineOptions.
+//! \return the last level as Polygons: hole faces omitted (all vertices kept, so indices match
+//!         Far's), the remaining explicit sharpness of creases/corners carried as tags, the
+//!         mesh's boundary, crease-method and triangle tags copied.
+//! \throw std::runtime_error (one line) when levels < 0, when the result would not fit in the
+//!        memory budget or exceed 32-bit indices (check_refine_memory), or from level_from_mesh.
 Polygons refine_uniform(const Mesh& mesh, int levels, const RefineOptions& opts = {});
 
-// Element counts of a uniform refinement, computed without refining.
+//! Element counts of a uniform refinement, computed without refining. Saturate at kSizeCap
+//! (mesh/resource.h) instead of overflowing.
 struct LevelCounts {
   std::int64_t vertices = 0, edges = 0, faces = 0, face_vertices = 0;
 };
+//! \brief Counts of level `levels` of the uniform refinement of `base` (base's own for 0).
+//! \pre levels >= 0 (a negative value gives the base counts).
 LevelCounts level_counts(const Level& base, int levels);
-// Bytes refine_uniform needs at its peak for `levels`: the last two levels with their
-// points, the output Polygons and the limit pass (an estimate made before allocating).
+//! \brief Bytes refine_uniform needs at its peak for `levels`: the last two levels with their
+//! points, the output Polygons and the limit pass (an estimate made before allocating;
+//! saturates at kSizeCap).
 std::int64_t refine_bytes_estimate(const Level& base, int levels);
-// Throws std::runtime_error (one line) when refining `base` `levels` times needs more than
-// `available_bytes` (memory_budget() when omitted: --max-memory or MemAvailable, see
-// mesh/resource.h) or exceeds the 32-bit index range. The counts saturate, so any level is
-// refused before anything is allocated.
+//! \brief Refuse a refinement that cannot be done, before anything is allocated.
+//!
+//! The counts saturate, so any level, however large, is refused cleanly.
+//! \param base             the level to refine (usually level_from_mesh()).
+//! \param levels           refinement steps asked for.
+//! \param available_bytes  the budget; memory_budget() when omitted (--max-memory or
+//!                         MemAvailable, see mesh/resource.h); < 0 means unknown: only the
+//!                         index range is checked.
+//! \param source           where the budget came from, for the message (default "MemAvailable"
+//!                         when available_bytes is given, memory_budget_source() otherwise).
+//! \throw std::runtime_error (one line, naming the level, the faces and the bytes) when the
+//!        level's vertices, face-vertices or twice its edges exceed INT_MAX (32-bit indices), or
+//!        when refine_bytes_estimate() exceeds `available_bytes`.
 void check_refine_memory(const Level& base, int levels);
 void check_refine_memory(const Level& base, int levels, std::int64_t available_bytes);
 void check_refine_memory(const Level& base, int levels, std::int64_t available_bytes, const std::string& source);
 
-// The refinement engine with reusable buffers (what the benchmark times): refine a base
-// level `levels` times; level()/points() are the last level (the base itself for 0).
-// Repeated calls reuse memory. With `two_tasks`, each level's connectivity and points are
-// computed concurrently (TBB), which is all the parallelism two cores can use.
+//! \brief The refinement engine with reusable buffers (what refine_bench times).
+//!
+//! refine() refines a base level `levels` times, keeping only two levels alive (ping-pong);
+//! level()/points() are the last level (the base and points themselves for 0). Repeated calls
+//! reuse memory. Does no memory check (use check_refine_memory first).
 class UniformRefiner {
  public:
+  //! \brief Refine `base` with `points` `levels` times.
+  //! \param base       the level to refine; with `points`, must outlive level()/points() when
+  //!                   levels == 0 (they then refer to these arguments).
+  //! \param points     base.n_vertices points.
+  //! \param options    scheme options (scheme_options() of the mesh).
+  //! \param levels     refinement steps, >= 0.
+  //! \param two_tasks  compute each level's connectivity and points as two concurrent TBB tasks
+  //!                   (same result).
+  //! \pre `base` is complete (build_edges() done); `base` and `points` are not this refiner's
+  //! own level()/points().
   void refine(const Level& base, const std::vector<Vec3>& points, const SchemeOptions& options, int levels,
               bool two_tasks = false);
+  //! \brief The last level. \pre refine() was called.
   const Level& level() const { return *last_; }
+  //! \brief The points of the last level. \pre refine() was called.
   const std::vector<Vec3>& points() const { return *last_points_; }
 
  private:
@@ -63,7 +106,10 @@ class UniformRefiner {
   RefineScratch scratch_;
 };
 
-// The last level as Polygons (hole faces omitted; remaining sharpness as tags).
+//! \brief A level as Polygons: all vertices (at `points`), the non-hole faces, the remaining
+//! explicit sharpness as crease and corner tags (boundary edges and the corners the boundary
+//! mode implies are not repeated) and `mesh`'s boundary, crease-method and triangle tags.
+//! \pre points.size() == level.n_vertices; `level` was refined from `mesh`.
 Polygons level_polygons(const Level& level, const std::vector<Vec3>& points, const Mesh& mesh);
 
 }  // namespace subdiv
