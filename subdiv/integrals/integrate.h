@@ -1,4 +1,4 @@
-// integrate: integrals over the limit surface (area, enclosed volume, total Gaussian and
+//! \file integrate: integrals over the limit surface (area, enclosed volume, total Gaussian and
 // mean curvature, Willmore energy int H^2, thin-plate energy int k1^2 + k2^2).
 //
 // Quadrature: tensor Gauss-Legendre on each patch, p-adaptive (successive orders are
@@ -30,28 +30,28 @@
 
 namespace subdiv {
 
-// Gauss-Legendre rule with n points on [0, 1] (Golub-Welsch: eigenvalues of the Jacobi
-// matrix). Exact for polynomials of degree 2n - 1.
+//! \brief Gauss-Legendre rule with n points on [0, 1] (Golub-Welsch: eigenvalues of the Jacobi
+//! matrix). Exact for polynomials of degree 2n - 1.
 struct QuadratureRule {
   std::vector<double> nodes, weights;
 };
 QuadratureRule gauss_legendre(int n);
 
-// The integrated quantities, in a fixed order.
+//! \brief The integrated quantities, in a fixed order.
 enum class Integrand { Area, Volume, K, H, H2, ThinPlate };
 inline constexpr int kIntegrandCount = 6;
 using IntegralValues = std::array<double, kIntegrandCount>;
 const char* integrand_name(Integrand i);  // "area", "volume", "K", "H", "H2", "k1^2+k2^2"
 
-// An extraordinary corner of a patch: its eigenvalues set the rings' decay ratios.
+//! \brief An extraordinary corner of a patch: its eigenvalues set the rings' decay ratios.
 struct EvCorner {
   bool is_ev = false;
   double lambda = 0.5;  // subdominant eigenvalue
   double mu = 0.25;     // largest eigenvalue after lambda (its own, not lambda^2)
 };
 
-// A surface given as patches over [0,1]^2. Corner c of a patch sits at (0,0), (1,0),
-// (1,1), (0,1) for c = 0..3. `evaluate` must be thread-safe.
+//! \brief A surface given as patches over [0,1]^2. Corner c of a patch sits at (0,0), (1,0),
+//! (1,1), (0,1) for c = 0..3. `evaluate` must be thread-safe.
 struct PatchSurface {
   int n_patches = 0;
   std::function<LimitPoint(int patch, double u, double v)> evaluate;
@@ -68,7 +68,7 @@ struct IntegrateOptions {
   bool parallel = true;     // patches in parallel (TBB)
 };
 
-// Why a patch did not converge (bits of SurfaceIntegrals::patch_issue).
+//! \brief Why a patch did not converge (bits of SurfaceIntegrals::patch_issue).
 enum PatchIssue : unsigned char {
   kIssueNotFinite = 1,    // an integrand is not finite there (non-integrable or broken input)
   kIssueOrderLimit = 2,   // Gauss orders still disagree at max_order after max_split splits
@@ -90,30 +90,30 @@ struct SurfaceIntegrals {
   double operator[](Integrand i) const { return value[static_cast<int>(i)]; }
 };
 
-// Integrate over a patch surface. Volume is (1/3) int P.n dA (meaningful when closed).
+//! \brief Integrate over a patch surface. Volume is (1/3) int P.n dA (meaningful when closed).
 SurfaceIntegrals integrate_surface(const PatchSurface& surface, const IntegrateOptions& opts = {});
 
-// Topology of the control mesh (hole faces removed): V - E + F, and whether it is closed
-// (no boundary edges, no holes), so that volume and Gauss-Bonnet apply.
+//! \brief Topology of the control mesh (hole faces removed): V - E + F, and whether it is closed
+//! (no boundary edges, no holes), so that volume and Gauss-Bonnet apply.
 int euler_characteristic(const Mesh& mesh);
 bool is_closed(const Mesh& mesh);
 
 class LimitEvaluator;
 
-// One patch of the limit surface over [0,1]^2: a quad face (sub = -1) or quad sub-face `sub`
-// of an n-gon, whose patch parameter (u, v) is face parameter (u0 + u/2, v0 + v/2).
+//! \brief One patch of the limit surface over [0,1]^2: a quad face (sub = -1) or quad sub-face `sub`
+//! of an n-gon, whose patch parameter (u, v) is face parameter (u0 + u/2, v0 + v/2).
 struct LimitPatch {
   int face = 0, sub = -1;
   double u0 = 0, v0 = 0;
   std::array<EvCorner, 4> corners{};
 };
-// The patches of limit_patch_surface() below, with their EV corners.
+//! \brief The patches of limit_patch_surface() below, with their EV corners.
 std::vector<LimitPatch> limit_patches(const Mesh& mesh, const LimitEvaluator& eval);
 
-// The limit surface of a mesh as patches: one per quad face, n per n-gon (its quad
-// sub-faces in Bfr's layout, see limit_eval.h); hole faces are left out. EV corners come
-// from the topology (interior smooth vertices of valence != 4, n-gon centres) with the
-// eigenvalues of subdiv/eval/internal/stam_eigen.h. `eval` must outlive the returned surface.
+//! \brief The limit surface of a mesh as patches: one per quad face, n per n-gon (its quad
+//! sub-faces in Bfr's layout, see limit_eval.h); hole faces are left out. EV corners come
+//! from the topology (interior smooth vertices of valence != 4, n-gon centres) with the
+//! eigenvalues of subdiv/eval/internal/stam_eigen.h. `eval` must outlive the returned surface.
 PatchSurface limit_patch_surface(const Mesh& mesh, const LimitEvaluator& eval);
 
 struct LimitIntegrals {

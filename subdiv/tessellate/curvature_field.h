@@ -25,11 +25,18 @@ inline constexpr CurvatureField kCurvatureFields[] = {CurvatureField::Mean, Curv
 //! \brief "mean" | "gauss" | "k1" | "k2" | "maxabs" | "willmore" (any case; also the aliases
 //! h, gaussian, k, max = k1, min = k2). \throw std::invalid_argument listing the names
 CurvatureField parse_curvature_field(const std::string& name);
-std::string curvature_field_name(CurvatureField k);   // the name parse accepts
-std::string curvature_field_label(CurvatureField k);  // e.g. "mean curvature H"
-bool curvature_field_signed(CurvatureField k);        // Mean, Gauss, K1, K2
+//! \brief The name parse_curvature_field accepts ("mean", "gauss", ...).
+std::string curvature_field_name(CurvatureField k);
+//! \brief What legends and captions show, e.g. "mean curvature H".
+std::string curvature_field_label(CurvatureField k);
+//! \brief True for the fields with both signs (Mean, Gauss, K1, K2): diverging colour map,
+//! range symmetric about zero. MaxAbs and Willmore are magnitudes.
+bool curvature_field_signed(CurvatureField k);
 
-// One value per tessellation vertex (needs Tessellation built with fields).
+//! \brief One value per tessellation vertex: H, K, k1, k2, max(|k1|, |k2|) or (k1 - k2)^2 / 4.
+//! NaN where the curvature is undefined (extraordinary vertices), +-inf where it saturated.
+//! \pre t was built with TessellateOptions::fields (and its polygons are still in it)
+//! \throw std::invalid_argument when t has no curvature fields
 std::vector<double> curvature_values(const Tessellation& t, CurvatureField k);
 
 struct FieldStats {
@@ -40,9 +47,12 @@ struct FieldStats {
   int argmin = -1, argmax = -1;  // vertex of the extremes (finite values)
   std::vector<std::pair<double, double>> percentiles;  // (p in [0, 100], value), nearest rank
 };
+//! \brief Count, extremes (with their vertices), mean and the asked percentiles of the finite
+//! values; NaN and +-inf are counted apart.
 FieldStats field_stats(const std::vector<double>& values, const std::vector<double>& percentiles = {1, 5, 25, 50, 75, 95, 99});
 
-// Value of percentile p (0..100, nearest rank) of the finite values; NaN if there are none.
+//! \brief Percentile p in [0, 100] of the finite values, by nearest rank (index
+//! round(p / 100 (n - 1)) of the sorted values); NaN if there is no finite value.
 double field_percentile(const std::vector<double>& values, double p);
 
 }  // namespace subdiv
