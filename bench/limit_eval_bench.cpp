@@ -7,6 +7,11 @@
 // neither run is bound by streaming 1M results to memory.
 //
 //   build/bench/limit_eval_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+//
+// `limit_eval_bench --cold[=N]` instead times one construction of each, as the first thing
+// the process does after building the mesh and Bfr's refiner (fresh memory: what a
+// command-line run pays), for the three meshes in turn or mesh N only: our LimitEvaluator,
+// then Bfr's surfaces for all faces, then a second LimitEvaluator.
 #include "mesh/mesh_io.h"
 #include "mesh/primitives.h"
 #include "subdiv/eval/limit_eval.h"
@@ -22,7 +27,11 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <map>
 #include <memory>
 #include <random>
@@ -208,4 +217,54 @@ BENCHMARK(BM_BfrEvalPrebuilt)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OursEvalTBB)->DenseRange(0, 2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_OursSetup)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BfrSetupAllFaces)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
-BENCHMARK_MAIN();
+namespace {
+
+// One construction each, timed with a steady clock (see the header comment).
+int run_cold(int only) {
+  using Clock = std::chrono::steady_clock;
+  auto ms = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
+  for (int which = 0; which < 3; ++which) {
+    if (only >= 0 && which != only) continue;
+    const Mesh mesh = which == 0 ? make_quad_sphere(8) : which == 1 ? make_quad_sphere(64)
+                                 : read_mesh(std::string(SUBDIV_SHARED_DIR) + "/models/meshes/spot_control_mesh.obj");
+    auto refiner = subdiv::test::far_base_refiner(mesh);
+    std::vector<double> points;
+    for (auto v : mesh.poly.vertices())
+      for (int k = 0; k < 3; ++k) points.push_back(mesh.poly.point(v)[k]);
+    const auto t0 = Clock::now();
+    auto ours = std::make_unique<LimitEvaluator>(mesh);
+    const auto t1 = Clock::now();
+    {
+      Bfr::SurfaceFactory::Options o;
+      o.EnableCaching(false);
+      Bfr::RefinerSurfaceFactory<> factory(*refiner, o);
+      Bfr::Surface<double> s;
+      std::vector<double> pp;
+      for (int f = 0; f < ours->n_faces(); ++f) {
+        factory.InitVertexSurface(f, &s);
+        pp.resize(3 * s.GetNumPatchPoints());
+        s.PreparePatchPoints(points.data(), 3, pp.data(), 3);
+        benchmark::DoNotOptimize(pp.data());
+      }
+    }
+    const auto t2 = Clock::now();
+    auto again = std::make_unique<LimitEvaluator>(mesh);
+    const auto t3 = Clock::now();
+    benchmark::DoNotOptimize(again.get());
+    std::printf("cold %-12s ours %8.3f ms  bfr_all_faces %8.3f ms  ours_again %8.3f ms\n", kNames[which], ms(t0, t1),
+                ms(t1, t2), ms(t2, t3));
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i)
+    if (std::strncmp(argv[i], "--cold", 6) == 0) return run_cold(argv[i][6] == '=' ? std::atoi(argv[i] + 7) : -1);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

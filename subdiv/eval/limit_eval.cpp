@@ -8,14 +8,26 @@
 #include "subdiv/eval/internal/stam_eigen.h"
 #include "subdiv/eval/internal/stam_patch.h"
 
+#ifdef __linux__
+#include <sys/mman.h>
+#endif
+
 #include <algorithm>
 #include <array>
+#include <atomic>
+#include <cstdlib>
+#include <new>
+#include <stdexcept>
+#include <thread>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <limits>
 #include <string>
 #include <unordered_map>
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 namespace subdiv {
 
@@ -49,19 +61,99 @@ struct Node {
 // Bfr's quad sub-face tiling of an n-gon: tiles per row.
 int subface_udim(int n) { return n < 10 ? 2 + (n > 4) : 1 + static_cast<int>(std::sqrt(float(n - 1))); }
 
-}  // namespace
 
-struct LimitEvaluator::Impl {
-  EvalOptions opts;
-  PolygonTopology topo;
-  std::vector<Vec3> points;
-  std::vector<FaceMethod> method;
-  std::vector<int> root;  // node per face, -1 for holes
-  std::vector<Node> nodes;
+// One block of zeroed memory for the evaluator's arrays, so that building an evaluator
+// touches as few fresh pages as possible: on Linux a 2 MiB-aligned anonymous mapping with
+// MADV_HUGEPAGE when it is large (one huge-page fault instead of 512 small ones), else calloc.
+class Arena {
+ public:
+  Arena() = default;
+  // Zeroed storage of at least `bytes` (once per arena).
+  void allocate(size_t bytes) {
+    if (bytes == 0 || data_) return;
+#ifdef __linux__
+    constexpr size_t kHuge = size_t(2) << 20;
+    if (bytes >= (size_t(1) << 20)) {
+      const size_t size = (bytes + kHuge - 1) & ~(kHuge - 1);
+      void* raw = mmap(nullptr, size + kHuge, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+      if (raw != MAP_FAILED) {
+        char* r = static_cast<char*>(raw);
+        char* a = reinterpret_cast<char*>((reinterpret_cast<std::uintptr_t>(r) + kHuge - 1) & ~(kHuge - 1));
+        if (a > r) munmap(r, a - r);
+        if (r + size + kHuge > a + size) munmap(a + size, (r + size + kHuge) - (a + size));
+        madvise(a, size, MADV_HUGEPAGE);
+        data_ = a;
+        mapped_ = size;
+        return;
+      }
+    }
+#endif
+    data_ = static_cast<char*>(std::calloc(1, bytes));
+    if (!data_) throw std::bad_alloc();
+  }
+  Arena(const Arena&) = delete;
+  Arena& operator=(const Arena&) = delete;
+  ~Arena() {
+#ifdef __linux__
+    if (mapped_) {
+      munmap(data_, mapped_);
+      return;
+    }
+#endif
+    std::free(data_);
+  }
+  char* data() const { return data_; }
+
+ private:
+  char* data_ = nullptr;
+  size_t mapped_ = 0;
+};
+
+// Bump allocation of arrays in an Arena (64-byte aligned, zeroed).
+struct ArenaLayout {
+  size_t bytes = 0;
+  template <class T>
+  size_t add(size_t n) {
+    const size_t at = (bytes + 63) & ~size_t(63);
+    bytes = at + n * sizeof(T);
+    return at;
+  }
+};
+
+// How evaluate() reaches a face's patch.
+enum class FaceKind : std::uint8_t {
+  Hole,
+  BSpline,  // one B-spline tile tiles[f] (smooth: built on first use; sharp: at construction)
+  Stam,     // one Stam patch stam_faces[data] in frame `rot` (built on first use)
+  Tree,     // node tree from nodes[data] (local refinement, built at construction)
+  Iterate   // IteratedEvaluator
+};
+
+// Publication state of a lazily built patch.
+enum : std::uint8_t { kUnbuilt = 0, kBuilding = 1, kReady = 2 };
+
+struct FaceSlot {
+  std::uint8_t method_ = static_cast<std::uint8_t>(FaceMethod::Iterated);
+  FaceKind kind = FaceKind::Iterate;
+  std::uint8_t rot = 0;
+  std::atomic<std::uint8_t> state{kUnbuilt};
+  int data = -1;
+  FaceMethod method() const { return static_cast<FaceMethod>(method_); }
+  void set(FaceMethod m, FaceKind k) {
+    method_ = static_cast<std::uint8_t>(m);
+    kind = k;
+  }
+};
+static_assert(sizeof(FaceSlot) == 8, "FaceSlot is packed into the arena");
+
+// The node tree of one locally refined face, built apart from the evaluator (faces are
+// built in parallel, then appended in face order: see the constructor).
+struct TreeBuild {
+  std::vector<Node> nodes{Node{}};  // nodes[0]: the face's root
   std::vector<std::array<Vec3, 16>> bspline;
   std::vector<StamPatch> stam;
-  std::unique_ptr<IteratedEvaluator> iterated;
-  Stats stats;
+  LimitEvaluator::Stats stats;  // tiles built (also by a failed attempt, as always counted)
+  bool ok = false;
 
   // Try to make face g of T a leaf; returns false if it needs refinement first.
   bool make_leaf(const PolygonTopology& T, const std::vector<Vec3>& P, const std::vector<char>& valid, int g,
@@ -157,6 +249,80 @@ struct LimitEvaluator::Impl {
   }
 };
 
+}  // namespace
+
+struct LimitEvaluator::Impl {
+  EvalOptions opts;
+  Arena arena;
+  TopologyView topo;  // arrays in the arena
+  const Vec3* points = nullptr;
+  FaceSlot* faces = nullptr;             // per face
+  std::array<Vec3, 16>* tiles = nullptr; // per face, written when the face's tile is built
+  // Lazily built Stam patches (one per FaceKind::Stam face), valence per patch.
+  mutable std::vector<StamPatch> stam_faces;
+  std::vector<int> stam_valence;
+  // Faces refined at construction (FaceKind::Tree).
+  std::vector<Node> nodes;
+  std::vector<std::array<Vec3, 16>> bspline;
+  std::vector<StamPatch> stam;
+  std::unique_ptr<IteratedEvaluator> iterated;
+  Stats stats;
+
+  // The B-spline tile of a FaceKind::BSpline face, built on first use (thread-safe).
+  const Vec3* bspline_tile(int f) const {
+    if (faces[f].state.load(std::memory_order_acquire) != kReady) publish(f);
+    return tiles[f].data();
+  }
+  // The Stam patch of a FaceKind::Stam face, built on first use (thread-safe).
+  const StamPatch& stam_patch(int f) const {
+    if (faces[f].state.load(std::memory_order_acquire) != kReady) publish(f);
+    return stam_faces[faces[f].data];
+  }
+
+  // Build face f's patch once: the thread that wins the kUnbuilt -> kBuilding exchange
+  // builds it and publishes kReady (release); others wait for that.
+  void publish(int f) const {
+    std::atomic<std::uint8_t>& st = faces[f].state;
+    for (;;) {
+      std::uint8_t s = st.load(std::memory_order_acquire);
+      if (s == kReady) return;
+      if (s == kUnbuilt && st.compare_exchange_strong(s, kBuilding, std::memory_order_acquire)) {
+        try {
+          build(f);
+        } catch (...) {
+          st.store(kUnbuilt, std::memory_order_release);
+          throw;
+        }
+        st.store(kReady, std::memory_order_release);
+        return;
+      }
+      std::this_thread::yield();
+    }
+  }
+
+  // The patch of a face that the constructor classified as BSpline (smooth) or Stam: the
+  // same points and frame as the eager build had (make_leaf on the base topology).
+  void build(int f) const {
+    const FaceSlot& slot = faces[f];
+    const int h0 = topo.face_offsets[f] + slot.rot;
+    if (slot.kind == FaceKind::BSpline) {
+      int grid[16];
+      if (!gather_regular_grid(topo, h0, grid)) throw std::logic_error("limit_eval: regular face " + std::to_string(f));
+      std::array<Vec3, 16>& cp = tiles[f];
+      for (int r = 0; r < 16; ++r) cp[r] = points[grid[r]];  // rot 0: the aligned frame
+      return;
+    }
+    std::vector<int> ids;
+    if (!gather_corner_patch(topo, h0, ids)) throw std::logic_error("limit_eval: Stam face " + std::to_string(f));
+    std::vector<Vec3> C0(ids.size());
+    for (size_t i = 0; i < ids.size(); ++i) C0[i] = points[ids[i]];
+    StamPatch sp = make_stam_patch(stam_eigen(stam_valence[slot.data]), C0);
+    align_cached(sp, slot.rot);
+    stam_faces[slot.data] = std::move(sp);
+  }
+
+};
+
 namespace {
 
 struct SharpEdges {
@@ -172,19 +338,78 @@ struct SharpEdges {
 LimitEvaluator::LimitEvaluator(const Mesh& mesh, const EvalOptions& opts) : impl_(std::make_unique<Impl>()) {
   Impl& I = *impl_;
   I.opts = opts;
-  I.topo = topology_of(mesh.poly);
-  I.points.reserve(mesh.n_vertices());
-  for (auto v : mesh.poly.vertices()) I.points.push_back(mesh.poly.point(v));
-  const int F = I.topo.n_faces();
-  I.method.assign(F, FaceMethod::Iterated);
-  I.root.assign(F, -1);
+  const PolyMesh& M = mesh.poly;
+  const int F = static_cast<int>(M.n_faces()), V = static_cast<int>(M.n_vertices());
+  const int HE = static_cast<int>(M.n_halfedges());
+  const int H = HE;  // face corners: at most the half-edges (all of them on a closed mesh)
+
+  // Everything per face, vertex and corner in one arena; the tiles last (touched lazily).
+  ArenaLayout lay;
+  const size_t at_offsets = lay.add<int>(F + 1), at_verts = lay.add<int>(H), at_face_of = lay.add<int>(H),
+               at_twin = lay.add<int>(H), at_points = lay.add<Vec3>(V), at_faces = lay.add<FaceSlot>(F),
+               at_vinfo = lay.add<int>(V), at_vout = lay.add<int>(V), at_heh = lay.add<int>(HE),
+               at_tiles = lay.add<std::array<Vec3, 16>>(F);
+  I.arena.allocate(lay.bytes);
+  char* base = I.arena.data();
+  int* offsets = reinterpret_cast<int*>(base + at_offsets);
+  int* fverts = reinterpret_cast<int*>(base + at_verts);
+  int* face_of = reinterpret_cast<int*>(base + at_face_of);
+  int* twin = reinterpret_cast<int*>(base + at_twin);
+  int* vinfo = reinterpret_cast<int*>(base + at_vinfo);  // scratch: see below
+  int* vout = reinterpret_cast<int*>(base + at_vout);    // scratch: a corner at each vertex, -1 none
+  int* slot_of = reinterpret_cast<int*>(base + at_heh);  // scratch: corner of each OpenMesh half-edge
+  Vec3* points = reinterpret_cast<Vec3*>(base + at_points);
+  I.faces = reinterpret_cast<FaceSlot*>(base + at_faces);
+  for (int f = 0; f < F; ++f) new (I.faces + f) FaceSlot;
+  I.tiles = reinterpret_cast<std::array<Vec3, 16>*>(base + at_tiles);
+
+  // Topology straight from the half-edges, in topology_of()'s order (face f's corner k is
+  // the k-th vertex of fv_ccw_range(f), which is to_vertex of the k-th half-edge from
+  // halfedge_handle(f); the corner's half-edge leaves it, i.e. is the next one).
+  std::memcpy(static_cast<void*>(points), M.points(), sizeof(Vec3) * V);
+  std::fill(vout, vout + V, -1);
+  {
+    int h = 0;
+    for (int f = 0; f < F; ++f) {
+      offsets[f] = h;
+      const auto h0 = M.halfedge_handle(M.face_handle(f));
+      auto e = h0;
+      do {
+        const int v = M.to_vertex_handle(e).idx();
+        fverts[h] = v;
+        face_of[h] = f;
+        if (vout[v] < 0) vout[v] = h;
+        e = M.next_halfedge_handle(e);
+        slot_of[e.idx()] = h;
+        ++h;
+      } while (e != h0);
+    }
+    offsets[F] = h;
+    for (int f = 0; f < F; ++f) {
+      const auto h0 = M.halfedge_handle(M.face_handle(f));
+      auto e = h0;
+      do {
+        e = M.next_halfedge_handle(e);
+        const auto o = M.opposite_halfedge_handle(e);
+        twin[slot_of[e.idx()]] = M.is_boundary(o) ? -1 : slot_of[o.idx()];
+      } while (e != h0);
+    }
+  }
+  I.points = points;
+  I.topo.n_vertices = V;
+  I.topo.face_count = F;
+  I.topo.face_offsets = offsets;
+  I.topo.face_verts = fverts;
+  I.topo.face_of = face_of;
+  I.topo.twin = twin;
+  const TopologyView& T = I.topo;
 
   SharpEdges sharp;
-  for (auto e : mesh.poly.edges()) {
+  for (auto e : M.edges()) {
     const double s = e.idx() < static_cast<int>(mesh.edge_sharpness.size()) ? mesh.edge_sharpness[e.idx()] : 0.0;
     if (s > 0) {
-      auto h = mesh.poly.halfedge_handle(e, 0);
-      sharp.by_pair[SharpEdges::key(mesh.poly.from_vertex_handle(h).idx(), mesh.poly.to_vertex_handle(h).idx())] = s;
+      auto h = M.halfedge_handle(e, 0);
+      sharp.by_pair[SharpEdges::key(M.from_vertex_handle(h).idx(), M.to_vertex_handle(h).idx())] = s;
     }
   }
   auto vertex_sharp = [&](int v) {
@@ -197,87 +422,140 @@ LimitEvaluator::LimitEvaluator(const Mesh& mesh, const EvalOptions& opts) : impl
   // each corner present and not a hole, no sharp edge at a corner, no sharp corner vertex,
   // interior valence >= 3. (Tags further out do not change the limit over the face: its
   // patches only use the points of the faces around its corners, refined by the smooth
-  // rules at the corners.)
-  auto smooth_ring = [&](int f) {
-    const PolygonTopology& T = I.topo;
-    for (int h = T.face_offsets[f]; h < T.face_offsets[f + 1]; ++h) {
-      const int n = interior_valence(T, h);
-      if (n < 3 || vertex_sharp(T.from(h))) return false;
-      int g = h;
+  // rules at the corners.) Per vertex once: vinfo = -1 if not smooth, else the valence if
+  // every face around it is a quad (what gather_corner_patch needs at a patch corner), else 0.
+  const bool any_sharp_edge = !sharp.by_pair.empty();
+  for (int v = 0; v < V; ++v) {
+    const int h = vout[v];
+    int info = -1;
+    if (h >= 0 && !vertex_sharp(v)) {  // one walk: interior_valence() and the ring's tags
+      bool smooth = true, quads = true;
+      int n = 0, g = h;
       do {
         const int ff = T.face_of[g];
-        if (is_hole(ff)) return false;
-        if (smooth_tris && T.face_size(ff) == 3) return false;
-        if (!sharp.by_pair.empty() && sharp.by_pair.count(SharpEdges::key(T.from(g), T.to(g)))) return false;
+        const int size = T.face_size(ff);
+        quads = quads && size == 4;
+        smooth = smooth && !is_hole(ff) && !(smooth_tris && size == 3) &&
+                 !(any_sharp_edge && sharp.by_pair.count(SharpEdges::key(T.from(g), T.to(g))));
         g = T.rotate_ccw(g);
-      } while (g != h);
+        ++n;
+      } while (g >= 0 && g != h && n <= 100000);
+      if (g == h && n >= 3 && smooth) info = quads && n <= 100000 ? n : 0;
     }
-    return true;
-  };
+    vinfo[v] = info;
+  }
 
-  std::vector<char> all_valid(I.topo.n_vertices, 1);
-  std::vector<int> iterated_faces;
+  std::vector<int> iterated_faces, tree_faces;
   // Faces at boundaries and sharp features: regular ones are B-splines with phantom points.
-  Level base;
+  Level lbase;
   VertexFaces base_vf;
   bool base_built = false;
   for (int f = 0; f < F; ++f) {
+    FaceSlot& slot = I.faces[f];
     if (is_hole(f)) {
-      I.method[f] = FaceMethod::Hole;
+      slot.set(FaceMethod::Hole, FaceKind::Hole);
       ++I.stats.hole_faces;
       continue;
     }
-    const int slot = static_cast<int>(I.nodes.size());
-    I.nodes.emplace_back();
-    I.root[f] = slot;
-    if (!smooth_ring(f)) {
-      if (I.topo.face_size(f) == 4) {
+    const int b = offsets[f], n = offsets[f + 1] - b;
+    bool smooth = true;
+    for (int k = 0; k < n; ++k) smooth = smooth && vinfo[fverts[b + k]] >= 0;
+    if (!smooth) {
+      if (n == 4) {
         if (!base_built) {
-          base = level_from_mesh(mesh);
-          base_vf.build(base);
+          lbase = level_from_mesh(mesh);
+          base_vf.build(lbase);
           base_built = true;
         }
-        std::array<Vec3, 16> cp;
-        if (regular_sharp_grid(base, base_vf, f, I.points.data(), cp)) {
-          I.nodes[slot].kind = NodeKind::BSpline;
-          I.nodes[slot].data = static_cast<int>(I.bspline.size());
-          I.bspline.push_back(cp);
-          I.method[f] = FaceMethod::Regular;
+        if (regular_sharp_grid(lbase, base_vf, f, points, I.tiles[f])) {
+          slot.set(FaceMethod::Regular, FaceKind::BSpline);
+          slot.state.store(kReady, std::memory_order_relaxed);
           ++I.stats.regular_faces;
           ++I.stats.sharp_regular_faces;
           ++I.stats.bspline_tiles;
           continue;
         }
       }
-      I.nodes[slot].kind = NodeKind::Iterate;
+      slot.set(FaceMethod::Iterated, FaceKind::Iterate);
       iterated_faces.push_back(f);
       continue;
     }
-    Node node;
-    if (I.make_leaf(I.topo, I.points, all_valid, f, node)) {
-      I.nodes[slot] = node;
-      I.method[f] = node.kind == NodeKind::BSpline ? FaceMethod::Regular : FaceMethod::Stam;
-      ++(node.kind == NodeKind::BSpline ? I.stats.regular_faces : I.stats.stam_faces);
-      continue;
+    if (n == 4) {
+      // One closed-form patch iff at most one corner is not regular (valence 4, all quads)
+      // and that one has only quads around it: make_leaf's first corner whose
+      // gather_corner_patch succeeds.
+      int irregular = 0, ev = 0;
+      for (int k = 0; k < 4; ++k)
+        if (vinfo[fverts[b + k]] != 4) {
+          ++irregular;
+          ev = k;
+        }
+      if (irregular == 0) {
+        slot.set(FaceMethod::Regular, FaceKind::BSpline);
+        ++I.stats.regular_faces;
+        ++I.stats.bspline_tiles;
+        continue;
+      }
+      const int N = vinfo[fverts[b + ev]];
+      if (irregular == 1 && N >= 3) {
+        slot.set(FaceMethod::Stam, FaceKind::Stam);
+        slot.rot = static_cast<std::uint8_t>(ev);
+        slot.data = static_cast<int>(I.stam_valence.size());
+        I.stam_valence.push_back(N);
+        ++I.stats.stam_faces;
+        ++I.stats.stam_tiles;
+        I.stats.max_valence = std::max(I.stats.max_valence, N);
+        continue;
+      }
     }
-    std::vector<int> l2g;
-    PolygonTopology local = vertex_ring_faces(I.topo, f, l2g);
-    std::vector<Vec3> lp(l2g.size());
-    for (size_t i = 0; i < l2g.size(); ++i) lp[i] = I.points[l2g[i]];
-    std::vector<char> lvalid(l2g.size(), 1);
-    const size_t n_nodes = I.nodes.size(), n_bs = I.bspline.size(), n_st = I.stam.size();
-    if (I.build_node(local, lp, lvalid, 0, slot, 3)) {
-      I.method[f] = FaceMethod::LocalRefined;
-      ++I.stats.local_refined_faces;
-    } else {  // undo and fall back
-      I.nodes.resize(n_nodes);
-      I.bspline.resize(n_bs);
-      I.stam.resize(n_st);
-      I.nodes[slot] = Node{};
-      I.nodes[slot].kind = NodeKind::Iterate;
-      iterated_faces.push_back(f);
-    }
+    // Local refinement (one to three steps) into B-spline and Stam tiles, at construction
+    // (after this loop).
+    tree_faces.push_back(f);
   }
+
+  // The locally refined faces, each on its own (in parallel when there are many), then
+  // appended in face order: the same nodes and tiles as building them one after another.
+  std::vector<TreeBuild> trees(tree_faces.size());
+  auto build_tree = [&](size_t i) {
+    std::vector<int> l2g;
+    PolygonTopology local = vertex_ring_faces(T, tree_faces[i], l2g);
+    std::vector<Vec3> lp(l2g.size());
+    for (size_t j = 0; j < l2g.size(); ++j) lp[j] = points[l2g[j]];
+    std::vector<char> lvalid(l2g.size(), 1);
+    trees[i].ok = trees[i].build_node(local, lp, lvalid, 0, 0, 3);
+  };
+  if (tree_faces.size() >= 32) {
+    tbb::this_task_arena::isolate([&] {
+      tbb::parallel_for(size_t(0), tree_faces.size(), [&](size_t i) { build_tree(i); });
+    });
+  } else {
+    for (size_t i = 0; i < tree_faces.size(); ++i) build_tree(i);
+  }
+  for (size_t i = 0; i < tree_faces.size(); ++i) {
+    TreeBuild& t = trees[i];
+    FaceSlot& slot = I.faces[tree_faces[i]];
+    I.stats.bspline_tiles += t.stats.bspline_tiles;
+    I.stats.stam_tiles += t.stats.stam_tiles;
+    I.stats.max_valence = std::max(I.stats.max_valence, t.stats.max_valence);
+    if (!t.ok) {  // fall back
+      slot.set(FaceMethod::Iterated, FaceKind::Iterate);
+      iterated_faces.push_back(tree_faces[i]);
+      continue;
+    }
+    const int node0 = static_cast<int>(I.nodes.size()), bs0 = static_cast<int>(I.bspline.size()),
+              st0 = static_cast<int>(I.stam.size());
+    for (Node n : t.nodes) {
+      n.data += n.kind == NodeKind::BSpline ? bs0 : n.kind == NodeKind::Stam ? st0 : node0;
+      I.nodes.push_back(n);
+    }
+    I.bspline.insert(I.bspline.end(), t.bspline.begin(), t.bspline.end());
+    for (StamPatch& sp : t.stam) I.stam.push_back(std::move(sp));
+    slot.set(FaceMethod::LocalRefined, FaceKind::Tree);
+    slot.data = node0;
+    ++I.stats.local_refined_faces;
+    t = TreeBuild{};
+  }
+  I.stam_faces.resize(I.stam_valence.size());
   I.stats.iterated_faces = static_cast<int>(iterated_faces.size());
   if (!iterated_faces.empty() && opts.allow_iteration)
     I.iterated = std::make_unique<IteratedEvaluator>(mesh, opts.max_iteration_depth);
@@ -289,7 +567,10 @@ LimitEvaluator& LimitEvaluator::operator=(LimitEvaluator&&) noexcept = default;
 
 int LimitEvaluator::n_faces() const { return impl_->topo.n_faces(); }
 int LimitEvaluator::face_size(int f) const { return impl_->topo.face_size(f); }
-FaceMethod LimitEvaluator::face_method(int f) const { return impl_->method.at(f); }
+FaceMethod LimitEvaluator::face_method(int f) const {
+  if (f < 0 || f >= n_faces()) throw std::out_of_range("LimitEvaluator::face_method: face " + std::to_string(f));
+  return impl_->faces[f].method();
+}
 bool LimitEvaluator::face_is_exact(int f) const {
   const FaceMethod m = face_method(f);
   return m != FaceMethod::Hole && (m != FaceMethod::Iterated || impl_->iterated);
@@ -297,7 +578,7 @@ bool LimitEvaluator::face_is_exact(int f) const {
 const LimitEvaluator::Stats& LimitEvaluator::stats() const { return impl_->stats; }
 
 bool LimitEvaluator::face_domain_contains(int f, double u, double v) const {
-  if (f < 0 || f >= n_faces() || impl_->method[f] == FaceMethod::Hole) return false;
+  if (f < 0 || f >= n_faces() || impl_->faces[f].method() == FaceMethod::Hole) return false;
   if (!(u >= 0 && v >= 0)) return false;  // also rejects NaN
   const int n = face_size(f);
   if (n == 4) return u <= 1 && v <= 1;
@@ -316,27 +597,55 @@ LimitPoint LimitEvaluator::evaluate(int f, double u, double v) const {
   return p;
 }
 
+namespace {
+
+[[noreturn]] void throw_outside(int f, double u, double v) {
+  throw EvalError("(u, v) = (" + std::to_string(u) + ", " + std::to_string(v) + ") outside the domain of face " +
+                  std::to_string(f));
+}
+
+}  // namespace
+
 void LimitEvaluator::evaluate(int f, const double* uv, int count, LimitPoint* out) const {
   const Impl& I = *impl_;
   if (f < 0 || f >= n_faces()) throw EvalError("face " + std::to_string(f) + " out of range [0, " + std::to_string(n_faces()) + ")");
-  if (I.method[f] == FaceMethod::Hole) throw EvalError("face " + std::to_string(f) + " is a hole");
+  const FaceSlot& slot = I.faces[f];
+  if (slot.kind == FaceKind::Hole) throw EvalError("face " + std::to_string(f) + " is a hole");
+  if (count <= 0) return;
+  if (slot.kind == FaceKind::BSpline) {  // a quad: the unit square
+    const Vec3* cp = I.bspline_tile(f);
+    for (int i = 0; i < count; ++i) {
+      const double u = uv[2 * i], v = uv[2 * i + 1];
+      if (!(u >= 0 && v >= 0 && u <= 1 && v <= 1)) throw_outside(f, u, v);
+      bspline_point(cp, u, v, 0, out[i]);
+    }
+    return;
+  }
+  if (slot.kind == FaceKind::Stam) {  // a quad, one patch in frame `rot`
+    const StamPatch& sp = I.stam_patch(f);
+    const int rot = slot.rot;
+    for (int i = 0; i < count; ++i) {
+      const double u = uv[2 * i], v = uv[2 * i + 1];
+      if (!(u >= 0 && v >= 0 && u <= 1 && v <= 1)) throw_outside(f, u, v);
+      LimitPoint& p = out[i];
+      double s, t;
+      to_own(rot, u, v, s, t);
+      if (cached_point(sp, s, t, 0, p)) continue;
+      fill_limit_point(eval_stam(sp, s, t, rot), p);
+    }
+    return;
+  }
   for (int i = 0; i < count; ++i) {
     const double u = uv[2 * i], v = uv[2 * i + 1];
-    if (!face_domain_contains(f, u, v))
-      throw EvalError("(u, v) = (" + std::to_string(u) + ", " + std::to_string(v) + ") outside the domain of face " +
-                      std::to_string(f));
+    if (!face_domain_contains(f, u, v)) throw_outside(f, u, v);
     LimitPoint& p = out[i];
-    const Node* node = &I.nodes[I.root[f]];
-    if (node->kind == NodeKind::Iterate) {
+    if (slot.kind == FaceKind::Iterate) {
       if (!I.iterated) throw EvalError("face " + std::to_string(f) + " needs local iteration (disabled)");
       p = LimitPoint{};
       I.iterated->evaluate(f, u, v, p);
       continue;
     }
-    if (node->kind == NodeKind::BSpline && node->level == 0) {  // regular face
-      bspline_point(I.bspline[node->data].data(), u, v, 0, p);
-      continue;
-    }
+    const Node* node = &I.nodes[slot.data];
     if (node->kind == NodeKind::SplitSub) {  // Bfr's sub-face choice (convertCoordToSubFace)
       const int n = face_size(f), udim = subface_udim(n);
       int ut = std::max(0, std::min(static_cast<int>(u + 0.25), udim - 1));

@@ -42,7 +42,7 @@ PolygonTopology topology_of(const PolyMesh& mesh) {
   return t;
 }
 
-int interior_valence(const PolygonTopology& t, int h) {
+int interior_valence(const TopologyView& t, int h) {
   int n = 0, g = h;
   do {
     g = t.rotate_ccw(g);
@@ -56,7 +56,7 @@ namespace {
 
 // Faces around from(h) counter-clockwise starting with face_of[h]: edge neighbours and
 // diagonal vertices (quads only). Returns false if the ring is open or not all quads.
-bool quad_ring(const PolygonTopology& t, int h, std::vector<int>& edge_nbr, std::vector<int>& diag) {
+bool quad_ring(const TopologyView& t, int h, std::vector<int>& edge_nbr, std::vector<int>& diag) {
   edge_nbr.clear();
   diag.clear();
   int g = h;
@@ -70,9 +70,35 @@ bool quad_ring(const PolygonTopology& t, int h, std::vector<int>& edge_nbr, std:
   return true;
 }
 
+// quad_ring into fixed arrays for a regular vertex: true iff the ring is closed, has
+// exactly 4 faces and all of them are quads.
+bool regular_ring(const TopologyView& t, int h, int edge_nbr[4], int diag[4]) {
+  int g = h;
+  for (int i = 0; i < 4; ++i) {
+    if (t.face_size(t.face_of[g]) != 4) return false;
+    edge_nbr[i] = t.to(g);
+    diag[i] = t.to(t.next(g));
+    g = t.rotate_ccw(g);
+    if (g < 0 || (i < 3 && g == h)) return false;
+  }
+  return g == h;
+}
+
 }  // namespace
 
-bool gather_corner_patch(const PolygonTopology& t, int h0, std::vector<int>& out) {
+bool gather_regular_grid(const TopologyView& t, int h0, int grid[16]) {
+  int e[4], d[4], e1[4], d1[4], e2[4], d2[4], e3[4], d3[4];
+  const int h1 = t.next(h0), h2 = t.next(h1), h3 = t.next(h2);
+  if (!regular_ring(t, h0, e, d) || !regular_ring(t, h1, e1, d1) || !regular_ring(t, h2, e2, d2) ||
+      !regular_ring(t, h3, e3, d3))
+    return false;
+  const int p[16] = {t.from(h0), e[0], d[0], e[1], d[1], e[2], d[2], e[3], d[3],
+                     d1[2], d2[1], e2[2], d2[2], e2[3], d2[3], d3[2]};
+  grid_from_corner_patch(p, grid);
+  return true;
+}
+
+bool gather_corner_patch(const TopologyView& t, int h0, std::vector<int>& out) {
   std::vector<int> e, d, e1, d1, e2, d2, e3, d3;
   if (!quad_ring(t, h0, e, d) || e.size() < 3) return false;
   const int h1 = t.next(h0), h2 = t.next(h1), h3 = t.next(h2);
@@ -180,7 +206,7 @@ PolygonTopology refine_local_topology(const PolygonTopology& t, WeightRows& weig
   return c;
 }
 
-PolygonTopology vertex_ring_faces(const PolygonTopology& t, int f, std::vector<int>& local_to_global) {
+PolygonTopology vertex_ring_faces(const TopologyView& t, int f, std::vector<int>& local_to_global) {
   std::vector<int> faces{f};
   auto push = [&](int g) {
     if (std::find(faces.begin(), faces.end(), t.face_of[g]) == faces.end()) faces.push_back(t.face_of[g]);
