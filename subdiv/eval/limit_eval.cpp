@@ -1,3 +1,17 @@
+// limit_eval: see the header for what it is for and the methods per face.
+//
+// How construction got its cost (docs/BENCHMARKS.md, "Limit evaluation"): at first the
+// constructor built every face's patch (hash-map half-edge twins, per-face vector
+// allocations while gathering, Stam coefficients and 6 cached levels per EV patch): 3.6 us
+// a face, 88 ms for the 24,576-face sphere, mostly first touch of fresh memory (2.5-10 us
+// per 4 KiB page on the development VM, 0.07 ms per 2 MiB huge page). Now it is split as Bfr's factory and
+// surfaces are: the constructor reads the topology straight from OpenMesh into one arena
+// (huge pages when large), classifies every face from per-vertex data, and builds only what
+// the classification depends on (locally refined faces, in parallel, and sharp B-splines);
+// regular and Stam patches are built on their face's first evaluation (FaceSlot::state),
+// 1.7-2 ms for that sphere, cold or warm. The B-spline tiles of locally refined faces and
+// Stam's cached sub-patches are stored in the base-aligned frame, so that their derivatives
+// need no rotation and results go straight into the LimitPoint.
 #include "subdiv/eval/limit_eval.h"
 
 #include "subdiv/eval/internal/bspline_patch.h"

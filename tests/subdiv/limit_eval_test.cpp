@@ -9,7 +9,12 @@
 #include "test_mesh.h"
 #include "eval_test_meshes.h"
 
+#include "mesh/primitives.h"
+
+#include <tbb/parallel_for.h>
+
 #include <cmath>
+#include <cstring>
 #include <random>
 
 using namespace subdiv;
@@ -331,4 +336,26 @@ TEST(LimitEval, DerivativesMatchCentralDifferences) {
     }
   }
   std::printf("central differences vs derivatives: first %.2g, second %.2g (relative)\n", worst1, worst2);
+}
+
+// Patches are built on a face's first evaluation: many threads evaluating the same faces
+// at once (each face raced by several tasks) give bit-identical results to one thread.
+TEST(LimitEval, ConcurrentFirstEvaluationMatchesSerial) {
+  const Mesh m = make_quad_sphere(16);  // regular and Stam faces
+  const LimitEvaluator serial(m), racing(m);
+  const int F = serial.n_faces(), R = 8;
+  const double uv[6] = {0.0, 0.0, 0.3, 0.7, 1.0, 0.25};
+  std::vector<LimitPoint> a(3 * F), b(3 * F);
+  for (int f = 0; f < F; ++f) serial.evaluate(f, uv, 3, &a[3 * f]);
+  tbb::parallel_for(0, R * F, [&](int i) {
+    const int f = i % F;
+    LimitPoint out[3];
+    racing.evaluate(f, uv, 3, out);
+    if (i < F) std::copy(out, out + 3, &b[3 * f]);
+  });
+  for (int i = 0; i < 3 * F; ++i) {
+    ASSERT_EQ(std::memcmp(a[i].P.data(), b[i].P.data(), sizeof(Vec3)), 0) << i;
+    ASSERT_EQ(std::memcmp(a[i].Duv.data(), b[i].Duv.data(), sizeof(Vec3)), 0) << i;
+  }
+  EXPECT_EQ(racing.stats().stam_faces, 24);
 }
