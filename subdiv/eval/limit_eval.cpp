@@ -7,8 +7,9 @@
 // per 4 KiB page on the development VM, 0.07 ms per 2 MiB huge page). Now it is split as Bfr's factory and
 // surfaces are: the constructor reads the topology straight from OpenMesh into one arena
 // (huge pages when large), classifies every face from per-vertex data, and builds only what
-// the classification depends on (locally refined faces, in parallel, and sharp B-splines);
-// regular and Stam patches are built on their face's first evaluation (FaceSlot::state),
+// the classification depends on (node trees of locally refined faces, in parallel, and
+// sharp B-splines); regular and Stam patches, and the Stam leaves of locally refined
+// faces, are built on their face's first evaluation (FaceSlot::state),
 // 1.7-2 ms for that sphere, cold or warm. The B-spline tiles of locally refined faces and
 // Stam's cached sub-patches are stored in the base-aligned frame, so that their derivatives
 // need no rotation and results go straight into the LimitPoint.
@@ -162,10 +163,23 @@ static_assert(sizeof(FaceSlot) == 8, "FaceSlot is packed into the arena");
 
 // The node tree of one locally refined face, built apart from the evaluator (faces are
 // built in parallel, then appended in face order: see the constructor).
+// The inputs of a Stam leaf of a locally refined face: make_stam_patch + align_cached run
+// on the face's first evaluation.
+struct PendingStam {
+  int valence = 0;
+  int rot = 0;
+  std::vector<Vec3> C0;
+};
+
+// A locally refined face: its root node and its Stam leaves stam[stam_begin, stam_end).
+struct TreeFace {
+  int root = 0, stam_begin = 0, stam_end = 0;
+};
+
 struct TreeBuild {
   std::vector<Node> nodes{Node{}};  // nodes[0]: the face's root
   std::vector<std::array<Vec3, 16>> bspline;
-  std::vector<StamPatch> stam;
+  std::vector<PendingStam> stam;
   LimitEvaluator::Stats stats;  // tiles built (also by a failed attempt, as always counted)
   bool ok = false;
 
@@ -200,8 +214,7 @@ struct TreeBuild {
         for (size_t i = 0; i < ids.size(); ++i) C0[i] = P[ids[i]];
         node.kind = NodeKind::Stam;
         node.data = static_cast<int>(stam.size());
-        stam.push_back(make_stam_patch(stam_eigen(N), C0));
-        align_cached(stam.back(), node.rot);
+        stam.push_back(PendingStam{N, node.rot, std::move(C0)});  // built on first use
         ++stats.stam_tiles;
         stats.max_valence = std::max(stats.max_valence, N);
       }
@@ -275,10 +288,13 @@ struct LimitEvaluator::Impl {
   // Lazily built Stam patches (one per FaceKind::Stam face), valence per patch.
   mutable std::vector<StamPatch> stam_faces;
   std::vector<int> stam_valence;
-  // Faces refined at construction (FaceKind::Tree).
+  // Faces refined at construction (FaceKind::Tree): node trees and B-spline leaves built
+  // then, Stam leaves on the face's first evaluation.
+  std::vector<TreeFace> tree_faces;
   std::vector<Node> nodes;
   std::vector<std::array<Vec3, 16>> bspline;
-  std::vector<StamPatch> stam;
+  mutable std::vector<StamPatch> stam;
+  mutable std::vector<PendingStam> stam_pending;  // parallel to stam, emptied when built
   std::unique_ptr<IteratedEvaluator> iterated;
   Stats stats;
 
@@ -318,6 +334,17 @@ struct LimitEvaluator::Impl {
   // same points and frame as the eager build had (make_leaf on the base topology).
   void build(int f) const {
     const FaceSlot& slot = faces[f];
+    if (slot.kind == FaceKind::Tree) {
+      const TreeFace& tf = tree_faces[slot.data];
+      for (int i = tf.stam_begin; i < tf.stam_end; ++i) {
+        PendingStam& ps = stam_pending[i];
+        StamPatch sp = make_stam_patch(stam_eigen(ps.valence), ps.C0);
+        align_cached(sp, ps.rot);
+        stam[i] = std::move(sp);
+        ps.C0 = {};
+      }
+      return;
+    }
     const int h0 = topo.face_offsets[f] + slot.rot;
     if (slot.kind == FaceKind::BSpline) {
       int grid[16];
@@ -557,19 +584,22 @@ LimitEvaluator::LimitEvaluator(const Mesh& mesh, const EvalOptions& opts) : impl
       continue;
     }
     const int node0 = static_cast<int>(I.nodes.size()), bs0 = static_cast<int>(I.bspline.size()),
-              st0 = static_cast<int>(I.stam.size());
+              st0 = static_cast<int>(I.stam_pending.size());
     for (Node n : t.nodes) {
       n.data += n.kind == NodeKind::BSpline ? bs0 : n.kind == NodeKind::Stam ? st0 : node0;
       I.nodes.push_back(n);
     }
     I.bspline.insert(I.bspline.end(), t.bspline.begin(), t.bspline.end());
-    for (StamPatch& sp : t.stam) I.stam.push_back(std::move(sp));
+    for (PendingStam& ps : t.stam) I.stam_pending.push_back(std::move(ps));
     slot.set(FaceMethod::LocalRefined, FaceKind::Tree);
-    slot.data = node0;
+    slot.data = static_cast<int>(I.tree_faces.size());
+    I.tree_faces.push_back(TreeFace{node0, st0, static_cast<int>(I.stam_pending.size())});
+    if (t.stam.empty()) slot.state.store(kReady, std::memory_order_relaxed);
     ++I.stats.local_refined_faces;
     t = TreeBuild{};
   }
   I.stam_faces.resize(I.stam_valence.size());
+  I.stam.resize(I.stam_pending.size());
   I.stats.iterated_faces = static_cast<int>(iterated_faces.size());
   if (!iterated_faces.empty() && opts.allow_iteration)
     I.iterated = std::make_unique<IteratedEvaluator>(mesh, opts.max_iteration_depth);
@@ -649,6 +679,11 @@ void LimitEvaluator::evaluate(int f, const double* uv, int count, LimitPoint* ou
     }
     return;
   }
+  const Node* root = nullptr;
+  if (slot.kind == FaceKind::Tree) {
+    if (slot.state.load(std::memory_order_acquire) != kReady) I.publish(f);
+    root = &I.nodes[I.tree_faces[slot.data].root];
+  }
   for (int i = 0; i < count; ++i) {
     const double u = uv[2 * i], v = uv[2 * i + 1];
     if (!face_domain_contains(f, u, v)) throw_outside(f, u, v);
@@ -659,7 +694,7 @@ void LimitEvaluator::evaluate(int f, const double* uv, int count, LimitPoint* ou
       I.iterated->evaluate(f, u, v, p);
       continue;
     }
-    const Node* node = &I.nodes[slot.data];
+    const Node* node = root;
     if (node->kind == NodeKind::SplitSub) {  // Bfr's sub-face choice (convertCoordToSubFace)
       const int n = face_size(f), udim = subface_udim(n);
       int ut = std::max(0, std::min(static_cast<int>(u + 0.25), udim - 1));

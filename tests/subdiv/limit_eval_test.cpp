@@ -341,21 +341,23 @@ TEST(LimitEval, DerivativesMatchCentralDifferences) {
 // Patches are built on a face's first evaluation: many threads evaluating the same faces
 // at once (each face raced by several tasks) give bit-identical results to one thread.
 TEST(LimitEval, ConcurrentFirstEvaluationMatchesSerial) {
-  const Mesh m = make_quad_sphere(16);  // regular and Stam faces
-  const LimitEvaluator serial(m), racing(m);
-  const int F = serial.n_faces(), R = 8;
-  const double uv[6] = {0.0, 0.0, 0.3, 0.7, 1.0, 0.25};
-  std::vector<LimitPoint> a(3 * F), b(3 * F);
-  for (int f = 0; f < F; ++f) serial.evaluate(f, uv, 3, &a[3 * f]);
-  tbb::parallel_for(0, R * F, [&](int i) {
-    const int f = i % F;
-    LimitPoint out[3];
-    racing.evaluate(f, uv, 3, out);
-    if (i < F) std::copy(out, out + 3, &b[3 * f]);
-  });
-  for (int i = 0; i < 3 * F; ++i) {
-    ASSERT_EQ(std::memcmp(a[i].P.data(), b[i].P.data(), sizeof(Vec3)), 0) << i;
-    ASSERT_EQ(std::memcmp(a[i].Duv.data(), b[i].Duv.data(), sizeof(Vec3)), 0) << i;
+  // Regular and Stam faces; locally refined n-gon caps with Stam leaves.
+  for (const Mesh& m : {make_quad_sphere(16), subdiv::test::prism(7)}) {
+    const LimitEvaluator serial(m), racing(m);
+    const int F = serial.n_faces(), R = 8;
+    const double uv[6] = {0.1, 0.1, 0.3, 0.2, 0.45, 0.05};  // in every face's domain
+    std::vector<LimitPoint> a(3 * F), b(3 * F);
+    for (int f = 0; f < F; ++f) serial.evaluate(f, uv, 3, &a[3 * f]);
+    tbb::parallel_for(0, R * F, [&](int i) {
+      const int f = i % F;
+      LimitPoint out[3];
+      racing.evaluate(f, uv, 3, out);
+      if (i < F) std::copy(out, out + 3, &b[3 * f]);
+    });
+    for (int i = 0; i < 3 * F; ++i) {
+      ASSERT_EQ(std::memcmp(a[i].P.data(), b[i].P.data(), sizeof(Vec3)), 0) << i;
+      ASSERT_EQ(std::memcmp(a[i].Duv.data(), b[i].Duv.data(), sizeof(Vec3)), 0) << i;
+    }
+    EXPECT_GT(racing.stats().stam_tiles, 0);
   }
-  EXPECT_EQ(racing.stats().stam_faces, 24);
 }
