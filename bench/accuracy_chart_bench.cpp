@@ -246,7 +246,9 @@ Located locate(const Far::TopologyRefiner& r, int K, int face, double u, double 
         if (L.GetFaceChildVertex(face) == cv[j]) cc[j] = centre;
       }
       double lo_u = 2, hi_u = -1, lo_v = 2, hi_v = -1;
-      for (auto& c : cc) lo_u = std::min(lo_u, c[0]), hi_u = std::max(hi_u, c[0]), lo_v = std::min(lo_v, c[1]), hi_v = std::max(hi_v, c[1]);
+      for (auto& c : cc)
+        lo_u = std::min(lo_u, c[0]), hi_u = std::max(hi_u, c[0]), lo_v = std::min(lo_v, c[1]),
+        hi_v = std::max(hi_v, c[1]);
       if (u >= lo_u && u <= hi_u && v >= lo_v && v <= hi_v) next = kids[k], next_corner = cc;
     }
     face = next;
@@ -275,7 +277,8 @@ void bench_uniform(benchmark::State& state, const Model* m, int K) {
     Located loc = locate(*fine, K, q.face, q.u, q.v);
     auto fv = fine->GetLevel(K).GetFaceVertices(loc.face);
     Vec3 c[4];
-    for (int j = 0; j < 4; ++j) c[j] = Vec3(refined.points[fv[j]][0], refined.points[fv[j]][1], refined.points[fv[j]][2]);
+    for (int j = 0; j < 4; ++j)
+      c[j] = Vec3(refined.points[fv[j]][0], refined.points[fv[j]][1], refined.points[fv[j]][2]);
     const double s = loc.s, t = loc.t;
     Vec3 P = (1 - s) * (1 - t) * c[0] + s * (1 - t) * c[1] + s * t * c[2] + (1 - s) * t * c[3];
     Vec3 Ps = (1 - t) * (c[1] - c[0]) + t * (c[2] - c[3]), Pt = (1 - s) * (c[3] - c[0]) + s * (c[2] - c[1]);
@@ -305,8 +308,8 @@ void write_sweep(const std::string& path) {
       LimitPoint p = eval.evaluate(0, t, t);
       Differential d = differential(p);
       double ne = std::atan2(OpenMesh::cross(d.normal, nev).norm(), OpenMesh::dot(d.normal, nev));
-      out << n << "," << e.lambda << "," << e.mu << "," << t << "," << (p.P - ev.P).norm() << "," << d.H << ","
-          << d.K << "," << d.k1 << "," << d.k2 << "," << ne << "," << d.overflow << "\n";
+      out << n << "," << e.lambda << "," << e.mu << "," << t << "," << (p.P - ev.P).norm() << "," << d.H << "," << d.K
+          << "," << d.k1 << "," << d.k2 << "," << ne << "," << d.overflow << "\n";
     }
   }
 }

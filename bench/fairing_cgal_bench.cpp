@@ -68,8 +68,14 @@ Row measure(const std::string& c, const std::string& method, const std::string& 
   IntegrateOptions io;
   io.tol = 1e-9;
   const LimitIntegrals I = integrate_limit_surface(m, io);
-  Row r{c, method, param, secs, I.integrals[Integrand::ThinPlate], I.integrals[Integrand::H2],
-        I.integrals[Integrand::Area], 0};
+  Row r{c,
+        method,
+        param,
+        secs,
+        I.integrals[Integrand::ThinPlate],
+        I.integrals[Integrand::H2],
+        I.integrals[Integrand::Area],
+        0};
   for (auto v : m.poly.vertices()) r.zmax = std::max(r.zmax, std::abs(m.poly.point(v)[2]));
   std::printf("%-12s %-22s %-14s %8.4f s  thin plate %.6g  Willmore %.6g  area %.6g\n", c.c_str(), method.c_str(),
               param.c_str(), secs, r.thinplate, r.willmore, r.area);
@@ -94,12 +100,14 @@ Mesh noisy_grid(std::vector<char>& fixed) {
     }
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i)
-      m.poly.add_face(vh[j * (n + 1) + i], vh[j * (n + 1) + i + 1], vh[(j + 1) * (n + 1) + i + 1], vh[(j + 1) * (n + 1) + i]);
+      m.poly.add_face(vh[j * (n + 1) + i], vh[j * (n + 1) + i + 1], vh[(j + 1) * (n + 1) + i + 1],
+                      vh[(j + 1) * (n + 1) + i]);
   m.sync_tags();
   return m;
 }
 
-void ours(const std::string& c, const Mesh& m, const std::vector<char>& fixed, double fidelity, std::vector<Row>& rows) {
+void ours(const std::string& c, const Mesh& m, const std::vector<char>& fixed, double fidelity,
+          std::vector<Row>& rows) {
   for (int iters : {5, 20, 80, 320}) {
     optimize::FairingOptions o;
     o.weights.thinplate = 1;
@@ -130,12 +138,14 @@ int main(int argc, char** argv) {
       const double t0 = now();
       const bool ok = PMP::fair(sm, sel);
       const double secs = now() - t0;
-      rows.push_back(measure("noisy grid", ok ? "CGAL fair" : "CGAL fair (failed)", "bi-Laplacian", secs, with_points(m, sm)));
+      rows.push_back(
+          measure("noisy grid", ok ? "CGAL fair" : "CGAL fair (failed)", "bi-Laplacian", secs, with_points(m, sm)));
     }
     for (int iters : {1, 5, 20}) {
       SurfaceMesh sm = to_cgal(m);
       auto constrained = sm.add_property_map<SurfaceMesh::Vertex_index, bool>("v:c", false).first;
-      for (size_t v = 0; v < fixed.size(); ++v) constrained[SurfaceMesh::Vertex_index(static_cast<unsigned>(v))] = fixed[v];
+      for (size_t v = 0; v < fixed.size(); ++v)
+        constrained[SurfaceMesh::Vertex_index(static_cast<unsigned>(v))] = fixed[v];
       const double t0 = now();
       PMP::smooth_shape(sm, 1e-3, PMP::parameters::number_of_iterations(iters).vertex_is_constrained_map(constrained));
       rows.push_back(measure("noisy grid", "CGAL smooth_shape", std::to_string(iters) + " x 1e-3", now() - t0,
@@ -152,7 +162,8 @@ int main(int argc, char** argv) {
       SurfaceMesh sm = to_cgal(m);
       const double t0 = now();
       PMP::smooth_shape(sm, 1e-4, PMP::parameters::number_of_iterations(iters));
-      rows.push_back(measure("spot", "CGAL smooth_shape", std::to_string(iters) + " x 1e-4", now() - t0, with_points(m, sm)));
+      rows.push_back(
+          measure("spot", "CGAL smooth_shape", std::to_string(iters) + " x 1e-4", now() - t0, with_points(m, sm)));
     }
     ours("spot", m, none, 10.0 * m.n_vertices(), rows);  // the `smooth` preset
   }

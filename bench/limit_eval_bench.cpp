@@ -62,8 +62,9 @@ Case& get_case(int which) {
   auto& c = cases[which];
   if (c) return *c;
   c = std::make_unique<Case>();
-  c->mesh = which == 0 ? make_quad_sphere(8) : which == 1 ? make_quad_sphere(64)
-                                                     : read_mesh(std::string(SUBDIV_SHARED_DIR) + "/models/meshes/spot_control_mesh.obj");
+  c->mesh = which == 0   ? make_quad_sphere(8)
+            : which == 1 ? make_quad_sphere(64)
+                         : read_mesh(std::string(SUBDIV_SHARED_DIR) + "/models/meshes/spot_control_mesh.obj");
   c->eval = std::make_unique<LimitEvaluator>(c->mesh);
   c->refiner = subdiv::test::far_base_refiner(c->mesh);  // the tests' oracle builder
   for (auto v : c->mesh.poly.vertices())
@@ -222,11 +223,14 @@ namespace {
 // One construction each, timed with a steady clock (see the header comment).
 int run_cold(int only) {
   using Clock = std::chrono::steady_clock;
-  auto ms = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
+  auto ms = [](Clock::time_point a, Clock::time_point b) {
+    return std::chrono::duration<double, std::milli>(b - a).count();
+  };
   for (int which = 0; which < 3; ++which) {
     if (only >= 0 && which != only) continue;
-    const Mesh mesh = which == 0 ? make_quad_sphere(8) : which == 1 ? make_quad_sphere(64)
-                                 : read_mesh(std::string(SUBDIV_SHARED_DIR) + "/models/meshes/spot_control_mesh.obj");
+    const Mesh mesh = which == 0   ? make_quad_sphere(8)
+                      : which == 1 ? make_quad_sphere(64)
+                                   : read_mesh(std::string(SUBDIV_SHARED_DIR) + "/models/meshes/spot_control_mesh.obj");
     auto refiner = subdiv::test::far_base_refiner(mesh);
     std::vector<double> points;
     for (auto v : mesh.poly.vertices())

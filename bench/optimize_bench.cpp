@@ -119,9 +119,8 @@ int charts(const std::string& dir) {
       const double e = energy_of(p, R.after);
       opt << p.name << "," << solver_name(s) << "," << status_name(R.status) << "," << R.iterations << "," << secs
           << "," << e << "," << p.analytic << "," << (e - p.analytic) / p.analytic << "\n";
-      std::printf("%-9s %-7s %-15s %5d it %7.2f s  E %.10f  analytic %.10f  (%+.2e)\n", p.name.c_str(),
-                  solver_name(s), status_name(R.status), R.iterations, secs, e, p.analytic,
-                  (e - p.analytic) / p.analytic);
+      std::printf("%-9s %-7s %-15s %5d it %7.2f s  E %.10f  analytic %.10f  (%+.2e)\n", p.name.c_str(), solver_name(s),
+                  status_name(R.status), R.iterations, secs, e, p.analytic, (e - p.analytic) / p.analytic);
       std::fflush(stdout);
     }
   }
@@ -155,8 +154,8 @@ int charts(const std::string& dir) {
         t = E.evaluate(X, &g);
         times.push_back(now() - t1);
       }
-      q << name << "," << order << "," << Q.n_samples() << "," << build << "," << median(times) << ","
-        << t.willmore << "," << ref << "," << std::abs(t.willmore - ref) / ref << "\n";
+      q << name << "," << order << "," << Q.n_samples() << "," << build << "," << median(times) << "," << t.willmore
+        << "," << ref << "," << std::abs(t.willmore - ref) / ref << "\n";
       std::printf("%-6s order %d: %7d samples, energy+gradient %.4f s, relative error %.2e\n", name.c_str(), order,
                   Q.n_samples(), median(times), std::abs(t.willmore - ref) / ref);
     }
@@ -212,9 +211,11 @@ int timing() {
       E.evaluate(X, &g);
       ev.push_back(now() - t1);
     }
-    std::printf("10,086-face %s (thin plate + fidelity, L-BFGS): %d samples; stencils %.2f s; one iteration %.1f ms "
-                "(median of %zu); one energy+gradient %.1f ms; %d iterations in %.2f s in all\n",
-                jitter ? "jittered box grid" : "quad sphere", R.samples, R.stencil_seconds, 1e3 * median(step), step.size(), 1e3 * median(ev), R.iterations, total);
+    std::printf(
+        "10,086-face %s (thin plate + fidelity, L-BFGS): %d samples; stencils %.2f s; one iteration %.1f ms "
+        "(median of %zu); one energy+gradient %.1f ms; %d iterations in %.2f s in all\n",
+        jitter ? "jittered box grid" : "quad sphere", R.samples, R.stencil_seconds, 1e3 * median(step), step.size(),
+        1e3 * median(ev), R.iterations, total);
   }
   const std::string spot = std::string(SUBDIV_SHARED_DIR) + "/models/meshes/spot_control_mesh.obj";
   if (std::filesystem::exists(spot)) {
@@ -226,9 +227,10 @@ int timing() {
     o.tol = 1e-9;
     const double t0 = now();
     const FairingResult R = fair(m, std::vector<char>(m.n_vertices(), 0), o);
-    std::printf("Spot smooth preset: %s after %d iterations, %.2f s (stencils %.2f s, %d samples); thin plate %.4g -> %.4g\n",
-                status_name(R.status), R.iterations, now() - t0, R.stencil_seconds, R.samples,
-                R.before.integrals[Integrand::ThinPlate], R.after.integrals[Integrand::ThinPlate]);
+    std::printf(
+        "Spot smooth preset: %s after %d iterations, %.2f s (stencils %.2f s, %d samples); thin plate %.4g -> %.4g\n",
+        status_name(R.status), R.iterations, now() - t0, R.stencil_seconds, R.samples,
+        R.before.integrals[Integrand::ThinPlate], R.after.integrals[Integrand::ThinPlate]);
   }
   return 0;
 }

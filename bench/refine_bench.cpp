@@ -45,7 +45,10 @@ Input from_mesh(Mesh m) {
   in.mesh = std::move(m);
   for (auto f : in.mesh.poly.faces()) {
     int n = 0;
-    for (auto v : in.mesh.poly.fv_ccw_range(f)) { in.face_verts.push_back(v.idx()); ++n; }
+    for (auto v : in.mesh.poly.fv_ccw_range(f)) {
+      in.face_verts.push_back(v.idx());
+      ++n;
+    }
     in.face_sizes.push_back(n);
   }
   in.points = mesh_points(in.mesh);
@@ -98,17 +101,17 @@ const Input* spot() {
   if (!tried) {
     tried = true;
     try {
-      in = std::make_unique<Input>(from_mesh(read_mesh(std::string(SUBDIV_SHARED_DIR) + "/models/meshes/spot_control_mesh.obj")));
-    } catch (const std::exception&) {
-    }
+      in = std::make_unique<Input>(
+          from_mesh(read_mesh(std::string(SUBDIV_SHARED_DIR) + "/models/meshes/spot_control_mesh.obj")));
+    } catch (const std::exception&) {}
   }
   return in.get();
 }
 
 void set_counters(benchmark::State& state, long faces) {
   state.counters["faces"] = static_cast<double>(faces);
-  state.counters["Mfaces/s"] = benchmark::Counter(static_cast<double>(faces) * state.iterations() / 1e6,
-                                                  benchmark::Counter::kIsRate);
+  state.counters["Mfaces/s"] =
+      benchmark::Counter(static_cast<double>(faces) * state.iterations() / 1e6, benchmark::Counter::kIsRate);
 }
 
 void run_ours_tasks(benchmark::State& state, const Input& in, int levels, bool two_tasks) {
@@ -214,9 +217,17 @@ BENCHMARK(BM_Sphere_OursTBB)->DenseRange(1, 4)->Unit(benchmark::kMillisecond)->U
 BENCHMARK(BM_Sphere_Far)->DenseRange(1, 4)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Sphere_OpenMesh)->DenseRange(1, 4)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK_TEMPLATE(BM_Spot, run_ours)->Name("BM_Spot_Ours")->Arg(6)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_TEMPLATE(BM_Spot, run_ours_tbb)->Name("BM_Spot_OursTBB")->Arg(6)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_TEMPLATE(BM_Spot, run_ours_tbb)
+    ->Name("BM_Spot_OursTBB")
+    ->Arg(6)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK_TEMPLATE(BM_Spot, run_far)->Name("BM_Spot_Far")->Arg(6)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_TEMPLATE(BM_Spot, run_openmesh)->Name("BM_Spot_OpenMesh")->Arg(6)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_TEMPLATE(BM_Spot, run_openmesh)
+    ->Name("BM_Spot_OpenMesh")
+    ->Arg(6)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 

@@ -94,8 +94,10 @@ int main(int argc, char** argv) {
       size = std::max(16, std::atoi(argv[++i]));
     } else if (a == "--shadows" && more) {
       std::string m = argv[++i];
-      s.shadows.mode = m == "none" ? ShadowMode::None : m == "hard" ? ShadowMode::Hard
-                     : m == "pcss" ? ShadowMode::Pcss : ShadowMode::Pcf;
+      s.shadows.mode = m == "none"   ? ShadowMode::None
+                       : m == "hard" ? ShadowMode::Hard
+                       : m == "pcss" ? ShadowMode::Pcss
+                                     : ShadowMode::Pcf;
     } else if (a == "--shading" && more) {
       phong = std::string(argv[++i]) == "phong";
     } else if (a == "--no-ground") {
@@ -117,8 +119,9 @@ int main(int argc, char** argv) {
   if (env) r.set_environment(load_env_map(env_path));
   s.width = s.height = size;
   s.shading = env && !phong ? Shading::Env : Shading::Phong;
-  std::printf("| triangles | 4x MSAA: frame (ms) | fps | light moving (ms) | no MSAA: frame (ms) | fps |\n"
-              "|---:|---:|---:|---:|---:|---:|\n");
+  std::printf(
+      "| triangles | 4x MSAA: frame (ms) | fps | light moving (ms) | no MSAA: frame (ms) | fps |\n"
+      "|---:|---:|---:|---:|---:|---:|\n");
   std::vector<std::array<double, 4>> cpu_rows;
   for (int target : targets) {
     // uv_sphere(rings, 2 rings) has about 4 rings^2 triangles.
@@ -142,8 +145,10 @@ int main(int argc, char** argv) {
     std::printf("| %.0f | %.1f | %.1f | %.1f |\n", cpu_rows[i][0], cpu_rows[i][1], cpu_rows[i][2], cpu_rows[i][3]);
   std::printf("\n%s shading, %s shadows (2048^2 map), filmic tone map, %dx%d; %s of %d frames.\n",
               s.shading == Shading::Env ? "environment (SH diffuse + prefiltered glossy)" : "Blinn-Phong",
-              s.shadows.mode == ShadowMode::None ? "no" : s.shadows.mode == ShadowMode::Hard ? "hard"
-              : s.shadows.mode == ShadowMode::Pcss ? "PCSS" : "PCF", size, size, g_use_min ? "fastest" : "median",
-              frames);
+              s.shadows.mode == ShadowMode::None   ? "no"
+              : s.shadows.mode == ShadowMode::Hard ? "hard"
+              : s.shadows.mode == ShadowMode::Pcss ? "PCSS"
+                                                   : "PCF",
+              size, size, g_use_min ? "fastest" : "median", frames);
   return 0;
 }

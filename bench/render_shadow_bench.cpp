@@ -67,8 +67,10 @@ int main(int argc, char** argv) {
     std::sort(with_redraw.begin(), with_redraw.end());
     std::sort(without.begin(), without.end());
     double frame = without[4], map = std::max(0.0, with_redraw[4] - frame);
-    csv << size << "," << double(agree) / double(pts.size()) << "," << iou << "," << pts.size() << "," << map << "," << frame << "\n";
-    std::fprintf(stderr, "map %4d: agreement %.4f%% of %zu ground pixels, shadow IoU %.4f, shadow map %.1f ms, frame %.1f ms\n",
+    csv << size << "," << double(agree) / double(pts.size()) << "," << iou << "," << pts.size() << "," << map << ","
+        << frame << "\n";
+    std::fprintf(stderr,
+                 "map %4d: agreement %.4f%% of %zu ground pixels, shadow IoU %.4f, shadow map %.1f ms, frame %.1f ms\n",
                  size, 100.0 * double(agree) / double(pts.size()), pts.size(), iou, map, frame);
   }
   if (argc > 1) {

@@ -121,7 +121,8 @@ int sweep(const std::string& csv) {
 }
 
 // The timed loop of both benchmarks, with the vertex count and rate as counters.
-void time_tessellate(benchmark::State& state, const Mesh& mesh, const LimitEvaluator& eval, const TessellateOptions& o) {
+void time_tessellate(benchmark::State& state, const Mesh& mesh, const LimitEvaluator& eval,
+                     const TessellateOptions& o) {
   size_t verts = 0;
   for (auto _ : state) {
     Tessellation t = tessellate(mesh, eval, o);

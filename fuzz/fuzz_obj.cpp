@@ -15,7 +15,8 @@ namespace {
 
 void check_same(const Polygons& a, const Polygons& b) {
   fuzz::check(a.points == b.points, "points changed in the OBJ round trip");
-  fuzz::check(a.face_offsets == b.face_offsets && a.face_vertices == b.face_vertices, "faces changed in the round trip");
+  fuzz::check(a.face_offsets == b.face_offsets && a.face_vertices == b.face_vertices,
+              "faces changed in the round trip");
   fuzz::check(a.creases == b.creases && a.corners == b.corners && a.holes == b.holes, "tags changed in the round trip");
   fuzz::check(a.boundary == b.boundary && a.crease_method == b.crease_method &&
                   a.triangle_subdivision == b.triangle_subdivision,

@@ -29,7 +29,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   try {
     const Polygons q = read_off_polygons(text, "again.off", opts);
     fuzz::check(p.points == q.points, "points changed in the OFF round trip");
-    fuzz::check(p.face_offsets == q.face_offsets && p.face_vertices == q.face_vertices, "faces changed in the round trip");
+    fuzz::check(p.face_offsets == q.face_offsets && p.face_vertices == q.face_vertices,
+                "faces changed in the round trip");
   } catch (const MeshError& e) {
     fuzz::fail(std::string("the reader refuses what the writer wrote: ") + e.what());
   }

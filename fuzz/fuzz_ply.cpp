@@ -54,8 +54,8 @@ Input decode(FuzzedDataProvider& in) {
   if (in.ConsumeBool()) {
     const int count = in.ConsumeBool() ? nv : in.ConsumeIntegralInRange(0, nv + 1);
     for (int i = 0; i < count; ++i)
-      r.opts.vertex_colors.push_back({in.ConsumeIntegral<std::uint8_t>(), in.ConsumeIntegral<std::uint8_t>(),
-                                      in.ConsumeIntegral<std::uint8_t>()});
+      r.opts.vertex_colors.push_back(
+          {in.ConsumeIntegral<std::uint8_t>(), in.ConsumeIntegral<std::uint8_t>(), in.ConsumeIntegral<std::uint8_t>()});
   }
   r.opts.binary = in.ConsumeBool();
   r.opts.skip_holes = in.ConsumeBool();

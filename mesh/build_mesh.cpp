@@ -17,13 +17,13 @@ Mesh build_mesh(const Polygons& polys, const std::string& name, const ReadOption
   check_tag_indices(polys, name);
   for (size_t f = 0; f < polys.n_faces(); ++f)
     if (polys.face_size(f) < 3)
-      throw mesh_error(name, polys.face_line(f), "face needs at least 3 vertices, got " + std::to_string(polys.face_size(f)));
+      throw mesh_error(name, polys.face_line(f),
+                       "face needs at least 3 vertices, got " + std::to_string(polys.face_size(f)));
   const Polygons* src = &polys;
   Polygons repaired;
   ManifoldRepair origin;
   if (auto problem = find_manifold_problem(polys)) {
-    if (!opts.split_nonmanifold)
-      throw mesh_error(name, polys.face_line(problem->face), problem->message());
+    if (!opts.split_nonmanifold) throw mesh_error(name, polys.face_line(problem->face), problem->message());
     auto warn = opts.warn ? opts.warn : [](const std::string& s) { std::cerr << "warning: " << s << "\n"; };
     repaired = polys;
     origin = make_manifold(repaired, name, warn);
@@ -46,7 +46,8 @@ Mesh build_mesh(const Polygons& polys, const std::string& name, const ReadOption
   omerr().disable();  // the checks above name the problem; OpenMesh's own message would be noise
   for (size_t f = 0; f < p.n_faces(); ++f) {
     fv.clear();
-    for (int k = p.face_offsets[f]; k < p.face_offsets[f + 1]; ++k) fv.push_back(PolyMesh::VertexHandle(p.face_vertices[k]));
+    for (int k = p.face_offsets[f]; k < p.face_offsets[f + 1]; ++k)
+      fv.push_back(PolyMesh::VertexHandle(p.face_vertices[k]));
     if (!m.add_face(fv).is_valid()) {
       omerr().enable();
       throw mesh_error(name, p.face_line(f), "OpenMesh cannot add this face (complex edge or vertex)");
@@ -62,7 +63,8 @@ Mesh build_mesh(const Polygons& polys, const std::string& name, const ReadOption
     edges_of.reserve(m.n_edges());
     for (auto e : m.edges()) {
       auto h = m.halfedge_handle(e, 0);
-      edges_of[key(origin.vertex_origin[m.from_vertex_handle(h).idx()], origin.vertex_origin[m.to_vertex_handle(h).idx()])]
+      edges_of[key(origin.vertex_origin[m.from_vertex_handle(h).idx()],
+                   origin.vertex_origin[m.to_vertex_handle(h).idx()])]
           .push_back(e.idx());
     }
   }

@@ -22,7 +22,10 @@ bool LineReader::next(std::vector<std::string_view>& tokens) {
   size_t end = buffer_.size();
   for (size_t i = 0; i < buffer_.size(); ++i) {
     unsigned char c = static_cast<unsigned char>(buffer_[i]);
-    if (c == '#') { end = i; break; }
+    if (c == '#') {
+      end = i;
+      break;
+    }
     if (c < 0x20 && c != '\t' && c != '\r' && c != '\f' && c != '\v')
       fail("binary data (byte 0x" + std::string(1, "0123456789abcdef"[c >> 4]) +
            std::string(1, "0123456789abcdef"[c & 15]) + "), not a text mesh file");
@@ -56,7 +59,8 @@ double LineReader::to_double(std::string_view t, const char* what) const {
 double LineReader::to_coordinate(std::string_view t) const {
   const double v = to_double(t, "coordinate");
   if (std::abs(v) > kMaxCoordinate)
-    fail("coordinate '" + std::string(t) + "' is larger than 1e100 in magnitude (areas, volumes and curvature "
+    fail("coordinate '" + std::string(t) +
+         "' is larger than 1e100 in magnitude (areas, volumes and curvature "
          "integrals would overflow)");
   return v;
 }

@@ -9,9 +9,12 @@ void Mesh::sync_tags() {
 }
 
 bool Mesh::has_tags() const {
-  for (double s : edge_sharpness) if (s > 0) return true;
-  for (double s : vertex_sharpness) if (s > 0) return true;
-  for (char h : face_hole) if (h) return true;
+  for (double s : edge_sharpness)
+    if (s > 0) return true;
+  for (double s : vertex_sharpness)
+    if (s > 0) return true;
+  for (char h : face_hole)
+    if (h) return true;
   return boundary != BoundaryInterpolation::EdgeOnly || crease_method != CreaseMethod::Uniform ||
          triangle_subdivision != TriangleSubdivision::Catmark;
 }

@@ -28,8 +28,8 @@ inline constexpr double kInfiniteSharpness = 10.0;
 
 // Values match OpenSubdiv's OBJ tag `t interpolateboundary` and Sdc::Options.
 enum class BoundaryInterpolation { None = 0, EdgeAndCorner = 1, EdgeOnly = 2 };
-enum class CreaseMethod { Uniform, Chaikin };          // `t creasemethod normal|chaikin`
-enum class TriangleSubdivision { Catmark, Smooth };    // `t smoothtriangles catmark|smooth`
+enum class CreaseMethod { Uniform, Chaikin };        // `t creasemethod normal|chaikin`
+enum class TriangleSubdivision { Catmark, Smooth };  // `t smoothtriangles catmark|smooth`
 
 struct Mesh {
   PolyMesh poly;
@@ -39,7 +39,7 @@ struct Mesh {
   BoundaryInterpolation boundary = BoundaryInterpolation::EdgeOnly;
   CreaseMethod crease_method = CreaseMethod::Uniform;
   TriangleSubdivision triangle_subdivision = TriangleSubdivision::Catmark;
-  std::string source;                    // file the mesh came from (for messages)
+  std::string source;  // file the mesh came from (for messages)
 
   // Resize the tag arrays to the current element counts (new entries are 0).
   void sync_tags();

@@ -33,9 +33,9 @@ void check_tag_indices(const Polygons& p, const std::string& name) {
     auto [e, s] = p.creases[i];
     for (int v : e)
       if (v < 0 || v >= nv)
-        throw mesh_error(name, line(p.lines.creases, i),
-                         "crease vertex " + std::to_string(v) + " (0-based) is out of range (" +
-                             std::to_string(nv) + " vertices)");
+        throw mesh_error(
+            name, line(p.lines.creases, i),
+            "crease vertex " + std::to_string(v) + " (0-based) is out of range (" + std::to_string(nv) + " vertices)");
     if (e[0] == e[1])
       throw mesh_error(name, line(p.lines.creases, i), "crease joins vertex " + std::to_string(e[0]) + " to itself");
   }
@@ -46,9 +46,9 @@ void check_tag_indices(const Polygons& p, const std::string& name) {
                            std::to_string(nv) + " vertices)");
   for (size_t i = 0; i < p.holes.size(); ++i)
     if (p.holes[i] < 0 || p.holes[i] >= nf)
-      throw mesh_error(name, line(p.lines.holes, i),
-                       "hole face " + std::to_string(p.holes[i]) + " (0-based) is out of range (" +
-                           std::to_string(nf) + " faces)");
+      throw mesh_error(
+          name, line(p.lines.holes, i),
+          "hole face " + std::to_string(p.holes[i]) + " (0-based) is out of range (" + std::to_string(nf) + " faces)");
 }
 
 void write_number(std::ostream& out, double x) {
@@ -114,9 +114,12 @@ void write_polygons(const Polygons& p, const std::string& path, const WriteOptio
   check_writable(p, path);
   const bool binary = ext == ".ply" && opts.binary;
   AtomicFile file(path, binary);
-  if (ext == ".obj") write_obj(p, file.stream());
-  else if (ext == ".off") write_off(p, file.stream(), opts);
-  else write_ply(p, file.stream(), opts, path);
+  if (ext == ".obj")
+    write_obj(p, file.stream());
+  else if (ext == ".off")
+    write_off(p, file.stream(), opts);
+  else
+    write_ply(p, file.stream(), opts, path);
   file.commit();
 }
 

@@ -58,7 +58,7 @@ struct PlyScalar {
   bool as_float = true;        // float32 in the file (else double)
 };
 struct WriteOptions {
-  bool binary = false;  // PLY only
+  bool binary = false;                                     // PLY only
   std::vector<PlyScalar> vertex_scalars;                   // PLY only
   std::vector<std::array<std::uint8_t, 3>> vertex_colors;  // PLY (red green blue), OFF ignores
   bool skip_holes = true;  // OFF, PLY: hole faces are not written (OBJ keeps them, with `t hole`)

@@ -92,7 +92,8 @@ void parse_tag(const LineReader& r, const std::vector<std::string_view>& t, Poly
     }
   } else if (name == "corner") {
     for (size_t i = 0; i < a.ints.size(); ++i) {
-      if (a.ints[i] < 0 || a.ints[i] > INT32_MAX) r.fail("corner vertex index " + std::to_string(a.ints[i]) + " is out of range");
+      if (a.ints[i] < 0 || a.ints[i] > INT32_MAX)
+        r.fail("corner vertex index " + std::to_string(a.ints[i]) + " is out of range");
       p.corners.push_back({static_cast<int>(a.ints[i]), sharpness_arg(r, a, i, a.ints.size(), "corner")});
       p.lines.corners.push_back(r.line());
     }
@@ -115,8 +116,8 @@ void parse_tag(const LineReader& r, const std::vector<std::string_view>& t, Poly
     if (a.strings.size() > 1 || (a.strings.size() == 1 && a.strings[0] != "catmark" && a.strings[0] != "smooth"))
       r.fail("tag 'smoothtriangles' takes one string: catmark or smooth");
     // OpenSubdiv's harness: the tag alone (no string) means smooth triangles.
-    p.triangle_subdivision = a.strings.empty() || a.strings[0] == "smooth" ? TriangleSubdivision::Smooth
-                                                                            : TriangleSubdivision::Catmark;
+    p.triangle_subdivision =
+        a.strings.empty() || a.strings[0] == "smooth" ? TriangleSubdivision::Smooth : TriangleSubdivision::Catmark;
   } else if (name == "facevaryinginterpolateboundary" || name == "facevaryingpropagatecorners") {
     warn_once("tag '" + name + "' is ignored (face-varying data is not kept)");
   } else {
@@ -139,8 +140,7 @@ Polygons read_obj_polygons(std::istream& in, const std::string& name, const Read
     if (key == "v") {
       if (t.size() < 4) r.fail("vertex needs 3 coordinates, got " + std::to_string(t.size() - 1));
       // A 4th value is the rational weight w, 3 more are a colour (common extension): ignored.
-      p.points.push_back({r.to_coordinate(t[1]), r.to_coordinate(t[2]),
-                          r.to_coordinate(t[3])});
+      p.points.push_back({r.to_coordinate(t[1]), r.to_coordinate(t[2]), r.to_coordinate(t[3])});
     } else if (key == "f") {
       if (t.size() < 4) r.fail("face needs at least 3 vertices, got " + std::to_string(t.size() - 1));
       face.clear();
@@ -149,8 +149,8 @@ Polygons read_obj_polygons(std::istream& in, const std::string& name, const Read
       p.lines.faces.push_back(r.line());
     } else if (key == "t") {
       parse_tag(r, t, p, warn, warned);
-    } else if (key == "vt" || key == "vn" || key == "vp" || key == "g" || key == "o" || key == "s" ||
-               key == "usemtl" || key == "mtllib" || key == "usemap" || key == "maplib") {
+    } else if (key == "vt" || key == "vn" || key == "vp" || key == "g" || key == "o" || key == "s" || key == "usemtl" ||
+               key == "mtllib" || key == "usemap" || key == "maplib") {
       // texture coordinates, normals, groups, smoothing groups, materials: not used here
     } else if (key == "l" || key == "p" || key == "curv" || key == "surf" || key == "cstype") {
       std::string k(key);
@@ -169,8 +169,9 @@ Polygons read_obj_polygons(std::istream& in, const std::string& name, const Read
   for (size_t f = 0; f < p.n_faces(); ++f)
     for (int k = p.face_offsets[f]; k < p.face_offsets[f + 1]; ++k)
       if (p.face_vertices[k] >= nv)
-        throw mesh_error(name, p.lines.faces[f], "face vertex index " + std::to_string(p.face_vertices[k] + 1) +
-                                                     " is out of range (" + std::to_string(nv) + " vertices)");
+        throw mesh_error(name, p.lines.faces[f],
+                         "face vertex index " + std::to_string(p.face_vertices[k] + 1) + " is out of range (" +
+                             std::to_string(nv) + " vertices)");
   check_tag_indices(p, name);
   return p;
 }

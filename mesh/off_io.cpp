@@ -94,7 +94,8 @@ Polygons read_off_polygons(std::istream& in, const std::string& name, const Read
     for (long long k = 1; k <= n; ++k) {
       long long v = r.to_int(t[k], "face vertex index");
       if (v < 0 || v >= nv)
-        r.fail("face vertex index " + std::to_string(v) + " is out of range (0-based, " + std::to_string(nv) + " vertices)");
+        r.fail("face vertex index " + std::to_string(v) + " is out of range (0-based, " + std::to_string(nv) +
+               " vertices)");
       face.push_back(static_cast<int>(v));
     }
     // Anything after the indices is the face's colour: skipped.

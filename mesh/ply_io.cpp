@@ -50,7 +50,8 @@ void write_ply(const Polygons& p, std::ostream& out, const WriteOptions& opts, c
       throw MeshError(name + ": vertex scalar '" + escaped(s.name) + "' has " + std::to_string(s.values.size()) +
                       " values for " + std::to_string(nv) + " vertices");
     // A header word: printable ASCII without spaces (a newline or NUL would break the header).
-    const bool printable = std::all_of(s.name.begin(), s.name.end(), [](unsigned char c) { return c > ' ' && c < 127; });
+    const bool printable =
+        std::all_of(s.name.begin(), s.name.end(), [](unsigned char c) { return c > ' ' && c < 127; });
     if (s.name.empty() || !printable || !names.insert(s.name).second)
       throw MeshError(name + ": vertex scalar name '" + escaped(s.name) +
                       "' is empty, is not printable ASCII without spaces, or is used twice");
@@ -69,7 +70,9 @@ void write_ply(const Polygons& p, std::ostream& out, const WriteOptions& opts, c
   const bool wide_count = max_degree > 255;
 
   out << "ply\nformat "
-      << (!opts.binary ? "ascii" : host_little_endian() ? "binary_little_endian" : "binary_big_endian")
+      << (!opts.binary           ? "ascii"
+          : host_little_endian() ? "binary_little_endian"
+                                 : "binary_big_endian")
       << " 1.0\ncomment written by subdiv\n";
   out << "element vertex " << nv << "\nproperty double x\nproperty double y\nproperty double z\n";
   for (const auto& s : opts.vertex_scalars) out << "property " << (s.as_float ? "float " : "double ") << s.name << '\n';
@@ -108,7 +111,8 @@ void write_ply(const Polygons& p, std::ostream& out, const WriteOptions& opts, c
     const int n = p.face_size(f);
     if (opts.binary) {
       wide_count ? put(out, static_cast<std::int32_t>(n)) : put(out, static_cast<std::uint8_t>(n));
-      for (int k = p.face_offsets[f]; k < p.face_offsets[f + 1]; ++k) put(out, static_cast<std::int32_t>(p.face_vertices[k]));
+      for (int k = p.face_offsets[f]; k < p.face_offsets[f + 1]; ++k)
+        put(out, static_cast<std::int32_t>(p.face_vertices[k]));
     } else {
       out << n;
       for (int k = p.face_offsets[f]; k < p.face_offsets[f + 1]; ++k) out << ' ' << p.face_vertices[k];

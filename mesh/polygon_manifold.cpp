@@ -51,7 +51,8 @@ std::vector<int> glue_sides(const Polygons& p, const Corners& c, OnEdge on_edge)
   const size_t n = p.face_vertices.size();
   std::vector<std::pair<std::uint64_t, int>> sides(n);
   for (size_t k = 0; k < n; ++k) {
-    std::uint64_t a = static_cast<std::uint32_t>(p.face_vertices[k]), b = static_cast<std::uint32_t>(p.face_vertices[c.next[k]]);
+    std::uint64_t a = static_cast<std::uint32_t>(p.face_vertices[k]),
+                  b = static_cast<std::uint32_t>(p.face_vertices[c.next[k]]);
     sides[k] = {std::min(a, b) << 32 | std::max(a, b), static_cast<int>(k)};
   }
   std::sort(sides.begin(), sides.end());
@@ -164,7 +165,8 @@ std::optional<ManifoldProblem> find_manifold_problem(const Polygons& p) {
   std::vector<int> first_root(p.points.size(), -1);
   for (size_t k = 0; k < p.face_vertices.size(); ++k) {
     const int v = p.face_vertices[k], root = uf.find(static_cast<int>(k));
-    if (first_root[v] < 0) first_root[v] = root;
+    if (first_root[v] < 0)
+      first_root[v] = root;
     else if (root != first_root[v] && (!best || c.face[k] < best->face)) {
       std::set<int> roots;
       for (size_t j = 0; j < p.face_vertices.size(); ++j)
@@ -193,9 +195,13 @@ ManifoldRepair make_manifold(Polygons& p, const std::string& name,
     };
     std::vector<int> vs(p.face_vertices.begin() + p.face_offsets[f], p.face_vertices.begin() + p.face_offsets[f + 1]);
     int rv = repeated_vertex(p, f);
-    if (rv < 0) { emit(vs); continue; }
+    if (rv < 0) {
+      emit(vs);
+      continue;
+    }
     std::vector<int> simple;  // drop consecutive repeats (cyclically)
-    for (int v : vs) if (simple.empty() || simple.back() != v) simple.push_back(v);
+    for (int v : vs)
+      if (simple.empty() || simple.back() != v) simple.push_back(v);
     while (simple.size() > 1 && simple.front() == simple.back()) simple.pop_back();
     // Split at non-consecutive repeats into loops.
     std::vector<std::vector<int>> loops;
@@ -211,8 +217,12 @@ ManifoldRepair make_manifold(Polygons& p, const std::string& name,
     }
     loops.push_back(stack);
     int kept = 0;
-    for (auto& l : loops) if (l.size() >= 3) { emit(l); ++kept; }
-    std::string what = kept == 0 ? "degenerate face dropped"
+    for (auto& l : loops)
+      if (l.size() >= 3) {
+        emit(l);
+        ++kept;
+      }
+    std::string what = kept == 0           ? "degenerate face dropped"
                        : loops.size() == 1 ? "repeated corner dropped, " + std::to_string(vs.size()) + " -> " +
                                                  std::to_string(simple.size()) + " vertices"
                                            : "face split into " + std::to_string(kept) + " faces at the repeats";
@@ -242,7 +252,10 @@ ManifoldRepair make_manifold(Polygons& p, const std::string& name,
   for (int v = 0; v < n_in; ++v) {
     const auto& list = fans[v];
     for (size_t i = 0; i < list.size(); ++i) {
-      if (i == 0) { fan_vertex[list[i]] = v; continue; }
+      if (i == 0) {
+        fan_vertex[list[i]] = v;
+        continue;
+      }
       fan_vertex[list[i]] = static_cast<int>(q.points.size());
       q.points.push_back(q.points[v]);
       rep.vertex_origin.push_back(v);

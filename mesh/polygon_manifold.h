@@ -47,7 +47,6 @@ struct ManifoldRepair {
 // Each change is reported through `warn` as "name:LINE: what changed". Tags are not
 // touched (build_mesh maps them through the returned origins). Throws MeshError if the
 // result is still not representable (not seen on any test input).
-ManifoldRepair make_manifold(Polygons& p, const std::string& name,
-                             const std::function<void(const std::string&)>& warn);
+ManifoldRepair make_manifold(Polygons& p, const std::string& name, const std::function<void(const std::string&)>& warn);
 
 }  // namespace subdiv

@@ -62,7 +62,8 @@ std::int64_t free_disk_bytes(const std::string& path) {
   if (dir.empty()) dir = ".";
   // The directory may not exist yet (commands create it): ask its nearest existing ancestor.
   std::error_code ec;
-  while (!std::filesystem::exists(dir, ec) && dir.has_parent_path() && dir != dir.parent_path()) dir = dir.parent_path();
+  while (!std::filesystem::exists(dir, ec) && dir.has_parent_path() && dir != dir.parent_path())
+    dir = dir.parent_path();
   struct statvfs s;
   if (::statvfs(dir.c_str(), &s) != 0) return -1;
   return sat_mul(static_cast<std::int64_t>(s.f_bavail), static_cast<std::int64_t>(s.f_frsize));
@@ -72,10 +73,14 @@ std::string format_bytes(std::int64_t b) {
   char buf[48];
   const double x = static_cast<double>(b);
   if (b >= kSizeCap) return "more than 2^60 bytes";
-  if (x >= 1024.0 * 1024 * 1024 * 1024) std::snprintf(buf, sizeof buf, "%.2f TiB", x / (1024.0 * 1024 * 1024 * 1024));
-  else if (x >= 1024.0 * 1024 * 1024) std::snprintf(buf, sizeof buf, "%.2f GiB", x / (1024.0 * 1024 * 1024));
-  else if (x >= 1024.0 * 1024) std::snprintf(buf, sizeof buf, "%.1f MiB", x / (1024.0 * 1024));
-  else std::snprintf(buf, sizeof buf, "%lld bytes", static_cast<long long>(b));
+  if (x >= 1024.0 * 1024 * 1024 * 1024)
+    std::snprintf(buf, sizeof buf, "%.2f TiB", x / (1024.0 * 1024 * 1024 * 1024));
+  else if (x >= 1024.0 * 1024 * 1024)
+    std::snprintf(buf, sizeof buf, "%.2f GiB", x / (1024.0 * 1024 * 1024));
+  else if (x >= 1024.0 * 1024)
+    std::snprintf(buf, sizeof buf, "%.1f MiB", x / (1024.0 * 1024));
+  else
+    std::snprintf(buf, sizeof buf, "%lld bytes", static_cast<long long>(b));
   return buf;
 }
 
@@ -93,11 +98,16 @@ std::int64_t parse_byte_size(const std::string& text) {
   std::transform(unit.begin(), unit.end(), unit.begin(), [](unsigned char c) { return std::tolower(c); });
   if (unit.size() > 1 && (unit.substr(1) == "ib" || unit.substr(1) == "b")) unit = unit.substr(0, 1);
   double scale = 0;
-  if (unit.empty()) scale = 1;
-  else if (unit == "k") scale = 1024.0;
-  else if (unit == "m") scale = 1024.0 * 1024;
-  else if (unit == "g") scale = 1024.0 * 1024 * 1024;
-  else if (unit == "t") scale = 1024.0 * 1024 * 1024 * 1024;
+  if (unit.empty())
+    scale = 1;
+  else if (unit == "k")
+    scale = 1024.0;
+  else if (unit == "m")
+    scale = 1024.0 * 1024;
+  else if (unit == "g")
+    scale = 1024.0 * 1024 * 1024;
+  else if (unit == "t")
+    scale = 1024.0 * 1024 * 1024 * 1024;
   const double bytes = x * scale;
   if (!(scale > 0) || !std::isfinite(bytes) || bytes < 1024.0 * 1024 || bytes > std::ldexp(1.0, 50)) return -1;
   return static_cast<std::int64_t>(bytes);
@@ -113,8 +123,8 @@ void check_memory(std::int64_t need, const std::string& what) {
 void check_output_size(std::int64_t need, const std::string& path) {
   const std::int64_t free = free_disk_bytes(path);
   if (free >= 0 && need > free)
-    throw std::runtime_error(path + ": the output would take " + about_bytes(need) + " but only " +
-                             format_bytes(free) + " is free on its file system");
+    throw std::runtime_error(path + ": the output would take " + about_bytes(need) + " but only " + format_bytes(free) +
+                             " is free on its file system");
 }
 
 }  // namespace subdiv

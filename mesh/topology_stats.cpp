@@ -13,11 +13,16 @@ TopologyStats topology_stats(const Mesh& mesh) {
   s.faces = static_cast<int>(m.n_faces());
   for (auto f : m.faces()) ++s.face_degrees[static_cast<int>(m.valence(f))];
   for (auto v : m.vertices()) {
-    if (m.is_isolated(v)) { ++s.isolated_vertices; continue; }
+    if (m.is_isolated(v)) {
+      ++s.isolated_vertices;
+      continue;
+    }
     int val = static_cast<int>(m.valence(v));
     ++s.vertex_valences[val];
-    if (m.is_boundary(v)) s.extraordinary_boundary += val != 3;
-    else s.extraordinary_interior += val != 4;
+    if (m.is_boundary(v))
+      s.extraordinary_boundary += val != 3;
+    else
+      s.extraordinary_interior += val != 4;
   }
   for (auto e : m.edges()) s.boundary_edges += m.is_boundary(e);
 
@@ -40,7 +45,8 @@ TopologyStats topology_stats(const Mesh& mesh) {
       }
     }
   }
-  for (auto v : m.vertices()) if (vert_comp[v.idx()] >= 0) ++s.components[vert_comp[v.idx()]].vertices;
+  for (auto v : m.vertices())
+    if (vert_comp[v.idx()] >= 0) ++s.components[vert_comp[v.idx()]].vertices;
   for (auto f : m.faces()) ++s.components[face_comp[f.idx()]].faces;
   for (auto e : m.edges()) ++s.components[vert_comp[m.to_vertex_handle(m.halfedge_handle(e, 0)).idx()]].edges;
   std::vector<char> seen(m.n_halfedges(), 0);

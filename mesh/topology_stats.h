@@ -22,12 +22,12 @@ struct ComponentStats {
 struct TopologyStats {
   int vertices = 0, edges = 0, faces = 0;
   int isolated_vertices = 0;
-  std::map<int, int> face_degrees;      // degree -> number of faces
-  std::map<int, int> vertex_valences;   // valence (edges at the vertex) -> vertices, isolated excluded
-  int extraordinary_interior = 0;       // interior vertices of valence != 4
-  int extraordinary_boundary = 0;       // boundary vertices of valence != 3
+  std::map<int, int> face_degrees;     // degree -> number of faces
+  std::map<int, int> vertex_valences;  // valence (edges at the vertex) -> vertices, isolated excluded
+  int extraordinary_interior = 0;      // interior vertices of valence != 4
+  int extraordinary_boundary = 0;      // boundary vertices of valence != 3
   int boundary_edges = 0, boundary_loops = 0;
-  std::vector<ComponentStats> components;  // in order of their first face
+  std::vector<ComponentStats> components;            // in order of their first face
   int crease_edges = 0, infinitely_sharp_edges = 0;  // sharpness > 0, >= kInfiniteSharpness
   int corners = 0, holes = 0;
   std::array<double, 3> bbox_min{0, 0, 0}, bbox_max{0, 0, 0};  // over all vertices

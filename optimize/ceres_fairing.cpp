@@ -191,8 +191,17 @@ class Monitor : public ceres::IterationCallback {
   Monitor(const FairingEnergy& E, const FairingOptions& o, std::vector<Vec3>& X, const double* y,
           const std::vector<int>& free, int iteration0, int outer, double t0, std::vector<IterationInfo>& history,
           const TermsCache* cache = nullptr)
-      : E_(E), o_(o), X_(X), y_(y), free_(free), it0_(iteration0), outer_(outer), t0_(t0), history_(history),
-        best_(X), cache_(cache) {}
+      : E_(E),
+        o_(o),
+        X_(X),
+        y_(y),
+        free_(free),
+        it0_(iteration0),
+        outer_(outer),
+        t0_(t0),
+        history_(history),
+        best_(X),
+        cache_(cache) {}
 
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
     if (y_)
@@ -251,10 +260,14 @@ class Monitor : public ceres::IterationCallback {
 
 FairingStatus status_of(ceres::TerminationType t) {
   switch (t) {
-    case ceres::CONVERGENCE: return FairingStatus::Converged;
-    case ceres::NO_CONVERGENCE: return FairingStatus::MaxIterations;
-    case ceres::USER_SUCCESS: return FairingStatus::Interrupted;
-    default: return FairingStatus::Failed;
+    case ceres::CONVERGENCE:
+      return FairingStatus::Converged;
+    case ceres::NO_CONVERGENCE:
+      return FairingStatus::MaxIterations;
+    case ceres::USER_SUCCESS:
+      return FairingStatus::Interrupted;
+    default:
+      return FairingStatus::Failed;
   }
 }
 

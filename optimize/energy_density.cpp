@@ -44,10 +44,15 @@ Forms forms(const PointJet& d) {
   const Vec3 la = cross(b, uu), lb = cross(uu, a), ma = cross(b, uv), mb = cross(uv, a), na = cross(b, vv),
              nb = cross(vv, a);
   f.dJ = {z, cross(b, f.n), cross(f.n, a), z, z, z};
-  f.dS = {z, 2 * f.nn * a - 2 * f.m * b + f.E * na - 2 * f.F * ma + f.G * la,
-          -2 * f.m * a + 2 * f.l * b + f.E * nb - 2 * f.F * mb + f.G * lb, f.G * f.N, -2 * f.F * f.N, f.E * f.N};
-  f.dQ = {z, f.nn * la + f.l * na - 2 * f.m * ma, f.nn * lb + f.l * nb - 2 * f.m * mb, f.nn * f.N, -2 * f.m * f.N,
-          f.l * f.N};
+  f.dS = {z,
+          2 * f.nn * a - 2 * f.m * b + f.E * na - 2 * f.F * ma + f.G * la,
+          -2 * f.m * a + 2 * f.l * b + f.E * nb - 2 * f.F * mb + f.G * lb,
+          f.G * f.N,
+          -2 * f.F * f.N,
+          f.E * f.N};
+  f.dQ = {
+      z,        f.nn * la + f.l * na - 2 * f.m * ma, f.nn * lb + f.l * nb - 2 * f.m * mb, f.nn * f.N, -2 * f.m * f.N,
+      f.l * f.N};
   return f;
 }
 
@@ -121,9 +126,7 @@ Densities densities(const PointJet& d0, const DensityWeights& w, PointJet* grad)
   return out;
 }
 
-int residual_count(const DensityWeights& w) {
-  return 3 * (w.area > 0) + (w.willmore > 0) + 3 * (w.thinplate > 0);
-}
+int residual_count(const DensityWeights& w) { return 3 * (w.area > 0) + (w.willmore > 0) + 3 * (w.thinplate > 0); }
 
 int residuals(const PointJet& d0, const DensityWeights& w, double* r, PointJet* jac, bool* degenerate) {
   const double s = unit_scale(d0);

@@ -24,7 +24,8 @@ void validate(const Mesh& mesh, const std::vector<char>& fixed, const FairingOpt
     throw std::invalid_argument("no energy term has a positive weight");
   if (fixed.size() != mesh.n_vertices()) throw std::invalid_argument("fixed-vertex flags do not match the mesh");
   const long n_fixed = std::count_if(fixed.begin(), fixed.end(), [](char c) { return c != 0; });
-  if (n_fixed == static_cast<long>(fixed.size())) throw std::invalid_argument("every vertex is fixed: nothing to optimise");
+  if (n_fixed == static_cast<long>(fixed.size()))
+    throw std::invalid_argument("every vertex is fixed: nothing to optimise");
   const bool closed = is_closed(mesh);
   if (o.keep == Keep::Volume && !closed)
     throw std::invalid_argument("--keep volume needs a closed mesh (this one has a boundary or holes)");
@@ -175,7 +176,8 @@ FairingResult fair(const Mesh& mesh, const std::vector<char>& fixed, const Fairi
   }
   if (opts.keep != Keep::None && R.after_measured) {
     R.kept_after = kept_value(R.after, opts.keep);
-    if (R.status == FairingStatus::Converged && std::abs(R.kept_after - R.kept_before) > opts.keep_tol * std::abs(R.kept_before)) {
+    if (R.status == FairingStatus::Converged &&
+        std::abs(R.kept_after - R.kept_before) > opts.keep_tol * std::abs(R.kept_before)) {
       R.status = FairingStatus::MaxIterations;
       R.message = std::string("the kept ") + keep_name(opts.keep) + " is off by " +
                   std::to_string((R.kept_after - R.kept_before) / R.kept_before) + " relative";

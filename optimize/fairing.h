@@ -35,11 +35,11 @@ const char* solver_name(Solver s);  // "lm", "dogleg", "lbfgs", "ncg"
 const char* keep_name(Keep k);      // "none", "volume", "area"
 
 struct IterationInfo {
-  int iteration = 0;     // over all outer (constraint) rounds
-  int outer = 0;         // augmented-Lagrangian round (0 without one)
-  EnergyTerms terms;     // at the current iterate (fixed quadrature)
+  int iteration = 0;  // over all outer (constraint) rounds
+  int outer = 0;      // augmented-Lagrangian round (0 without one)
+  EnergyTerms terms;  // at the current iterate (fixed quadrature)
   double gradient_norm = 0, step_norm = 0;
-  double elapsed = 0;    // seconds since the solve began
+  double elapsed = 0;  // seconds since the solve began
 };
 
 struct FairingOptions {
@@ -47,41 +47,41 @@ struct FairingOptions {
   Solver solver = Solver::LBFGS;  // measured fastest on every test problem (docs/OPTIMIZE.md)
   Keep keep = Keep::None;
   int max_iterations = 200;
-  double tol = 1e-10;         // relative change of the energy at which Ceres stops
-  double keep_tol = 1e-9;     // relative violation allowed for the kept quantity
+  double tol = 1e-10;      // relative change of the energy at which Ceres stops
+  double keep_tol = 1e-9;  // relative violation allowed for the kept quantity
   QuadratureOptions quadrature;
   double integrate_tol = 1e-9;  // tolerance of the before/after integrals
   int threads = 2;
-  double fold_ratio = 1e-6;   // area element below this fraction of its input value: folded
+  double fold_ratio = 1e-6;  // area element below this fraction of its input value: folded
   // The fixed quadrature's objective must agree with integrate's within this (relative);
   // else the quadrature is rebuilt finer (order + 2, ring_tol / 100) and the solve goes on,
   // at most twice: an optimiser can hide curvature between fixed samples.
   double quadrature_check = 1e-4;
-  const std::atomic<bool>* stop = nullptr;  // set (e.g. by a signal handler): stop cleanly
-  std::function<void(const IterationInfo&)> on_iteration;          // one call per iteration
-  std::function<void(int, const std::vector<Vec3>&)> on_iterate;   // the accepted iterate
+  const std::atomic<bool>* stop = nullptr;                        // set (e.g. by a signal handler): stop cleanly
+  std::function<void(const IterationInfo&)> on_iteration;         // one call per iteration
+  std::function<void(int, const std::vector<Vec3>&)> on_iterate;  // the accepted iterate
 };
 
 enum class FairingStatus { Converged, MaxIterations, Interrupted, NonFinite, Degenerate, QuadratureMismatch, Failed };
 const char* status_name(FairingStatus s);  // "converged", "max_iterations", ...
 
 struct FairingResult {
-  Mesh mesh;                      // the input with the best iterate's points (tags kept)
+  Mesh mesh;  // the input with the best iterate's points (tags kept)
   FairingStatus status = FairingStatus::Failed;
-  std::string message;            // what happened (and at which iteration)
+  std::string message;  // what happened (and at which iteration)
   int iterations = 0;
   int outer_rounds = 0;
   EnergyTerms quadrature_before, quadrature_after;  // on the solver's fixed quadrature
   LimitIntegrals before, after;                     // subdiv::integrate
-  bool after_measured = false;    // false when interrupted: the run ends without measuring
+  bool after_measured = false;                      // false when interrupted: the run ends without measuring
   double kept_before = 0, kept_after = 0;           // integrate's volume or area
-  std::string constraint_method;  // "none", "scaling", "augmented-lagrangian"
-  std::string solver_report;      // Ceres' brief report(s)
+  std::string constraint_method;                    // "none", "scaling", "augmented-lagrangian"
+  std::string solver_report;                        // Ceres' brief report(s)
   int samples = 0, rings = 0, stencil_colours = 0, stencil_probes = 0;
   int quadrature_order = 0, quadrature_rebuilds = 0;
   double quadrature_mismatch = 0;  // |objective (quadrature) - objective (integrate)| / objective
   double stencil_seconds = 0, solve_seconds = 0, integrate_seconds = 0;
-  std::vector<Vec3> gradient;     // dE/dX at the result (fixed quadrature), every vertex
+  std::vector<Vec3> gradient;  // dE/dX at the result (fixed quadrature), every vertex
   std::vector<IterationInfo> history;
 };
 

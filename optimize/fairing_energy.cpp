@@ -120,8 +120,8 @@ EnergyTerms FairingEnergy::evaluate(const std::vector<Vec3>& X, std::vector<Vec3
   t.fidelity *= inv_d2;
   if (grad && w_.fidelity > 0)
     for (int v = 0; v < V; ++v) (*grad)[v] += (2 * w_.fidelity * inv_d2) * (X[v] - X0_[v]);
-  t.total = w_.area * inv_d2 * t.area + w_.willmore * t.willmore + w_.thinplate * t.thinplate +
-            w_.fidelity * t.fidelity;
+  t.total =
+      w_.area * inv_d2 * t.area + w_.willmore * t.willmore + w_.thinplate * t.thinplate + w_.fidelity * t.fidelity;
   return t;
 }
 

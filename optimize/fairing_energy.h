@@ -27,8 +27,8 @@ struct EnergyWeights {
 //! Term values (unweighted: area in model units squared, fidelity sum |dX|^2 / d^2).
 struct EnergyTerms {
   double area = 0, volume = 0, willmore = 0, thinplate = 0, fidelity = 0;
-  double total = 0;       // the weighted objective E
-  int degenerate = 0;     // samples with a zero area element
+  double total = 0;    // the weighted objective E
+  int degenerate = 0;  // samples with a zero area element
   int first_degenerate_face = -1;
   // Smallest area element over the samples relative to its value on the reference (a patch
   // folding towards zero area shows here), and the face where it is.

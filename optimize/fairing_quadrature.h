@@ -25,13 +25,13 @@
 namespace subdiv::optimize {
 
 struct QuadratureOptions {
-  int order = 4;           // Gauss-Legendre points per direction on each tile
-  int split = 0;           // regular patches are split into at least 2^split x 2^split squares
-  int max_split = 3;       // ... and at most 2^max_split x 2^max_split (h-adaptivity)
-  double adapt_tol = 1e-6; // a square is split while the rule on it and on its quarters differ
-                           // by more than adapt_tol of the integrand's total, shared by area
-  double ring_tol = 1e-9;  // relative tail at which the rings around an EV stop
-  bool curvature = true;   // energies with curvature are used (slower ring decay)
+  int order = 4;            // Gauss-Legendre points per direction on each tile
+  int split = 0;            // regular patches are split into at least 2^split x 2^split squares
+  int max_split = 3;        // ... and at most 2^max_split x 2^max_split (h-adaptivity)
+  double adapt_tol = 1e-6;  // a square is split while the rule on it and on its quarters differ
+                            // by more than adapt_tol of the integrand's total, shared by area
+  double ring_tol = 1e-9;   // relative tail at which the rings around an EV stop
+  bool curvature = true;    // energies with curvature are used (slower ring decay)
   int max_rings = 200;
 };
 

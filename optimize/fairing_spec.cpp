@@ -49,11 +49,11 @@ EnergyWeights parse_energy_spec(const std::string& spec) {
     if (value.empty() || !end || *end != '\0' || !std::isfinite(x))
       throw std::invalid_argument("weight of '" + name + "' is not a finite number: '" + value + "'");
     if (x < 0) throw std::invalid_argument("weight of '" + name + "' is negative: " + value);
-    double* slot = name == "area" ? &w.area
-                   : name == "willmore" ? &w.willmore
+    double* slot = name == "area"                                  ? &w.area
+                   : name == "willmore"                            ? &w.willmore
                    : (name == "thinplate" || name == "thin-plate") ? &w.thinplate
-                   : name == "fidelity" ? &w.fidelity
-                                        : nullptr;
+                   : name == "fidelity"                            ? &w.fidelity
+                                                                   : nullptr;
     if (!slot)
       throw std::invalid_argument("unknown energy '" + name + "' (known: area, willmore, thinplate, fidelity)");
     *slot = x;
@@ -98,32 +98,46 @@ std::vector<char> parse_vertex_selection(const Mesh& mesh, const std::string& sp
 
 const char* solver_name(Solver s) {
   switch (s) {
-    case Solver::LevenbergMarquardt: return "lm";
-    case Solver::Dogleg: return "dogleg";
-    case Solver::LBFGS: return "lbfgs";
-    case Solver::NonlinearCG: return "ncg";
+    case Solver::LevenbergMarquardt:
+      return "lm";
+    case Solver::Dogleg:
+      return "dogleg";
+    case Solver::LBFGS:
+      return "lbfgs";
+    case Solver::NonlinearCG:
+      return "ncg";
   }
   return "?";
 }
 
 const char* keep_name(Keep k) {
   switch (k) {
-    case Keep::None: return "none";
-    case Keep::Volume: return "volume";
-    case Keep::Area: return "area";
+    case Keep::None:
+      return "none";
+    case Keep::Volume:
+      return "volume";
+    case Keep::Area:
+      return "area";
   }
   return "?";
 }
 
 const char* status_name(FairingStatus s) {
   switch (s) {
-    case FairingStatus::Converged: return "converged";
-    case FairingStatus::MaxIterations: return "max_iterations";
-    case FairingStatus::Interrupted: return "interrupted";
-    case FairingStatus::NonFinite: return "non_finite";
-    case FairingStatus::Degenerate: return "degenerate";
-    case FairingStatus::QuadratureMismatch: return "quadrature_mismatch";
-    case FairingStatus::Failed: return "failed";
+    case FairingStatus::Converged:
+      return "converged";
+    case FairingStatus::MaxIterations:
+      return "max_iterations";
+    case FairingStatus::Interrupted:
+      return "interrupted";
+    case FairingStatus::NonFinite:
+      return "non_finite";
+    case FairingStatus::Degenerate:
+      return "degenerate";
+    case FairingStatus::QuadratureMismatch:
+      return "quadrature_mismatch";
+    case FairingStatus::Failed:
+      return "failed";
   }
   return "?";
 }

@@ -101,7 +101,8 @@ int run_curvature(const CurvArgs& a) {
   w.vertex_scalars = tessellation_fields(t);
   w.vertex_scalars.push_back({"value", values, false});
   w.vertex_colors.resize(values.size());
-  for (size_t i = 0; i < values.size(); ++i) w.vertex_colors[i] = render::color_map_color8(map, render::scale_to_unit(scale, values[i]));
+  for (size_t i = 0; i < values.size(); ++i)
+    w.vertex_colors[i] = render::color_map_color8(map, render::scale_to_unit(scale, values[i]));
   ensure_parent_dir(a.output);
   const std::string lpath = legend_path(a.output);
   render::write_color_bar_png(legend, lpath);
@@ -110,9 +111,10 @@ int run_curvature(const CurvArgs& a) {
   nlohmann::json j;
   j["input"] = a.input;
   j["output"] = a.output;
-  j["legend"] = {{"path", lpath},
-                 {"bar", {{"x0", legend.bar_x0}, {"x1", legend.bar_x1}, {"top", legend.bar_top}, {"bottom", legend.bar_bottom}}},
-                 {"ticks", nlohmann::json::array()}};
+  j["legend"] = {
+      {"path", lpath},
+      {"bar", {{"x0", legend.bar_x0}, {"x1", legend.bar_x1}, {"top", legend.bar_top}, {"bottom", legend.bar_bottom}}},
+      {"ticks", nlohmann::json::array()}};
   for (auto& [v, s] : legend.ticks) j["legend"]["ticks"].push_back({{"value", v}, {"label", s}});
   j["field"] = curvature_field_name(kind);
   j["map"] = render::color_map_name(map);
@@ -148,27 +150,28 @@ int run_curvature(const CurvArgs& a) {
   return 0;
 }
 
-SUBDIV_REGISTER_COMMAND(curvature, "curvature", "Colour the limit surface by a curvature field (PLY + legend PNG)",
-                        [](CLI::App& sub) {
-                          auto a = std::make_shared<CurvArgs>();
-                          sub.add_option("input", a->input, "Input mesh (.obj, .off)")->required();
-                          sub.add_option("--field", a->field, "mean, gauss, k1, k2, maxabs or willmore")->required();
-                          auto* tol = sub.add_option("--tolerance", a->tolerance, "Tessellation tolerance, relative, in (0, 1) (default 1e-3)")
-                                          ->check(CLI::Range(1e-12, 0.999));
-                          auto* grid = sub.add_option("--grid", a->grid, "Uniform N x N grid per face instead, 1..100000")
-                                           ->check(CLI::Range(1, 100000));
-                          tol->excludes(grid);
-                          auto* range = sub.add_option("--range", a->range, "Colour range LO:HI");
-                          auto* pct = sub.add_option("--percentile", a->percentile,
-                                                     "Colour range from the [P, 100-P] percentiles, 0 <= P < 50 (default 1)");
-                          range->excludes(pct);
-                          sub.add_option("--map", a->map, "coolwarm (default for signed fields), viridis (default for magnitudes), magma");
-                          sub.add_flag("--log", a->log, "Logarithmic scale (symmetric log for signed fields)");
-                          sub.add_option("-o,--output", a->output, "Output .ply")->required();
-                          sub.add_flag("--binary", a->binary, "Binary PLY");
-                          sub.add_flag("--json", a->json, "Print the summary as JSON");
-                          return [a]() { return run_curvature(*a); };
-                        });
+SUBDIV_REGISTER_COMMAND(
+    curvature, "curvature", "Colour the limit surface by a curvature field (PLY + legend PNG)", [](CLI::App& sub) {
+      auto a = std::make_shared<CurvArgs>();
+      sub.add_option("input", a->input, "Input mesh (.obj, .off)")->required();
+      sub.add_option("--field", a->field, "mean, gauss, k1, k2, maxabs or willmore")->required();
+      auto* tol =
+          sub.add_option("--tolerance", a->tolerance, "Tessellation tolerance, relative, in (0, 1) (default 1e-3)")
+              ->check(CLI::Range(1e-12, 0.999));
+      auto* grid = sub.add_option("--grid", a->grid, "Uniform N x N grid per face instead, 1..100000")
+                       ->check(CLI::Range(1, 100000));
+      tol->excludes(grid);
+      auto* range = sub.add_option("--range", a->range, "Colour range LO:HI");
+      auto* pct = sub.add_option("--percentile", a->percentile,
+                                 "Colour range from the [P, 100-P] percentiles, 0 <= P < 50 (default 1)");
+      range->excludes(pct);
+      sub.add_option("--map", a->map, "coolwarm (default for signed fields), viridis (default for magnitudes), magma");
+      sub.add_flag("--log", a->log, "Logarithmic scale (symmetric log for signed fields)");
+      sub.add_option("-o,--output", a->output, "Output .ply")->required();
+      sub.add_flag("--binary", a->binary, "Binary PLY");
+      sub.add_flag("--json", a->json, "Print the summary as JSON");
+      return [a]() { return run_curvature(*a); };
+    });
 
 }  // namespace
 }  // namespace subdiv::cli

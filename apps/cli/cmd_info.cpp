@@ -47,16 +47,21 @@ int run_info(const InfoArgs& a) {
     j["isolated_vertices"] = s.isolated_vertices;
     j["face_degrees"] = histogram_json(s.face_degrees);
     j["vertex_valences"] = histogram_json(s.vertex_valences);
-    j["extraordinary_vertices"] = {{"interior", s.extraordinary_interior}, {"boundary", s.extraordinary_boundary},
+    j["extraordinary_vertices"] = {{"interior", s.extraordinary_interior},
+                                   {"boundary", s.extraordinary_boundary},
                                    {"total", s.extraordinary_interior + s.extraordinary_boundary}};
     j["boundary_edges"] = s.boundary_edges;
     j["boundary_loops"] = s.boundary_loops;
     j["euler_characteristic"] = s.euler();
     j["components"] = nlohmann::json::array();
     for (const auto& c : s.components)
-      j["components"].push_back({{"vertices", c.vertices}, {"edges", c.edges}, {"faces", c.faces},
-                                 {"boundary_loops", c.boundary_loops}, {"euler_characteristic", c.euler()},
-                                 {"genus", c.genus()}, {"closed", c.closed()}});
+      j["components"].push_back({{"vertices", c.vertices},
+                                 {"edges", c.edges},
+                                 {"faces", c.faces},
+                                 {"boundary_loops", c.boundary_loops},
+                                 {"euler_characteristic", c.euler()},
+                                 {"genus", c.genus()},
+                                 {"closed", c.closed()}});
     j["creases"] = {{"edges", s.crease_edges}, {"infinitely_sharp", s.infinitely_sharp_edges}};
     j["corners"] = s.corners;
     j["holes"] = s.holes;
@@ -75,8 +80,9 @@ int run_info(const InfoArgs& a) {
   o << "faces: " << s.faces << "\n";
   o << "face degrees: " << histogram_text(s.face_degrees) << "\n";
   o << "vertex valences: " << histogram_text(s.vertex_valences) << "\n";
-  o << "extraordinary vertices: " << s.extraordinary_interior + s.extraordinary_boundary << " (interior valence != 4: "
-    << s.extraordinary_interior << ", boundary valence != 3: " << s.extraordinary_boundary << ")\n";
+  o << "extraordinary vertices: " << s.extraordinary_interior + s.extraordinary_boundary
+    << " (interior valence != 4: " << s.extraordinary_interior
+    << ", boundary valence != 3: " << s.extraordinary_boundary << ")\n";
   o << "boundary loops: " << s.boundary_loops << "\n";
   o << "euler characteristic: " << s.euler() << "\n";
   o << "components: " << s.components.size() << "\n";
@@ -86,11 +92,11 @@ int run_info(const InfoArgs& a) {
       << ", " << (c.closed() ? "closed" : std::to_string(c.boundary_loops) + " boundary loops") << ", genus "
       << c.genus() << "\n";
   }
-  o << "creases: " << s.crease_edges << " edges (" << s.infinitely_sharp_edges << " infinitely sharp), corners: "
-    << s.corners << ", holes: " << s.holes << "\n";
+  o << "creases: " << s.crease_edges << " edges (" << s.infinitely_sharp_edges
+    << " infinitely sharp), corners: " << s.corners << ", holes: " << s.holes << "\n";
   o << "manifold: yes" << (a.split ? " (after --split-nonmanifold)" : "") << "\n";
-  o << "bounding box: [" << s.bbox_min[0] << ", " << s.bbox_min[1] << ", " << s.bbox_min[2] << "] - ["
-    << s.bbox_max[0] << ", " << s.bbox_max[1] << ", " << s.bbox_max[2] << "]\n";
+  o << "bounding box: [" << s.bbox_min[0] << ", " << s.bbox_min[1] << ", " << s.bbox_min[2] << "] - [" << s.bbox_max[0]
+    << ", " << s.bbox_max[1] << ", " << s.bbox_max[2] << "]\n";
   return 0;
 }
 

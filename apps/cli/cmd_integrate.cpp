@@ -77,7 +77,8 @@ std::string unconverged_reason(const LimitIntegrals& r, double tol, bool sharp) 
       add(std::string(integrand_name(Integrand(i))) + " is not finite (" + worst_faces(r, i) + ")");
     } else if (!(e <= 10 * tol * std::max(1.0, std::abs(v)))) {  // also catches a nan estimate
       char buf[160];
-      std::snprintf(buf, sizeof buf, "%s has error estimate %.2g for the value %.6g, above --tol (", integrand_name(Integrand(i)), e, v);
+      std::snprintf(buf, sizeof buf, "%s has error estimate %.2g for the value %.6g, above --tol (",
+                    integrand_name(Integrand(i)), e, v);
       add(buf + worst_faces(r, i) + ")");
     }
   }
@@ -131,8 +132,9 @@ void print_gauss_bonnet(const LimitIntegrals& r) {
     std::printf("gauss-bonnet residual |int K dA - 2 pi chi|: %.3g\n", r.gauss_bonnet_residual);
     return;
   }
-  std::printf("gauss-bonnet (piecewise smooth: %d crease edges, %d boundary edges, %d corner, %d dart, %d cone vertices):\n",
-              gb.crease_edges, gb.boundary_edges, gb.corner_vertices, gb.dart_vertices, gb.cone_vertices);
+  std::printf(
+      "gauss-bonnet (piecewise smooth: %d crease edges, %d boundary edges, %d corner, %d dart, %d cone vertices):\n",
+      gb.crease_edges, gb.boundary_edges, gb.corner_vertices, gb.dart_vertices, gb.cone_vertices);
   std::printf("  int K dA:                     %.15g\n", r.integrals[Integrand::K]);
   std::printf("  int kg ds, creases (2 sides): %.15g (error estimate %.2g)\n", gb.kg_creases, gb.kg_creases_error);
   std::printf("  int kg ds, boundaries:        %.15g (error estimate %.2g)\n", gb.kg_boundary, gb.kg_boundary_error);
@@ -169,24 +171,27 @@ int run_integrate(const IntegrateArgs& a) {
     }
     j["euler_characteristic"] = r.euler_characteristic;
     j["closed"] = r.closed;
-    if (gb.applicable) j["gauss_bonnet_residual"] = r.gauss_bonnet_residual;
-    else j["gauss_bonnet_residual"] = nullptr;  // not applicable: non-manifold
+    if (gb.applicable)
+      j["gauss_bonnet_residual"] = r.gauss_bonnet_residual;
+    else
+      j["gauss_bonnet_residual"] = nullptr;  // not applicable: non-manifold
     j["gauss_bonnet"] = gauss_bonnet_json(r);
     if (!why.empty()) j["unconverged_reason"] = why;
     j["exact_evaluation"] = r.exact;
-    j["converged"] = why.empty();              // every integral finite and within --tol
+    j["converged"] = why.empty();             // every integral finite and within --tol
     j["quadrature_converged"] = s.converged;  // the integrator's own verdict on its patches
     j["evaluation_points"] = s.evaluations;
     j["deepest_ring"] = s.deepest_ring;
     j["seconds"] = seconds;
     std::cout << j.dump(2) << "\n";
-    if (status) std::cerr << "subdiv: integrate: " << a.input << ": not converged: " << why << " (exit " << status
-                          << "; --allow-unconverged accepts it)\n";
+    if (status)
+      std::cerr << "subdiv: integrate: " << a.input << ": not converged: " << why << " (exit " << status
+                << "; --allow-unconverged accepts it)\n";
     return status;
   }
   std::printf("file: %s\n", a.input.c_str());
-  const char* labels[] = {"area", "volume", "int K dA", "int H dA", "int H^2 dA (Willmore)",
-                          "int k1^2+k2^2 dA (thin plate)"};
+  const char* labels[] = {
+      "area", "volume", "int K dA", "int H dA", "int H^2 dA (Willmore)", "int k1^2+k2^2 dA (thin plate)"};
   for (Integrand i : all) {
     if (i == Integrand::Volume && !r.closed) {
       std::printf("volume: - (open surface)\n");
@@ -201,8 +206,9 @@ int run_integrate(const IntegrateArgs& a) {
   std::printf("evaluation points: %ld (deepest ring %d)\n", s.evaluations, s.deepest_ring);
   std::printf("time: %.3f s\n", seconds);
   std::fflush(stdout);
-  if (status) std::cerr << "subdiv: integrate: " << a.input << ": not converged (exit " << status
-                        << "; --allow-unconverged accepts it)\n";
+  if (status)
+    std::cerr << "subdiv: integrate: " << a.input << ": not converged (exit " << status
+              << "; --allow-unconverged accepts it)\n";
   return status;
 }
 
@@ -213,8 +219,9 @@ SUBDIV_REGISTER_COMMAND(integrate, "integrate",
                         [](CLI::App& sub) {
                           auto a = std::make_shared<IntegrateArgs>();
                           sub.add_option("input", a->input, "control mesh (.obj, .off)")->required();
-                          sub.add_option("--tol", a->tol,
-                                         "target error of each integral, relative to max(1, int |f| dA); any number > 0")
+                          sub.add_option(
+                                 "--tol", a->tol,
+                                 "target error of each integral, relative to max(1, int |f| dA); any number > 0")
                               ->check(CLI::Validator(
                                   [](std::string& s) -> std::string {
                                     char* end = nullptr;

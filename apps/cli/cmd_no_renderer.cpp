@@ -21,7 +21,9 @@ CommandSetup unavailable(const std::string& name) {
 
 }  // namespace
 
-SUBDIV_REGISTER_COMMAND(render, "render", "Render a mesh to PNG (not in this build: no renderer)", unavailable("render"));
-SUBDIV_REGISTER_COMMAND(sheet, "sheet", "A contact sheet of renders (not in this build: no renderer)", unavailable("sheet"));
+SUBDIV_REGISTER_COMMAND(render, "render", "Render a mesh to PNG (not in this build: no renderer)",
+                        unavailable("render"));
+SUBDIV_REGISTER_COMMAND(sheet, "sheet", "A contact sheet of renders (not in this build: no renderer)",
+                        unavailable("sheet"));
 
 }  // namespace subdiv::cli

@@ -109,7 +109,7 @@ nlohmann::json integrals_json(const LimitIntegrals& I) {
 }
 
 nlohmann::json terms_json(const EnergyTerms& t) {
-  return {{"total", t.total}, {"area", t.area},           {"volume", t.volume},
+  return {{"total", t.total},       {"area", t.area},           {"volume", t.volume},
           {"willmore", t.willmore}, {"thinplate", t.thinplate}, {"fidelity", t.fidelity}};
 }
 
@@ -117,7 +117,9 @@ void write_report(const OptimizeArgs& a, const FairingOptions& o, const FairingR
   nlohmann::json j;
   j["input"] = a.input;
   j["output"] = a.output;
-  j["energy"] = {{"area", o.weights.area}, {"willmore", o.weights.willmore}, {"thinplate", o.weights.thinplate},
+  j["energy"] = {{"area", o.weights.area},
+                 {"willmore", o.weights.willmore},
+                 {"thinplate", o.weights.thinplate},
                  {"fidelity", o.weights.fidelity}};
   j["solver"] = solver_name(o.solver);
   j["keep"] = keep_name(o.keep);
@@ -131,20 +133,32 @@ void write_report(const OptimizeArgs& a, const FairingOptions& o, const FairingR
   j["objective_before"] = R.quadrature_before.total;
   j["objective_after"] = R.quadrature_after.total;
   if (o.keep != Keep::None && R.after_measured)
-    j["kept"] = {{"before", R.kept_before}, {"after", R.kept_after},
+    j["kept"] = {{"before", R.kept_before},
+                 {"after", R.kept_after},
                  {"relative_change", (R.kept_after - R.kept_before) / R.kept_before}};
-  j["quadrature"] = {{"samples", R.samples},         {"order", o.quadrature.order},
-                     {"rings", R.rings},             {"stencil_colours", R.stencil_colours},
-                     {"stencil_probes", R.stencil_probes}, {"terms_before", terms_json(R.quadrature_before)},
+  j["quadrature"] = {{"samples", R.samples},
+                     {"order", o.quadrature.order},
+                     {"rings", R.rings},
+                     {"stencil_colours", R.stencil_colours},
+                     {"stencil_probes", R.stencil_probes},
+                     {"terms_before", terms_json(R.quadrature_before)},
                      {"terms_after", terms_json(R.quadrature_after)}};
-  j["times"] = {{"stencils", R.stencil_seconds}, {"solve", R.solve_seconds}, {"integrate", R.integrate_seconds},
+  j["times"] = {{"stencils", R.stencil_seconds},
+                {"solve", R.solve_seconds},
+                {"integrate", R.integrate_seconds},
                 {"total", seconds}};
   j["solver_summary"] = R.solver_report;
   nlohmann::json h = nlohmann::json::array();
   for (const IterationInfo& it : R.history)
-    h.push_back({{"iteration", it.iteration}, {"outer", it.outer}, {"total", it.terms.total},
-                 {"area", it.terms.area}, {"willmore", it.terms.willmore}, {"thinplate", it.terms.thinplate},
-                 {"fidelity", it.terms.fidelity}, {"gradient_norm", it.gradient_norm}, {"step_norm", it.step_norm},
+    h.push_back({{"iteration", it.iteration},
+                 {"outer", it.outer},
+                 {"total", it.terms.total},
+                 {"area", it.terms.area},
+                 {"willmore", it.terms.willmore},
+                 {"thinplate", it.terms.thinplate},
+                 {"fidelity", it.terms.fidelity},
+                 {"gradient_norm", it.gradient_norm},
+                 {"step_norm", it.step_norm},
                  {"elapsed", it.elapsed}});
   j["history"] = h;
   ensure_parent_dir(a.report);
@@ -175,8 +189,10 @@ FairingOptions fairing_options(const OptimizeArgs& a) {
   } catch (const std::invalid_argument& e) {
     throw CliError("--energy " + a.energy + ": " + e.what());
   }
-  const std::map<std::string, Solver> solvers = {{"lm", Solver::LevenbergMarquardt}, {"dogleg", Solver::Dogleg},
-                                                 {"lbfgs", Solver::LBFGS}, {"ncg", Solver::NonlinearCG}};
+  const std::map<std::string, Solver> solvers = {{"lm", Solver::LevenbergMarquardt},
+                                                 {"dogleg", Solver::Dogleg},
+                                                 {"lbfgs", Solver::LBFGS},
+                                                 {"ncg", Solver::NonlinearCG}};
   o.solver = solvers.at(a.solver);
   o.keep = a.keep == "volume" ? Keep::Volume : a.keep == "area" ? Keep::Area : Keep::None;
   o.max_iterations = a.max_iter;
@@ -212,9 +228,11 @@ int run_optimize(OptimizeArgs a) {
   int frame = 0;
   o.on_iteration = [&](const IterationInfo& it) {
     if (a.quiet) return;
-    std::fprintf(stderr, "%siter %4d  E %.10g  area %.6g  willmore %.6g  thinplate %.6g  fidelity %.3g  |g| %.2e  step %.2e  %.2f s%s",
-                 tty ? "\r\033[K" : "", it.iteration, it.terms.total, it.terms.area, it.terms.willmore,
-                 it.terms.thinplate, it.terms.fidelity, it.gradient_norm, it.step_norm, it.elapsed, tty ? "" : "\n");
+    std::fprintf(
+        stderr,
+        "%siter %4d  E %.10g  area %.6g  willmore %.6g  thinplate %.6g  fidelity %.3g  |g| %.2e  step %.2e  %.2f s%s",
+        tty ? "\r\033[K" : "", it.iteration, it.terms.total, it.terms.area, it.terms.willmore, it.terms.thinplate,
+        it.terms.fidelity, it.gradient_norm, it.step_norm, it.elapsed, tty ? "" : "\n");
     std::fflush(stderr);
   };
   if (!a.frames.empty())
@@ -267,10 +285,14 @@ int run_optimize(OptimizeArgs a) {
               a.gradient.empty() ? "" : (", " + a.gradient).c_str(),
               a.frames.empty() ? "" : (", " + std::to_string(frame) + " frames in " + a.frames).c_str());
   switch (R.status) {
-    case FairingStatus::Converged: return 0;
-    case FairingStatus::Interrupted: return g_signal.load() == SIGTERM ? 143 : 130;
-    case FairingStatus::MaxIterations: return a.allow_unconverged ? 0 : 3;
-    default: return 4;
+    case FairingStatus::Converged:
+      return 0;
+    case FairingStatus::Interrupted:
+      return g_signal.load() == SIGTERM ? 143 : 130;
+    case FairingStatus::MaxIterations:
+      return a.allow_unconverged ? 0 : 3;
+    default:
+      return 4;
   }
 }
 
@@ -298,17 +320,18 @@ void add_common(CLI::App& sub, OptimizeArgs& a) {
 
 }  // namespace
 
-SUBDIV_REGISTER_COMMAND(optimize, "optimize",
-                        "Fair the limit surface: minimise area/Willmore/thin-plate/fidelity energies over control points",
-                        [](CLI::App& sub) {
-                          auto a = std::make_shared<OptimizeArgs>();
-                          add_common(sub, *a);
-                          sub.add_option("--energy", a->energy,
-                                         "weights, e.g. area=1,willmore=0.1,thinplate=0,fidelity=0.01 (default willmore=1)");
-                          sub.add_option("--keep", a->keep, "hold the enclosed volume or the area (closed meshes for volume)")
-                              ->check(CLI::IsMember({"none", "volume", "area"}));
-                          return [a]() { return run_optimize(*a); };
-                        });
+SUBDIV_REGISTER_COMMAND(
+    optimize, "optimize",
+    "Fair the limit surface: minimise area/Willmore/thin-plate/fidelity energies over control points",
+    [](CLI::App& sub) {
+      auto a = std::make_shared<OptimizeArgs>();
+      add_common(sub, *a);
+      sub.add_option("--energy", a->energy,
+                     "weights, e.g. area=1,willmore=0.1,thinplate=0,fidelity=0.01 (default willmore=1)");
+      sub.add_option("--keep", a->keep, "hold the enclosed volume or the area (closed meshes for volume)")
+          ->check(CLI::IsMember({"none", "volume", "area"}));
+      return [a]() { return run_optimize(*a); };
+    });
 
 SUBDIV_REGISTER_COMMAND(smooth, "smooth",
                         "Smoothing preset: thin plate plus fidelity on the limit surface, boundary fixed",
@@ -317,8 +340,9 @@ SUBDIV_REGISTER_COMMAND(smooth, "smooth",
                           a->smooth = true;
                           a->max_iter = 200;
                           add_common(sub, *a);
-                          sub.add_option("--strength", a->strength,
-                                         "how far the surface may move, (0, 1e6] (default 1: fidelity 10 V / S, V vertices)")
+                          sub.add_option(
+                                 "--strength", a->strength,
+                                 "how far the surface may move, (0, 1e6] (default 1: fidelity 10 V / S, V vertices)")
                               ->check(CLI::Range(1e-12, 1e6));
                           return [a]() { return run_optimize(*a); };
                         });

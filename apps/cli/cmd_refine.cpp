@@ -57,18 +57,19 @@ int run_refine(const RefineArgs& a) {
   return 0;
 }
 
-SUBDIV_REGISTER_COMMAND(refine, "refine", "Uniform Catmull-Clark refinement (optionally to limit positions)",
-                        [](CLI::App& sub) {
-  auto a = std::make_shared<RefineArgs>();
-  sub.add_option("input", a->input, "Input mesh (.obj, .off)")->required();
-  sub.add_option("-l,--level", a->level, "Refinement level K, 0..64 (default 1; refused when it cannot fit in memory)")
-      ->check(CLI::Range(0, 64));
-  sub.add_option("-o,--output", a->output, "Output mesh (.obj, .off, .ply)")->required();
-  sub.add_flag("--limit", a->limit, "Move the last level's vertices to their exact limit positions");
-  sub.add_flag("--binary", a->binary, "Binary PLY");
-  sub.add_flag("--split-nonmanifold", a->split, "Make non-manifold input manifold by duplicating vertices");
-  return [a]() { return run_refine(*a); };
-});
+SUBDIV_REGISTER_COMMAND(
+    refine, "refine", "Uniform Catmull-Clark refinement (optionally to limit positions)", [](CLI::App& sub) {
+      auto a = std::make_shared<RefineArgs>();
+      sub.add_option("input", a->input, "Input mesh (.obj, .off)")->required();
+      sub.add_option("-l,--level", a->level,
+                     "Refinement level K, 0..64 (default 1; refused when it cannot fit in memory)")
+          ->check(CLI::Range(0, 64));
+      sub.add_option("-o,--output", a->output, "Output mesh (.obj, .off, .ply)")->required();
+      sub.add_flag("--limit", a->limit, "Move the last level's vertices to their exact limit positions");
+      sub.add_flag("--binary", a->binary, "Binary PLY");
+      sub.add_flag("--split-nonmanifold", a->split, "Make non-manifold input manifold by duplicating vertices");
+      return [a]() { return run_refine(*a); };
+    });
 
 }  // namespace
 }  // namespace subdiv::cli

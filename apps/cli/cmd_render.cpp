@@ -72,8 +72,8 @@ int run_render(const RenderArgs& a) {
   {
     // Frame targets: MSAA colour (RGBA16F) and depth per sample, resolve, tone-mapped RGBA8, read back.
     const std::int64_t pixels = sat_mul(width, height);
-    const std::int64_t need = sat_add(sat_mul(pixels, sat_add(sat_mul(a.samples, 12), 48)),
-                                      sat_mul(sat_mul(a.shadow_map, a.shadow_map), 8));
+    const std::int64_t need =
+        sat_add(sat_mul(pixels, sat_add(sat_mul(a.samples, 12), 48)), sat_mul(sat_mul(a.shadow_map, a.shadow_map), 8));
     try {
       check_memory(need, "render " + a.size + " at " + std::to_string(a.samples) + " samples");
     } catch (const std::runtime_error& e) {
@@ -179,16 +179,19 @@ SUBDIV_REGISTER_COMMAND(render, "render", "Render a mesh to PNG headlessly (Open
   auto args = std::make_shared<RenderArgs>();
   add_render_io_options(sub, args->input, args->output, "Output image (.png); with --turntable, OUT_000.png ...");
   sub.add_option("--size", args->size, "Image size WxH (default 512x512)");
-  auto* level = sub.add_option("--level", args->level, "Subdivision level K, 0..8 (default 2)")->check(CLI::Range(0, 8));
+  auto* level =
+      sub.add_option("--level", args->level, "Subdivision level K, 0..8 (default 2)")->check(CLI::Range(0, 8));
   sub.add_option("--tolerance", args->tolerance,
                  "Adaptive limit tessellation to this deviation (relative to the bbox diagonal) instead of --level")
       ->excludes(level);
   sub.add_flag("--limit", args->limit, "Move the level's vertices to the limit surface");
-  sub.add_option("--shading", args->shading, "phong | curvature[:mean|gauss|k1|k2|maxabs|willmore] | env | mirror | prt");
+  sub.add_option("--shading", args->shading,
+                 "phong | curvature[:mean|gauss|k1|k2|maxabs|willmore] | env | mirror | prt");
   sub.add_option("--shadows", args->shadows, "none | hard | pcf | pcss (default pcf)");
   sub.add_option("--shadow-map", args->shadow_map, "Shadow map size in texels, 16..16384 (default 2048)")
       ->check(CLI::Range(16, 16384));
-  sub.add_option("--light-size", args->light_size, "PCSS light size: tangent of its angular radius, 0..1 (default 0.04)")
+  sub.add_option("--light-size", args->light_size,
+                 "PCSS light size: tangent of its angular radius, 0..1 (default 0.04)")
       ->check(CLI::Range(0.0, 1.0));
   sub.add_option("--light", args->light, "Key light azimuth,elevation in degrees (default -35,55)");
   sub.add_option("--light-intensity", args->light_intensity, "Key light irradiance, 0..1e6 (default 2.5)")
@@ -200,7 +203,9 @@ SUBDIV_REGISTER_COMMAND(render, "render", "Render a mesh to PNG headlessly (Open
       ->check(CLI::Range(1e-6, 1e6));
   sub.add_flag("--linear", args->linear, "Linear tone curve instead of filmic");
   sub.add_option("--range", args->range, "Curvature colour range MIN,MAX (default: robust auto range)");
-  sub.add_option("--map", args->map, "Curvature colour map coolwarm | viridis | magma (default: coolwarm for signed fields, viridis for maxabs/willmore)");
+  sub.add_option("--map", args->map,
+                 "Curvature colour map coolwarm | viridis | magma (default: coolwarm for signed fields, viridis for "
+                 "maxabs/willmore)");
   sub.add_flag("--log", args->log, "Curvature on a log scale (symmetric log for signed fields)");
   sub.add_option("--grid", args->grid, "Curvature: limit samples per face edge, 1..1024 (default max(8, 2^level))")
       ->check(CLI::Range(1, 1024));

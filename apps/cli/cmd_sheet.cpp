@@ -122,16 +122,19 @@ int run_sheet(const SheetArgs& a) {
 
 }  // namespace
 
-SUBDIV_REGISTER_COMMAND(sheet, "sheet", "Contact sheet: cage, levels 1-3, limit curvature, lit render", [](CLI::App& sub) {
-  auto args = std::make_shared<SheetArgs>();
-  add_render_io_options(sub, args->input, args->output, "Output image (.png)");
-  sub.add_option("--tile", args->tile, "Panel size in pixels, 32..4096 (default 320; the sheet is 3 x 2 panels)")
-      ->check(CLI::Range(32, 4096));
-  sub.add_option("--env", args->env, "Environment map (.hdr) for the presentation panel");
-  sub.add_option("--camera", args->camera, "Camera azimuth,elevation in degrees (default 35,20)");
-  sub.add_option("--field", args->field, "Curvature field of the curvature panels: mean | gauss | k1 | k2 | maxabs | willmore (default mean)");
-  sub.add_option("--after", args->after, "The same cage faired (subdiv optimize/smooth): adds a before/after row");
-  return [args]() { return run_sheet(*args); };
-});
+SUBDIV_REGISTER_COMMAND(
+    sheet, "sheet", "Contact sheet: cage, levels 1-3, limit curvature, lit render", [](CLI::App& sub) {
+      auto args = std::make_shared<SheetArgs>();
+      add_render_io_options(sub, args->input, args->output, "Output image (.png)");
+      sub.add_option("--tile", args->tile, "Panel size in pixels, 32..4096 (default 320; the sheet is 3 x 2 panels)")
+          ->check(CLI::Range(32, 4096));
+      sub.add_option("--env", args->env, "Environment map (.hdr) for the presentation panel");
+      sub.add_option("--camera", args->camera, "Camera azimuth,elevation in degrees (default 35,20)");
+      sub.add_option(
+          "--field", args->field,
+          "Curvature field of the curvature panels: mean | gauss | k1 | k2 | maxabs | willmore (default mean)");
+      sub.add_option("--after", args->after, "The same cage faired (subdiv optimize/smooth): adds a before/after row");
+      return [args]() { return run_sheet(*args); };
+    });
 
 }  // namespace subdiv::cli

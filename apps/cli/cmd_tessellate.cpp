@@ -42,10 +42,11 @@ std::string unconverged_reason(const TessellateOptions& o, const Tessellation& t
   if (o.mode != TessMode::Adaptive || t.tolerance_met) return "";
   const auto& d = t.max_deviation;
   char buf[320];
-  std::snprintf(buf, sizeof buf,
-                "tolerance %g not met: --max-level %d reached; largest deviation %.3g (%.3g of the bbox diagonal) at face %d "
-                "(u, v) = (%.6g, %.6g)",
-                o.tolerance, max_level, d.distance, rel, d.face, d.u, d.v);
+  std::snprintf(
+      buf, sizeof buf,
+      "tolerance %g not met: --max-level %d reached; largest deviation %.3g (%.3g of the bbox diagonal) at face %d "
+      "(u, v) = (%.6g, %.6g)",
+      o.tolerance, max_level, d.distance, rel, d.face, d.u, d.v);
   return buf;
 }
 
@@ -105,12 +106,12 @@ int run_tessellate(const TessArgs& a) {
   }
   std::cout << "triangles: " << t.n_triangles() << " (" << t.n_polygons() << " polygons, " << t.n_vertices()
             << " vertices)\n";
-  std::cout << "max deviation: " << d.distance << " (" << rel << " of the bbox diagonal " << t.diagonal
-            << ") at face " << d.face << " (u, v) = (" << d.u << ", " << d.v << "), measured at order-" << o.measure_samples
+  std::cout << "max deviation: " << d.distance << " (" << rel << " of the bbox diagonal " << t.diagonal << ") at face "
+            << d.face << " (u, v) = (" << d.u << ", " << d.v << "), measured at order-" << o.measure_samples
             << " barycentric samples of every triangle\n";
   if (o.mode == TessMode::Adaptive)
-    std::cout << "tolerance: " << o.tolerance << " (" << t.tolerance << ") " << (t.tolerance_met ? "met" : "NOT met (--max-level reached)")
-              << " after " << t.passes << " pass(es)\n";
+    std::cout << "tolerance: " << o.tolerance << " (" << t.tolerance << ") "
+              << (t.tolerance_met ? "met" : "NOT met (--max-level reached)") << " after " << t.passes << " pass(es)\n";
   std::cout << "face levels:";
   for (auto [l, n] : levels) std::cout << " " << l << ":" << n;
   if (o.mode == TessMode::Uniform)
@@ -129,18 +130,23 @@ int run_tessellate(const TessArgs& a) {
 std::function<int()> setup_tessellate(CLI::App& sub) {
   auto a = std::make_shared<TessArgs>();
   sub.add_option("input", a->input, "Input mesh (.obj, .off)")->required();
-  auto* tol = sub.add_option("--tolerance", a->tolerance, "Max deviation from the limit surface, relative to the bbox diagonal, in (0, 1)")
+  auto* tol = sub.add_option("--tolerance", a->tolerance,
+                             "Max deviation from the limit surface, relative to the bbox diagonal, in (0, 1)")
                   ->check(CLI::Range(1e-12, 0.999));
-  auto* grid = sub.add_option("--grid", a->grid, "Uniform N x N grid per face (per n-gon sub-face), 1..100000 (refused when it cannot fit)")
-                    ->check(CLI::Range(1, 100000));
+  auto* grid =
+      sub.add_option("--grid", a->grid,
+                     "Uniform N x N grid per face (per n-gon sub-face), 1..100000 (refused when it cannot fit)")
+          ->check(CLI::Range(1, 100000));
   tol->excludes(grid);
   sub.add_option("-o,--output", a->output, "Output mesh (.ply with fields, .obj, .off)")->required();
   sub.add_flag("--quads", a->quads, "Keep regular cells as quads (transition cells are triangles)");
   sub.add_flag("--binary", a->binary, "Binary PLY");
   sub.add_flag("--json", a->json, "Print a JSON summary");
-  sub.add_flag("--allow-unconverged", a->allow_unconverged,
-               "exit 0 also when --tolerance is not met within --max-level (else exit 3; the file is written either way)");
-  sub.add_option("--max-level", a->max_level, "Adaptive: cells at most 2^L times finer than the root grid (1..14, default 14)")
+  sub.add_flag(
+      "--allow-unconverged", a->allow_unconverged,
+      "exit 0 also when --tolerance is not met within --max-level (else exit 3; the file is written either way)");
+  sub.add_option("--max-level", a->max_level,
+                 "Adaptive: cells at most 2^L times finer than the root grid (1..14, default 14)")
       ->check(CLI::Range(1, 14));
   sub.add_option("--measure-order", a->order, "Barycentric sample order of the deviation check (2..16, default 4)")
       ->check(CLI::Range(2, 16));

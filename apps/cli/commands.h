@@ -49,6 +49,6 @@ std::string parse_error_message(const CLI::ParseError& e, int argc, char** argv)
 
 // Helpers shared by commands.
 std::string lower_extension(const std::string& path);  // ".obj", ".ply", ... lower case
-void ensure_parent_dir(const std::string& path);      // create missing parent directories
+void ensure_parent_dir(const std::string& path);       // create missing parent directories
 
 }  // namespace subdiv::cli

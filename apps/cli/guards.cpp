@@ -38,9 +38,7 @@ std::int64_t grid_patches(const Mesh& mesh) {
   return patches;
 }
 
-std::int64_t eval_grid_samples(const Mesh& mesh, int n) {
-  return sat_mul(grid_patches(mesh), sat_mul(n, n));
-}
+std::int64_t eval_grid_samples(const Mesh& mesh, int n) { return sat_mul(grid_patches(mesh), sat_mul(n, n)); }
 
 void check_eval_grid(const Mesh& mesh, int n, const std::string& output) {
   const std::int64_t samples = eval_grid_samples(mesh, n);

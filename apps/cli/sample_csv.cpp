@@ -19,7 +19,8 @@ std::string trim(const std::string& s) {
 Sample parse_row(const std::string& t, const std::string& where, const LimitEvaluator& eval) {
   std::stringstream ss(t);
   std::string a, b, c, extra;
-  if (!std::getline(ss, a, ',') || !std::getline(ss, b, ',') || !std::getline(ss, c, ',') || std::getline(ss, extra, ','))
+  if (!std::getline(ss, a, ',') || !std::getline(ss, b, ',') || !std::getline(ss, c, ',') ||
+      std::getline(ss, extra, ','))
     throw CliError(where + "expected 'face,u,v', got '" + t + "'");
   Sample s;
   try {
@@ -37,7 +38,8 @@ Sample parse_row(const std::string& t, const std::string& where, const LimitEval
     throw CliError(where + "expected an integer face and two numbers, got '" + t + "'");
   }
   if (!std::isfinite(s.u) || !std::isfinite(s.v)) throw CliError(where + "(u, v) must be finite, got '" + t + "'");
-  if (eval.face_method(s.face) == FaceMethod::Hole) throw CliError(where + "face " + std::to_string(s.face) + " is a hole");
+  if (eval.face_method(s.face) == FaceMethod::Hole)
+    throw CliError(where + "face " + std::to_string(s.face) + " is a hole");
   if (!eval.face_domain_contains(s.face, s.u, s.v))
     throw CliError(where + "(u, v) = (" + trim(b) + ", " + trim(c) + ") is outside the domain of face " +
                    std::to_string(s.face) + (eval.face_size(s.face) == 4 ? " ([0,1]^2)" : " (Bfr's quad sub-faces)"));
@@ -61,7 +63,8 @@ std::vector<Sample> read_samples(std::istream& in, const std::string& path, cons
       std::string compact;
       for (char c : t)
         if (c != ' ' && c != '\t') compact += c;
-      if (compact != "face,u,v") throw CliError(where + "expected the header 'face,u,v', got '" + t.substr(0, 80) + "'");
+      if (compact != "face,u,v")
+        throw CliError(where + "expected the header 'face,u,v', got '" + t.substr(0, 80) + "'");
       header = true;
       continue;
     }

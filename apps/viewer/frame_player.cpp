@@ -24,8 +24,8 @@ void FramePlayer::load(const std::string& dir) {
     meshes_.push_back(read_mesh(p));
     names_.push_back(fs::path(p).filename().string());
     if (meshes_.back().n_vertices() != meshes_.front().n_vertices())
-      throw std::runtime_error(p + ": " + std::to_string(meshes_.back().n_vertices()) + " vertices, the first frame has " +
-                               std::to_string(meshes_.front().n_vertices()));
+      throw std::runtime_error(p + ": " + std::to_string(meshes_.back().n_vertices()) +
+                               " vertices, the first frame has " + std::to_string(meshes_.front().n_vertices()));
   }
   current_ = 0;
   clock_ = 0;

@@ -91,8 +91,8 @@ struct Viewer {
   // The last completed frame that rendered the scene (what the panel shows).
   FrameKind scene_kind = FrameKind::None;
   float scene_ms = 0.0f;
-  float frame_ms = 0.0f;                   // duration of the last frame (any kind)
-  subdiv::viewer::FramePlayer player;      // iterates of a fairing run (--frames DIR)
+  float frame_ms = 0.0f;               // duration of the last frame (any kind)
+  subdiv::viewer::FramePlayer player;  // iterates of a fairing run (--frames DIR)
 
   void show_frame() {
     const Mesh& m = player.mesh();
@@ -104,16 +104,48 @@ struct Viewer {
   SceneKey scene_key(int fw, int fh) const {
     const RenderSettings& s = settings;
     SceneKey k;
-    k.numbers = {float(fw), float(fh), float(geometry_version), float(int(s.shading)), float(int(s.shadows.mode)),
-                 float(s.shadows.map_size), s.shadows.pcf_radius_texels, s.shadows.light_size, s.shadows.slope_bias,
-                 s.shadows.normal_offset_texels, float(s.show_cage), float(s.show_wire), float(s.show_ground),
-                 float(s.show_background_env), float(s.deferred_shading), float(s.ground_bake_size),
-                 s.light_azimuth_deg, s.light_elevation_deg, s.light_intensity, s.env_rotation_deg, s.env_intensity,
-                 s.albedo.x, s.albedo.y, s.albedo.z, s.roughness, s.ground_albedo.x, s.ground_albedo.y,
-                 s.ground_albedo.z, s.tone_map.exposure, float(int(s.tone_map.curve)),
-                 float(s.color_map ? int(*s.color_map) : -1), float(s.field_scale ? s.field_scale->lo : 0.0),
-                 float(s.field_scale ? s.field_scale->hi : 0.0), float(s.field_log), float(s.show_color_bar), camera.target.x, camera.target.y,
-                 camera.target.z, camera.radius, camera.azimuth_deg, camera.elevation_deg, camera.distance,
+    k.numbers = {float(fw),
+                 float(fh),
+                 float(geometry_version),
+                 float(int(s.shading)),
+                 float(int(s.shadows.mode)),
+                 float(s.shadows.map_size),
+                 s.shadows.pcf_radius_texels,
+                 s.shadows.light_size,
+                 s.shadows.slope_bias,
+                 s.shadows.normal_offset_texels,
+                 float(s.show_cage),
+                 float(s.show_wire),
+                 float(s.show_ground),
+                 float(s.show_background_env),
+                 float(s.deferred_shading),
+                 float(s.ground_bake_size),
+                 s.light_azimuth_deg,
+                 s.light_elevation_deg,
+                 s.light_intensity,
+                 s.env_rotation_deg,
+                 s.env_intensity,
+                 s.albedo.x,
+                 s.albedo.y,
+                 s.albedo.z,
+                 s.roughness,
+                 s.ground_albedo.x,
+                 s.ground_albedo.y,
+                 s.ground_albedo.z,
+                 s.tone_map.exposure,
+                 float(int(s.tone_map.curve)),
+                 float(s.color_map ? int(*s.color_map) : -1),
+                 float(s.field_scale ? s.field_scale->lo : 0.0),
+                 float(s.field_scale ? s.field_scale->hi : 0.0),
+                 float(s.field_log),
+                 float(s.show_color_bar),
+                 camera.target.x,
+                 camera.target.y,
+                 camera.target.z,
+                 camera.radius,
+                 camera.azimuth_deg,
+                 camera.elevation_deg,
+                 camera.distance,
                  camera.fov_y_deg};
     k.text = s.field_label + '\n' + s.caption;
     return k;
@@ -160,27 +192,61 @@ struct Viewer {
 
   void key(int k, bool shift) {
     switch (k) {
-      case GLFW_KEY_EQUAL: case GLFW_KEY_KP_ADD: level = std::min(level + 1, 6), dirty_geometry = true; break;
-      case GLFW_KEY_MINUS: case GLFW_KEY_KP_SUBTRACT: level = std::max(level - 1, 0), dirty_geometry = true; break;
-      case GLFW_KEY_C: settings.show_cage = !settings.show_cage; break;
-      case GLFW_KEY_W: settings.show_wire = !settings.show_wire; break;
-      case GLFW_KEY_G: settings.show_ground = !settings.show_ground; break;
-      case GLFW_KEY_S: settings.shadows.mode = ShadowMode((int(settings.shadows.mode) + 1) % 4); break;
+      case GLFW_KEY_EQUAL:
+      case GLFW_KEY_KP_ADD:
+        level = std::min(level + 1, 6), dirty_geometry = true;
+        break;
+      case GLFW_KEY_MINUS:
+      case GLFW_KEY_KP_SUBTRACT:
+        level = std::max(level - 1, 0), dirty_geometry = true;
+        break;
+      case GLFW_KEY_C:
+        settings.show_cage = !settings.show_cage;
+        break;
+      case GLFW_KEY_W:
+        settings.show_wire = !settings.show_wire;
+        break;
+      case GLFW_KEY_G:
+        settings.show_ground = !settings.show_ground;
+        break;
+      case GLFW_KEY_S:
+        settings.shadows.mode = ShadowMode((int(settings.shadows.mode) + 1) % 4);
+        break;
       case GLFW_KEY_M: {
         int n = renderer->has_environment() ? 4 : 2;
         set_shading(Shading((int(settings.shading) + 1) % n));
         break;
       }
-      case GLFW_KEY_F: field = CurvatureField((int(field) + 1) % kFieldCount), dirty_geometry = true; break;
-      case GLFW_KEY_L: settings.light_azimuth_deg += shift ? -15.0f : 15.0f; break;
-      case GLFW_KEY_E: settings.env_rotation_deg += shift ? -15.0f : 15.0f; break;
-      case GLFW_KEY_O: open_popup = true; break;
-      case GLFW_KEY_A: player.playing = !player.playing; break;
-      case GLFW_KEY_J: if (player.seek(player.current() - 1)) show_frame(); break;
-      case GLFW_KEY_K: if (player.seek(player.current() + 1)) show_frame(); break;
-      case GLFW_KEY_P: want_screenshot = true; break;
-      case GLFW_KEY_Q: case GLFW_KEY_ESCAPE: window->request_close(); break;
-      default: break;
+      case GLFW_KEY_F:
+        field = CurvatureField((int(field) + 1) % kFieldCount), dirty_geometry = true;
+        break;
+      case GLFW_KEY_L:
+        settings.light_azimuth_deg += shift ? -15.0f : 15.0f;
+        break;
+      case GLFW_KEY_E:
+        settings.env_rotation_deg += shift ? -15.0f : 15.0f;
+        break;
+      case GLFW_KEY_O:
+        open_popup = true;
+        break;
+      case GLFW_KEY_A:
+        player.playing = !player.playing;
+        break;
+      case GLFW_KEY_J:
+        if (player.seek(player.current() - 1)) show_frame();
+        break;
+      case GLFW_KEY_K:
+        if (player.seek(player.current() + 1)) show_frame();
+        break;
+      case GLFW_KEY_P:
+        want_screenshot = true;
+        break;
+      case GLFW_KEY_Q:
+      case GLFW_KEY_ESCAPE:
+        window->request_close();
+        break;
+      default:
+        break;
     }
   }
 
@@ -198,8 +264,8 @@ struct Viewer {
     // Progressive anti-aliasing: how the image on screen was made, and what that frame cost.
     ImGui::Text("%zu triangles", renderer->n_triangles());
     const bool refined = scene_kind == FrameKind::Refined;  // refined frames use the full count
-    ImGui::Text("%s %dx: %.2f ms / frame (%.0f fps)", refined ? "refined" : "interactive", refined ? settings.samples : 1,
-                double(scene_ms), scene_ms > 0 ? 1000.0 / scene_ms : 0.0);
+    ImGui::Text("%s %dx: %.2f ms / frame (%.0f fps)", refined ? "refined" : "interactive",
+                refined ? settings.samples : 1, double(scene_ms), scene_ms > 0 ? 1000.0 / scene_ms : 0.0);
     if (last_kind == FrameKind::Idle) ImGui::Text("idle: image kept, %.2f ms to present", double(frame_ms));
     if (ImGui::SliderInt("level", &level, 0, 6)) dirty_geometry = true;
     if (!player.empty()) {
@@ -215,14 +281,16 @@ struct Viewer {
     ImGui::SameLine();
     ImGui::Checkbox("ground", &settings.show_ground);
     int shading = int(settings.shading);
-    if (ImGui::Combo("shading", &shading, kShadingNames, renderer->has_environment() ? 4 : 2)) set_shading(Shading(shading));
+    if (ImGui::Combo("shading", &shading, kShadingNames, renderer->has_environment() ? 4 : 2))
+      set_shading(Shading(shading));
     if (settings.shading == Shading::Curvature) {
       int f = int(field);
       if (ImGui::Combo("field", &f, kFieldNames, kFieldCount)) field = CurvatureField(f), dirty_geometry = true;
       ImGui::Checkbox("auto range", &auto_range);
       ImGui::SameLine();
       ImGui::Checkbox("log", &settings.field_log);
-      ColorScale scale = auto_range || !settings.field_scale ? renderer->auto_field_scale(settings.field_log) : *settings.field_scale;
+      ColorScale scale =
+          auto_range || !settings.field_scale ? renderer->auto_field_scale(settings.field_log) : *settings.field_scale;
       float lo = float(scale.lo), hi = float(scale.hi);
       if (ImGui::DragFloatRange2("range", &lo, &hi, 0.01f) && hi > lo && (!scale.log || scale.lin > 0 || lo > 0)) {
         auto_range = false;
@@ -233,7 +301,8 @@ struct Viewer {
     }
     int shadows = int(settings.shadows.mode);
     if (ImGui::Combo("shadows", &shadows, kShadowNames, 4)) settings.shadows.mode = ShadowMode(shadows);
-    if (settings.shadows.mode == ShadowMode::Pcss) ImGui::SliderFloat("light size", &settings.shadows.light_size, 0.0f, 0.2f);
+    if (settings.shadows.mode == ShadowMode::Pcss)
+      ImGui::SliderFloat("light size", &settings.shadows.light_size, 0.0f, 0.2f);
     ImGui::SliderFloat("light azimuth", &settings.light_azimuth_deg, -180.0f, 180.0f);
     ImGui::SliderFloat("light elevation", &settings.light_elevation_deg, 5.0f, 89.0f);
     ImGui::SliderFloat("light intensity", &settings.light_intensity, 0.0f, 10.0f);
@@ -276,7 +345,8 @@ void on_cursor(GLFWwindow* w, double x, double y) {
   if (ImGui::GetIO().WantCaptureMouse) return;
   int width = 1, height = 1;
   glfwGetWindowSize(w, &width, &height);
-  if (glfwGetMouseButton(w, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS) v.camera.orbit(float(-dx) * 0.4f, float(dy) * 0.4f);
+  if (glfwGetMouseButton(w, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS)
+    v.camera.orbit(float(-dx) * 0.4f, float(dy) * 0.4f);
   else if (glfwGetMouseButton(w, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS ||
            glfwGetMouseButton(w, GLFW_MOUSE_BUTTON_MIDDLE) == GLFW_PRESS)
     v.camera.pan(float(dx) / float(height), float(dy) / float(height));
@@ -308,15 +378,18 @@ int main(int argc, char** argv) {
   std::string shading;
   app.add_option("input", input, "Mesh to open (.obj, .off)");
   app.add_option("--env", env_path, "Environment map (.hdr)");
-  app.add_option("--level", level, "Initial subdivision level, 0..6 as in the panel (default 2)")->check(CLI::Range(0, 6));
+  app.add_option("--level", level, "Initial subdivision level, 0..6 as in the panel (default 2)")
+      ->check(CLI::Range(0, 6));
   app.add_option("--shading", shading, "Initial shading (phong, curvature[:FIELD], env, mirror)");
   app.add_option("--size", size, "Window size WxH (default 1024x768)");
   app.add_option("--keys", keys, "Scripted keys, one a frame (e.g. \"+wcq\")");
   app.add_option("--frames", frames_arg,
                  "DIR: play the iterates of `subdiv optimize --frames DIR`; N: quit after N frames (as --quit-after)");
-  app.add_option("--quit-after", frames, "Quit after N frames, 0..10^7 (0: run until closed)")->check(CLI::Range(0, 10000000));
+  app.add_option("--quit-after", frames, "Quit after N frames, 0..10^7 (0: run until closed)")
+      ->check(CLI::Range(0, 10000000));
   app.add_option("--screenshot", screenshot, "Save the last frame to this PNG");
-  app.add_option("--samples", samples, "MSAA samples of a refined (still) frame, 1..32 (default 4; moving frames use 1)")
+  app.add_option("--samples", samples,
+                 "MSAA samples of a refined (still) frame, 1..32 (default 4; moving frames use 1)")
       ->check(CLI::Range(1, 32));
   app.add_flag("--stats", stats, "On exit, print how many frames rendered the scene at 1 sample, at full MSAA, or not");
   CLI11_PARSE(app, argc, argv);
@@ -403,7 +476,7 @@ int main(int argc, char** argv) {
     glfwSetWindowRefreshCallback(window.handle(), on_refresh);
     IMGUI_CHECKVERSION();
     ImGui::CreateContext();
-    ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini next to the user's files
+    ImGui::GetIO().IniFilename = nullptr;                 // no imgui.ini next to the user's files
     ImGui_ImplGlfw_InitForOpenGL(window.handle(), true);  // chains to the callbacks above
     ImGui_ImplOpenGL3_Init("#version 450");
 
@@ -427,21 +500,26 @@ int main(int argc, char** argv) {
     };
     // A screenshot is always of a full-MSAA frame of the current state.
     auto save_screenshot = [&](const std::string& path, const SceneKey& key) {
-      if (!have_image || !image_full || rendered != key) render_scene(true), rendered = key, have_image = image_full = true;
+      if (!have_image || !image_full || rendered != key)
+        render_scene(true), rendered = key, have_image = image_full = true;
       write_png(renderer.read_image(), path);
     };
     while (!window.should_close()) {
       // Idle (the refined image is on screen, the panel has settled): sleep until an event
       // (or a timeout, for the panel's own animations). Scripted runs never block.
       bool still = v.last_kind == FrameKind::Idle || v.last_kind == FrameKind::None;  // None: nothing to draw
-      if (still && ui_frames_owed == 0 && !scripted && !v.player.playing) glfwWaitEventsTimeout(0.5);
-      else glfwPollEvents();
+      if (still && ui_frames_owed == 0 && !scripted && !v.player.playing)
+        glfwWaitEventsTimeout(0.5);
+      else
+        glfwPollEvents();
       auto t0 = std::chrono::steady_clock::now();
       static auto last_tick = t0;
       if (v.player.advance(std::chrono::duration<double>(t0 - last_tick).count())) v.show_frame();
       last_tick = t0;
-      if (g_events != events_before) ui_frames_owed = 2, events_before = g_events;
-      else ui_frames_owed = std::max(0, ui_frames_owed - 1);
+      if (g_events != events_before)
+        ui_frames_owed = 2, events_before = g_events;
+      else
+        ui_frames_owed = std::max(0, ui_frames_owed - 1);
       if (next_key < keys.size()) {
         bool shift = false;
         int k = key_for_char(keys[next_key++], shift);
@@ -499,7 +577,9 @@ int main(int argc, char** argv) {
       if (v.last_kind == FrameKind::Interactive || v.last_kind == FrameKind::Refined)
         v.scene_kind = v.shown_kind, v.scene_ms = ms;
       if (stats && v.last_kind != FrameKind::None)
-        (v.last_kind == FrameKind::Interactive ? ms_interactive : v.last_kind == FrameKind::Refined ? ms_refined : ms_idle)
+        (v.last_kind == FrameKind::Interactive ? ms_interactive
+         : v.last_kind == FrameKind::Refined   ? ms_refined
+                                               : ms_idle)
             .push_back(ms);
       if (last) window.request_close();
       ++frame;
@@ -514,16 +594,18 @@ int main(int argc, char** argv) {
       std::printf("subdiv-view run: showing frame %d of %d (%s)\n", v.player.current() + 1, v.player.size(),
                   v.player.name().c_str());
     if (stats)
-      std::printf("subdiv-view stats: frames %d, interactive (1x) renders %d, refined (%dx) renders %d, idle frames %d\n",
-                  frame, n_interactive, v.settings.samples, n_refined, n_idle);
+      std::printf(
+          "subdiv-view stats: frames %d, interactive (1x) renders %d, refined (%dx) renders %d, idle frames %d\n",
+          frame, n_interactive, v.settings.samples, n_refined, n_idle);
     auto median = [](std::vector<double> ms) {
       if (ms.empty()) return 0.0;
       std::nth_element(ms.begin(), ms.begin() + std::ptrdiff_t(ms.size() / 2), ms.end());
       return ms[ms.size() / 2];
     };
     if (stats)
-      std::printf("subdiv-view timing: %zu triangles, median frame interactive %.2f ms, refined %.2f ms, idle %.2f ms\n",
-                  renderer.n_triangles(), median(ms_interactive), median(ms_refined), median(ms_idle));
+      std::printf(
+          "subdiv-view timing: %zu triangles, median frame interactive %.2f ms, refined %.2f ms, idle %.2f ms\n",
+          renderer.n_triangles(), median(ms_interactive), median(ms_refined), median(ms_idle));
     ImGui_ImplOpenGL3_Shutdown();
     ImGui_ImplGlfw_Shutdown();
     ImGui::DestroyContext();

@@ -18,14 +18,13 @@ struct Bounds {
 
 struct Camera {
   glm::vec3 target{0.0f};
-  float radius = 1.0f;          // radius of the framed sphere (world units)
+  float radius = 1.0f;  // radius of the framed sphere (world units)
   float azimuth_deg = 35.0f;
   float elevation_deg = 20.0f;
-  float distance = 1.0f;        // relative to the framing distance
+  float distance = 1.0f;  // relative to the framing distance
   float fov_y_deg = 35.0f;
 
-  static Camera framed(const Bounds& b, float azimuth_deg = 35.0f, float elevation_deg = 20.0f,
-                       float distance = 1.0f);
+  static Camera framed(const Bounds& b, float azimuth_deg = 35.0f, float elevation_deg = 20.0f, float distance = 1.0f);
 
   float absolute_distance() const;
   glm::vec3 eye() const;

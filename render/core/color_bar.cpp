@@ -36,7 +36,8 @@ void fill(std::vector<std::uint8_t>& rgb, int width, int height, int x0, int y0,
           const std::array<float, 4>& c) {
   x0 = std::max(x0, 0), y0 = std::max(y0, 0), x1 = std::min(x1, width), y1 = std::min(y1, height);
   std::uint8_t opaque8[3];
-  for (int k = 0; k < 3; ++k) opaque8[k] = static_cast<std::uint8_t>(std::lround(std::clamp(c[k], 0.0f, 1.0f) * 255.0f));
+  for (int k = 0; k < 3; ++k)
+    opaque8[k] = static_cast<std::uint8_t>(std::lround(std::clamp(c[k], 0.0f, 1.0f) * 255.0f));
   for (int y = y0; y < y1; ++y)
     for (int x = x0; x < x1; ++x) {
       std::uint8_t* p = &rgb[3 * (size_t(y) * width + x)];

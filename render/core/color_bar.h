@@ -22,7 +22,7 @@ namespace subdiv::render {
 
 struct ColorBarItem {
   enum class Kind { Rect, Text } kind = Kind::Rect;
-  float x = 0, y = 0, w = 0, h = 0;  // rect: the box; text: its top left (w, h unused)
+  float x = 0, y = 0, w = 0, h = 0;       // rect: the box; text: its top left (w, h unused)
   std::array<float, 4> rgba{0, 0, 0, 1};  // sRGB colour and opacity
   std::string text;
   float scale = 1;  // text: glyph scale (stb_easy_font glyphs are 7 px high at scale 1)

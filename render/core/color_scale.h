@@ -22,9 +22,9 @@ struct ColorScale {
 };
 
 struct ScaleOptions {
-  bool symmetric = false;   // a signed field: range centred on zero
-  bool log = false;         // logarithmic mapping
-  double percentile = 1;    // robust range: p and 100 - p, p in [0, 50)
+  bool symmetric = false;                          // a signed field: range centred on zero
+  bool log = false;                                // logarithmic mapping
+  double percentile = 1;                           // robust range: p and 100 - p, p in [0, 50)
   std::optional<std::pair<double, double>> range;  // explicit lo, hi (then percentile unused)
 };
 

@@ -31,8 +31,8 @@ std::string check_hdr_data(const unsigned char* bytes, size_t size, int width, i
     ++at;
     return !ok ? std::string::npos : bytes[start] == 0 ? 0 : at - start - 1;
   };
-  line();                                            // #?RADIANCE
-  for (size_t n; (n = line()) != 0;)                 // header lines up to the empty one
+  line();                             // #?RADIANCE
+  for (size_t n; (n = line()) != 0;)  // header lines up to the empty one
     if (n == std::string::npos) return "the header does not end";
   if (line() == std::string::npos) return "no resolution line";
   const long long texels = static_cast<long long>(width) * height;
@@ -74,7 +74,8 @@ EnvMap load_env_map_from_memory(const unsigned char* bytes, size_t size, const s
   // Checked before decoding: the header alone could ask for terabytes.
   if (static_cast<long long>(w) * h > kMaxEnvTexels)
     throw std::runtime_error("load_env_map: '" + name + "' is " + std::to_string(w) + " x " + std::to_string(h) +
-                             " texels, more than the " + std::to_string(kMaxEnvTexels) + " an environment map may have");
+                             " texels, more than the " + std::to_string(kMaxEnvTexels) +
+                             " an environment map may have");
   if (const std::string why = check_hdr_data(bytes, size, w, h); !why.empty())
     throw std::runtime_error("load_env_map: cannot read '" + name + "': truncated or corrupt data (" + why + ")");
   float* data = stbi_loadf_from_memory(bytes, n, &w, &h, &channels, 3);
@@ -87,8 +88,7 @@ EnvMap load_env_map_from_memory(const unsigned char* bytes, size_t size, const s
   map.height = h;
   map.rgb.assign(data, data + static_cast<size_t>(w) * h * 3);
   stbi_image_free(data);
-  if (w < 2 || h < 1)
-    throw std::runtime_error("load_env_map: '" + name + "' is too small to be an environment map");
+  if (w < 2 || h < 1) throw std::runtime_error("load_env_map: '" + name + "' is too small to be an environment map");
   for (float x : map.rgb)
     if (!std::isfinite(x) || x < 0)
       throw std::runtime_error("load_env_map: '" + name + "' has a texel that is negative or not finite");
@@ -191,13 +191,26 @@ Eigen::Vector3d cube_direction(int face, double s, double t) {
   const double sc = 2.0 * s - 1.0, tc = 2.0 * t - 1.0;
   Eigen::Vector3d d;
   switch (static_cast<CubeFace>(face)) {
-    case CubeFace::PosX: d = {1.0, -tc, -sc}; break;
-    case CubeFace::NegX: d = {-1.0, -tc, sc}; break;
-    case CubeFace::PosY: d = {sc, 1.0, tc}; break;
-    case CubeFace::NegY: d = {sc, -1.0, -tc}; break;
-    case CubeFace::PosZ: d = {sc, -tc, 1.0}; break;
-    case CubeFace::NegZ: d = {-sc, -tc, -1.0}; break;
-    default: throw std::invalid_argument("cube_direction: face index out of range");
+    case CubeFace::PosX:
+      d = {1.0, -tc, -sc};
+      break;
+    case CubeFace::NegX:
+      d = {-1.0, -tc, sc};
+      break;
+    case CubeFace::PosY:
+      d = {sc, 1.0, tc};
+      break;
+    case CubeFace::NegY:
+      d = {sc, -1.0, -tc};
+      break;
+    case CubeFace::PosZ:
+      d = {sc, -tc, 1.0};
+      break;
+    case CubeFace::NegZ:
+      d = {-sc, -tc, -1.0};
+      break;
+    default:
+      throw std::invalid_argument("cube_direction: face index out of range");
   }
   return d.normalized();
 }
@@ -209,9 +222,7 @@ Eigen::Vector3d cube_texel_direction(int face, int size, int i, int j) {
 double cube_texel_solid_angle(int size, int i, int j) {
   // Solid angle of the rectangle [0,x] x [0,y] on the plane z = 1 seen from the origin is
   // atan(x y / sqrt(x^2 + y^2 + 1)); combine the four corners.
-  auto corner = [](double x, double y) {
-    return std::atan2(x * y, std::sqrt(x * x + y * y + 1.0));
-  };
+  auto corner = [](double x, double y) { return std::atan2(x * y, std::sqrt(x * x + y * y + 1.0)); };
   const double x0 = 2.0 * i / size - 1.0, x1 = 2.0 * (i + 1) / size - 1.0;
   const double y0 = 2.0 * j / size - 1.0, y1 = 2.0 * (j + 1) / size - 1.0;
   return corner(x1, y1) - corner(x0, y1) - corner(x1, y0) + corner(x0, y0);
@@ -226,8 +237,7 @@ CubeMap to_cube_map(const EnvMap& map, const CubeMapOptions& options) {
       Eigen::Vector3f sum = Eigen::Vector3f::Zero();
       for (int b = 0; b < ss; ++b)
         for (int a = 0; a < ss; ++a)
-          sum += sample_equirect(
-              map, cube_direction(face, (i + (a + 0.5) / ss) / n, (j + (b + 0.5) / ss) / n));
+          sum += sample_equirect(map, cube_direction(face, (i + (a + 0.5) / ss) / n, (j + (b + 0.5) / ss) / n));
       cube.set_texel(face, i, j, sum / static_cast<float>(ss * ss));
     }
   });
@@ -235,8 +245,7 @@ CubeMap to_cube_map(const EnvMap& map, const CubeMapOptions& options) {
 }
 
 CubeMap downsample(const CubeMap& cube) {
-  if (cube.size < 2 || cube.size % 2)
-    throw std::invalid_argument("downsample: cube face size must be even");
+  if (cube.size < 2 || cube.size % 2) throw std::invalid_argument("downsample: cube face size must be even");
   const int n = cube.size / 2;
   CubeMap out = make_cube_map(n);
   tbb::parallel_for(0, 6 * n, [&](int row) {

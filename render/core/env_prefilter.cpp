@@ -74,8 +74,8 @@ Tiles make_tiles(const CubeMap& cube, bool with_rgb) {
         mean.normalize();
         double min_cos = 1.0;
         for (size_t t = first; t < ts.omega.size(); ++t)
-          min_cos = std::min(min_cos, mean.x() * ts.dir[3 * t] + mean.y() * ts.dir[3 * t + 1] +
-                                          mean.z() * ts.dir[3 * t + 2]);
+          min_cos =
+              std::min(min_cos, mean.x() * ts.dir[3 * t] + mean.y() * ts.dir[3 * t + 1] + mean.z() * ts.dir[3 * t + 2]);
         for (int k = 0; k < 3; ++k) ts.axis.push_back(static_cast<float>(mean[k]));
         // Pad a little for the float directions.
         ts.radius.push_back(static_cast<float>(std::acos(std::clamp(min_cos, -1.0, 1.0)) + 1e-4));
@@ -85,9 +85,7 @@ Tiles make_tiles(const CubeMap& cube, bool with_rgb) {
 }
 
 // cos of an angle sum, or -2 (below any cosine) when the sum reaches pi: "never cull".
-float cos_of_sum(double a, double b) {
-  return a + b >= 3.14159265358979 ? -2.0f : static_cast<float>(std::cos(a + b));
-}
+float cos_of_sum(double a, double b) { return a + b >= 3.14159265358979 ? -2.0f : static_cast<float>(std::cos(a + b)); }
 
 }  // namespace
 
@@ -103,8 +101,7 @@ CubeMap convolve_phong(const CubeMap& source, int out_size, float exponent) {
   constexpr int kTable = 4096;
   std::vector<float> lobe(kTable + 2);
   for (int k = 0; k <= kTable + 1; ++k)
-    lobe[k] = static_cast<float>(
-        std::pow(cos_cut + (1.0 - cos_cut) * std::min(k, kTable) / kTable, double(exponent)));
+    lobe[k] = static_cast<float>(std::pow(cos_cut + (1.0 - cos_cut) * std::min(k, kTable) / kTable, double(exponent)));
   const float to_table = kTable / (1.0f - cos_cut);
   // A source texel w can weigh on r only if angle(r, w) <= cut; a source tile only if
   // angle(r, axis) <= cut + radius; for a whole output tile, add its own radius too.
@@ -119,8 +116,7 @@ CubeMap convolve_phong(const CubeMap& source, int out_size, float exponent) {
     const float* oa = &dst.axis[3 * ot];
     std::vector<int> candidates;
     for (int t = 0; t < src.count(); ++t) {
-      const float c =
-          oa[0] * src.axis[3 * t] + oa[1] * src.axis[3 * t + 1] + oa[2] * src.axis[3 * t + 2];
+      const float c = oa[0] * src.axis[3 * t] + oa[1] * src.axis[3 * t + 1] + oa[2] * src.axis[3 * t + 2];
       if (c >= cos_of_sum(cut + dst.radius[ot], src.radius[t])) candidates.push_back(t);
     }
     for (int o = dst.begin[ot]; o < dst.begin[ot + 1]; ++o) {
@@ -171,8 +167,7 @@ PrefilteredEnvMap prefilter_phong(const CubeMap& base, int levels) {
 }
 
 PrefilteredEnvMap prefilter_phong(const EnvMap& map, const PrefilterOptions& options) {
-  return prefilter_phong(to_cube_map(map, {options.base_size, options.supersample}),
-                         options.levels);
+  return prefilter_phong(to_cube_map(map, {options.base_size, options.supersample}), options.levels);
 }
 
 }  // namespace subdiv::render

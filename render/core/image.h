@@ -35,6 +35,6 @@ class ImageError : public std::runtime_error {
 };
 
 void write_png(const Image& img, const std::string& path);  // throws ImageError
-Image read_png(const std::string& path);                     // throws ImageError
+Image read_png(const std::string& path);                    // throws ImageError
 
 }  // namespace subdiv::render

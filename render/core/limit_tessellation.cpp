@@ -44,7 +44,8 @@ LimitTessellation tessellate_limit(const Mesh& mesh, const LimitTessOptions& o) 
   to.primitive = TessPrimitive::Quads;
   to.fields = true;  // normals (and curvature)
   Tessellation t = tessellate(mesh, eval, to);
-  const std::vector<double> f = o.curvature ? curvature_values(t, o.field) : std::vector<double>{};  // before the move below
+  const std::vector<double> f =
+      o.curvature ? curvature_values(t, o.field) : std::vector<double>{};  // before the move below
 
   LimitTessellation out;
   out.grid = std::move(t.polygons);

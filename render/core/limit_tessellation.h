@@ -22,8 +22,8 @@
 namespace subdiv::render {
 
 struct LimitTessellation {
-  SurfaceMesh surface;  // field = the chosen curvature (empty when none was asked)
-  Polygons grid;        // the same vertices as quads / transition fans (wireframe overlay)
+  SurfaceMesh surface;            // field = the chosen curvature (empty when none was asked)
+  Polygons grid;                  // the same vertices as quads / transition fans (wireframe overlay)
   size_t ev_vertices_filled = 0;  // vertices whose undefined field value was filled
 };
 

@@ -27,8 +27,7 @@ Polygons uv_sphere(const Vec3& c, double r, int rings, int segments) {
 
 Polygons box(const Vec3& a, const Vec3& b) {
   Polygons p;
-  for (int i = 0; i < 8; ++i)
-    p.points.push_back({(i & 1) ? b[0] : a[0], (i & 2) ? b[1] : a[1], (i & 4) ? b[2] : a[2]});
+  for (int i = 0; i < 8; ++i) p.points.push_back({(i & 1) ? b[0] : a[0], (i & 2) ? b[1] : a[1], (i & 4) ? b[2] : a[2]});
   p.add_face({0, 4, 6, 2});  // -x
   p.add_face({1, 3, 7, 5});  // +x
   p.add_face({0, 1, 5, 4});  // -y

@@ -12,11 +12,11 @@
 namespace subdiv::render {
 
 struct SceneOptions {
-  int level = 2;            // uniform Catmull-Clark refinement steps (0 = the cage itself)
-  bool limit = false;       // move the level's vertices to their limit positions
-  bool curvature = false;   // exact limit tessellation with a curvature field instead
+  int level = 2;           // uniform Catmull-Clark refinement steps (0 = the cage itself)
+  bool limit = false;      // move the level's vertices to their limit positions
+  bool curvature = false;  // exact limit tessellation with a curvature field instead
   CurvatureField field = CurvatureField::Mean;
-  int grid = 0;             // curvature: samples per face edge (0: max(8, 2^level))
+  int grid = 0;  // curvature: samples per face edge (0: max(8, 2^level))
   // > 0: adaptive limit tessellation (subdiv/tessellate/tessellate.h) to this deviation, relative to
   // the control bounding-box diagonal, instead of `level`; normals and curvature exact.
   double tolerance = 0.0;

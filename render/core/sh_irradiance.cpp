@@ -57,8 +57,7 @@ Eigen::Vector3d sh9_irradiance(const ShCoefficients& sh, const Eigen::Vector3d& 
   const double x = n.x(), y = n.y(), z = n.z();
   const auto& L = sh.c;  // L[0]=L00, 1=L1-1, 2=L10, 3=L11, 4=L2-2, 5=L2-1, 6=L20, 7=L21, 8=L22
   return c1 * L[8] * (x * x - y * y) + c3 * L[6] * z * z + c4 * L[0] - c5 * L[6] +
-         2.0 * c1 * (L[4] * x * y + L[7] * x * z + L[5] * y * z) +
-         2.0 * c2 * (L[3] * x + L[1] * y + L[2] * z);
+         2.0 * c1 * (L[4] * x * y + L[7] * x * z + L[5] * y * z) + 2.0 * c2 * (L[3] * x + L[1] * y + L[2] * z);
 }
 
 std::vector<float> pack_irradiance_matrices(const ShCoefficients& sh) {
@@ -67,11 +66,10 @@ std::vector<float> pack_irradiance_matrices(const ShCoefficients& sh) {
   const auto& L = sh.c;
   for (int ch = 0; ch < 3; ++ch) {
     // R&H eq. 12; symmetric, so column-major and row-major storage coincide.
-    const double m[16] = {
-        c1 * L[8][ch], c1 * L[4][ch],  c1 * L[7][ch], c2 * L[3][ch],
-        c1 * L[4][ch], -c1 * L[8][ch], c1 * L[5][ch], c2 * L[1][ch],
-        c1 * L[7][ch], c1 * L[5][ch],  c3 * L[6][ch], c2 * L[2][ch],
-        c2 * L[3][ch], c2 * L[1][ch],  c2 * L[2][ch], c4 * L[0][ch] - c5 * L[6][ch]};
+    const double m[16] = {c1 * L[8][ch], c1 * L[4][ch],  c1 * L[7][ch], c2 * L[3][ch],
+                          c1 * L[4][ch], -c1 * L[8][ch], c1 * L[5][ch], c2 * L[1][ch],
+                          c1 * L[7][ch], c1 * L[5][ch],  c3 * L[6][ch], c2 * L[2][ch],
+                          c2 * L[3][ch], c2 * L[1][ch],  c2 * L[2][ch], c4 * L[0][ch] - c5 * L[6][ch]};
     for (double v : m) out.push_back(static_cast<float>(v));
   }
   return out;
@@ -79,8 +77,7 @@ std::vector<float> pack_irradiance_matrices(const ShCoefficients& sh) {
 
 std::vector<float> pack_convolved_sh9(const ShCoefficients& sh) {
   // Cosine-lobe convolution factors A_l (R&H eq. 8): pi, 2 pi / 3, pi / 4.
-  const double A[9] = {kPi,     2 * kPi / 3, 2 * kPi / 3, 2 * kPi / 3, kPi / 4,
-                       kPi / 4, kPi / 4,     kPi / 4,     kPi / 4};
+  const double A[9] = {kPi, 2 * kPi / 3, 2 * kPi / 3, 2 * kPi / 3, kPi / 4, kPi / 4, kPi / 4, kPi / 4, kPi / 4};
   std::vector<float> out;
   out.reserve(36);
   for (int k = 0; k < 9; ++k) {

@@ -26,12 +26,12 @@ RayShadowReference::RayShadowReference(const SurfaceMesh& m) : impl_(std::make_u
   impl_->scene = rtcNewScene(impl_->device);
   RTCGeometry geom = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
   auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                         3 * sizeof(float), m.positions.size()));
+                                                        3 * sizeof(float), m.positions.size()));
   for (size_t i = 0; i < m.positions.size(); ++i) {
     v[3 * i] = m.positions[i].x, v[3 * i + 1] = m.positions[i].y, v[3 * i + 2] = m.positions[i].z;
   }
-  auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                              3 * sizeof(unsigned), m.n_triangles()));
+  auto* idx = static_cast<unsigned*>(
+      rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), m.n_triangles()));
   std::copy(m.triangles.begin(), m.triangles.end(), idx);
   rtcCommitGeometry(geom);
   rtcAttachGeometry(impl_->scene, geom);

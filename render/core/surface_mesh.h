@@ -18,9 +18,9 @@ namespace subdiv::render {
 struct SurfaceMesh {
   std::vector<glm::vec3> positions;
   std::vector<glm::vec3> normals;
-  std::vector<float> field;                // empty, or one value per vertex
-  bool field_signed = true;                // field has both signs (diverging map, symmetric range)
-  std::vector<std::uint32_t> triangles;    // 3 indices each
+  std::vector<float> field;              // empty, or one value per vertex
+  bool field_signed = true;              // field has both signs (diverging map, symmetric range)
+  std::vector<std::uint32_t> triangles;  // 3 indices each
 
   size_t n_triangles() const { return triangles.size() / 3; }
   Bounds bounds() const;

@@ -1,8 +1,7 @@
 // curvature_shading: the per-vertex scalar field (e.g. mean curvature of the limit surface)
-// through a colour map (colormap.h) over a chosen scale (color_scale.h: linear or log), lightly shaded by the key light so
-// the shape stays readable. The colour map is a 1D texture made from color_map_table(), the
-// same table the on-image colour bar uses. Shown with the linear tone map, a fully lit
-// surface point has exactly the bar's colour.
+// through a colour map (colormap.h) over a chosen scale (color_scale.h: linear or log), lightly shaded by the key light
+// so the shape stays readable. The colour map is a 1D texture made from color_map_table(), the same table the on-image
+// colour bar uses. Shown with the linear tone map, a fully lit surface point has exactly the bar's colour.
 #pragma once
 
 #include "render/core/color_scale.h"

@@ -20,7 +20,8 @@ HeadlessContext::HeadlessContext() {
   if (!client_ext || std::string(client_ext).find("EGL_MESA_platform_surfaceless") == std::string::npos)
     throw GlContextError("no OpenGL context: EGL has no surfaceless platform (EGL_MESA_platform_surfaceless missing)");
   EGLDisplay dpy = eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
-  if (dpy == EGL_NO_DISPLAY) throw GlContextError("no OpenGL context: eglGetPlatformDisplayEXT failed " + egl_error_string());
+  if (dpy == EGL_NO_DISPLAY)
+    throw GlContextError("no OpenGL context: eglGetPlatformDisplayEXT failed " + egl_error_string());
   EGLint major = 0, minor = 0;
   if (!eglInitialize(dpy, &major, &minor))
     throw GlContextError("no OpenGL context: eglInitialize failed " + egl_error_string());
@@ -28,16 +29,16 @@ HeadlessContext::HeadlessContext() {
     eglTerminate(dpy);
     throw GlContextError("no OpenGL context: EGL cannot bind desktop OpenGL");
   }
-  const EGLint config_attribs[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT,
-                                   EGL_NONE};
+  const EGLint config_attribs[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
   EGLConfig config = nullptr;
   EGLint n_configs = 0;
   if (!eglChooseConfig(dpy, config_attribs, &config, 1, &n_configs) || n_configs < 1) {
     eglTerminate(dpy);
     throw GlContextError("no OpenGL context: no EGL config for desktop OpenGL");
   }
-  const EGLint ctx_attribs[] = {EGL_CONTEXT_MAJOR_VERSION, 4, EGL_CONTEXT_MINOR_VERSION, 5,
-                                EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
+  const EGLint ctx_attribs[] = {
+      EGL_CONTEXT_MAJOR_VERSION,           4,       EGL_CONTEXT_MINOR_VERSION, 5, EGL_CONTEXT_OPENGL_PROFILE_MASK,
+      EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
   EGLContext ctx = eglCreateContext(dpy, config, EGL_NO_CONTEXT, ctx_attribs);
   if (ctx == EGL_NO_CONTEXT) {
     eglTerminate(dpy);
@@ -69,8 +70,7 @@ std::string gl_description() {
   return str(GL_RENDERER) + " / " + str(GL_VERSION);
 }
 
-static void GLAPIENTRY print_gl_message(GLenum, GLenum type, GLuint, GLenum, GLsizei, const GLchar* msg,
-                                        const void*) {
+static void GLAPIENTRY print_gl_message(GLenum, GLenum type, GLuint, GLenum, GLsizei, const GLchar* msg, const void*) {
   std::fprintf(stderr, "GL%s: %s\n", type == GL_DEBUG_TYPE_ERROR ? " ERROR" : "", msg);
 }
 

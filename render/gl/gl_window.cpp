@@ -14,7 +14,8 @@ static void record_glfw_error(int, const char* msg) { g_glfw_error = msg ? msg :
 
 GlWindow::GlWindow(int width, int height, const std::string& title) {
   glfwSetErrorCallback(record_glfw_error);
-  if (!glfwInit()) throw GlContextError("no window: GLFW cannot start (" + g_glfw_error + "); is there an X server? try xvfb-run -a");
+  if (!glfwInit())
+    throw GlContextError("no window: GLFW cannot start (" + g_glfw_error + "); is there an X server? try xvfb-run -a");
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 5);
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);

@@ -58,7 +58,8 @@ void GroundBake::update(const ShadowMap& map, const ShadowSettings& s, const Bou
     float margin = 0.1f * std::max(cb.radius(), 1e-6f) + 0.05f * std::max(hi.x - lo.x, hi.y - lo.y);
     rect = glm::vec4(std::max(rect.x, lo.x - margin), std::max(rect.y, lo.y - margin), std::min(rect.z, hi.x + margin),
                      std::min(rect.w, hi.y + margin));
-    if (rect.z <= rect.x || rect.w <= rect.y) rect = glm::vec4(gc.x - gr, gc.z - gr, gc.x - gr * 0.99f, gc.z - gr * 0.99f);
+    if (rect.z <= rect.x || rect.w <= rect.y)
+      rect = glm::vec4(gc.x - gr, gc.z - gr, gc.x - gr * 0.99f, gc.z - gr * 0.99f);
   }
   Key key;
   key.map_redraws = map.redraw_count(), key.mode = int(s.mode), key.size = size;

@@ -61,7 +61,8 @@ void Overlay::text(float x, float y, const std::string& s, float scale, const gl
   int quads = stb_easy_font_print(0, 0, copy.data(), col, buf.data(), int(buf.size() * sizeof(EasyVertex)));
   for (int q = 0; q < quads; ++q) {
     Vertex v[4];
-    for (int k = 0; k < 4; ++k) v[k] = {x + buf[size_t(q * 4 + k)].x * scale, y + buf[size_t(q * 4 + k)].y * scale, color};
+    for (int k = 0; k < 4; ++k)
+      v[k] = {x + buf[size_t(q * 4 + k)].x * scale, y + buf[size_t(q * 4 + k)].y * scale, color};
     vertices_.insert(vertices_.end(), {v[0], v[1], v[2], v[0], v[2], v[3]});
   }
 }

@@ -136,22 +136,32 @@ ShadingModule& Renderer::module_for(Shading s) {
   if (found != modules_.end()) return *found->second;
   std::unique_ptr<ShadingModule> m;
   switch (s) {
-    case Shading::Phong: m = std::make_unique<BlinnPhongShading>(); break;
-    case Shading::Curvature: m = std::make_unique<CurvatureShading>(); break;
-    case Shading::Env: m = std::make_unique<EnvShading>(); break;
-    case Shading::Mirror: m = std::make_unique<MirrorShading>(); break;
+    case Shading::Phong:
+      m = std::make_unique<BlinnPhongShading>();
+      break;
+    case Shading::Curvature:
+      m = std::make_unique<CurvatureShading>();
+      break;
+    case Shading::Env:
+      m = std::make_unique<EnvShading>();
+      break;
+    case Shading::Mirror:
+      m = std::make_unique<MirrorShading>();
+      break;
   }
   return *(modules_[s] = std::move(m));
 }
 
 ShaderProgram& Renderer::program_for(Shading s, const SurfaceVariant& v) {
-  int key = ((((int(s) * 2 + v.surface_kind) * 4 + v.shadow_mode) * 2 + v.env_loaded) * 2 + v.ground_baked) * 2 +
-            v.deferred;
+  int key =
+      ((((int(s) * 2 + v.surface_kind) * 4 + v.shadow_mode) * 2 + v.env_loaded) * 2 + v.ground_baked) * 2 + v.deferred;
   auto it = programs_.find(key);
   if (it != programs_.end()) return it->second;
   ShadingModule& m = module_for(s);
   // The deferred pass draws a full-screen triangle (depth 1: passes where the object is).
-  ShaderProgram p(m.name() + (v.surface_kind == 1 ? " (ground)" : v.deferred ? " (deferred)" : ""),
+  ShaderProgram p(m.name() + (v.surface_kind == 1 ? " (ground)"
+                              : v.deferred        ? " (deferred)"
+                                                  : ""),
                   v.deferred ? background_vertex_glsl() : surface_vertex_glsl(), surface_fragment_glsl(m, v));
   return programs_.emplace(key, std::move(p)).first->second;
 }
@@ -431,8 +441,8 @@ void Renderer::render(const Camera& camera, const RenderSettings& s) {
   }
   if (!s.caption.empty()) {
     float scale = std::max(1.0f, std::floor(float(std::min(s.width, s.height)) / 200.0f));
-    overlay_->rect(0, 0, Overlay::text_width(s.caption, scale) + 8.0f * scale, Overlay::text_height(scale) + 8.0f * scale,
-                   glm::vec4(1, 1, 1, 0.7f));
+    overlay_->rect(0, 0, Overlay::text_width(s.caption, scale) + 8.0f * scale,
+                   Overlay::text_height(scale) + 8.0f * scale, glm::vec4(1, 1, 1, 0.7f));
     overlay_->text(4.0f * scale, 4.0f * scale, s.caption, scale, glm::vec4(0.05f, 0.05f, 0.05f, 1));
   }
   overlay_->flush(s.width, s.height);

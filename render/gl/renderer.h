@@ -76,7 +76,7 @@ struct RenderSettings {
 // Per-pixel result of the shadow probe pass (see Renderer::probe_ground_shadows).
 struct ShadowProbe {
   int width = 0, height = 0;
-  std::vector<glm::vec4> pixels;  // row 0 = top; xyz world position, w as below
+  std::vector<glm::vec4> pixels;                                // row 0 = top; xyz world position, w as below
   static constexpr float kObject = -1.0f, kBackground = -2.0f;  // else w = visibility in [0,1]
 };
 
@@ -95,8 +95,8 @@ class Renderer {
   const EnvLighting& environment() const { return env_; }
 
   void render(const Camera& camera, const RenderSettings& s);
-  Image read_image() const;      // last frame, 8-bit sRGB
-  FloatImage read_hdr() const;   // last frame, linear HDR before exposure and tone map
+  Image read_image() const;     // last frame, 8-bit sRGB
+  FloatImage read_hdr() const;  // last frame, linear HDR before exposure and tone map
   // Copies the last frame into framebuffer `fbo` (0 = window) of size w x h.
   void blit_to(unsigned fbo, int w, int h) const;
 
@@ -111,7 +111,9 @@ class Renderer {
   // The surface field's robust scale: the 5th..95th percentiles, symmetric for a signed field
   // (color_scale.h), logarithmic when asked. Computed once per surface and option.
   ColorScale auto_field_scale(bool log = false) const;
-  ColorScale field_scale(const RenderSettings& s) const { return s.field_scale ? *s.field_scale : auto_field_scale(s.field_log); }
+  ColorScale field_scale(const RenderSettings& s) const {
+    return s.field_scale ? *s.field_scale : auto_field_scale(s.field_log);
+  }
   ColorMap color_map(const RenderSettings& s) const;
   int shadow_map_redraws() const { return shadow_.redraw_count(); }
   int ground_bakes() const { return ground_bake_.redraw_count(); }

@@ -79,9 +79,15 @@ int ShaderProgram::location(const char* name) {
 
 void ShaderProgram::set(const char* n, int v) { glProgramUniform1i(id_, location(n), v); }
 void ShaderProgram::set(const char* n, float v) { glProgramUniform1f(id_, location(n), v); }
-void ShaderProgram::set(const char* n, const glm::vec2& v) { glProgramUniform2fv(id_, location(n), 1, glm::value_ptr(v)); }
-void ShaderProgram::set(const char* n, const glm::vec3& v) { glProgramUniform3fv(id_, location(n), 1, glm::value_ptr(v)); }
-void ShaderProgram::set(const char* n, const glm::vec4& v) { glProgramUniform4fv(id_, location(n), 1, glm::value_ptr(v)); }
+void ShaderProgram::set(const char* n, const glm::vec2& v) {
+  glProgramUniform2fv(id_, location(n), 1, glm::value_ptr(v));
+}
+void ShaderProgram::set(const char* n, const glm::vec3& v) {
+  glProgramUniform3fv(id_, location(n), 1, glm::value_ptr(v));
+}
+void ShaderProgram::set(const char* n, const glm::vec4& v) {
+  glProgramUniform4fv(id_, location(n), 1, glm::value_ptr(v));
+}
 void ShaderProgram::set(const char* n, const glm::mat3& v) {
   glProgramUniformMatrix3fv(id_, location(n), 1, GL_FALSE, glm::value_ptr(v));
 }

@@ -14,13 +14,17 @@ ShadingChoice parse_shading(const std::string& text) {
     return c;
   }
   if (!field.empty()) throw std::invalid_argument("shading '" + text + "': only curvature takes a :FIELD");
-  if (head == "phong") c.shading = Shading::Phong;
-  else if (head == "env") c.shading = Shading::Env;
-  else if (head == "mirror") c.shading = Shading::Mirror;
+  if (head == "phong")
+    c.shading = Shading::Phong;
+  else if (head == "env")
+    c.shading = Shading::Env;
+  else if (head == "mirror")
+    c.shading = Shading::Mirror;
   else if (head == "prt")
     throw std::invalid_argument("shading 'prt' is not available yet (precomputed radiance transfer is a later issue)");
   else
-    throw std::invalid_argument("unknown shading '" + text + "' (phong, curvature[:mean|gauss|k1|k2|maxabs|willmore], env, mirror)");
+    throw std::invalid_argument("unknown shading '" + text +
+                                "' (phong, curvature[:mean|gauss|k1|k2|maxabs|willmore], env, mirror)");
   return c;
 }
 
@@ -34,10 +38,14 @@ ShadowMode parse_shadow_mode(const std::string& t) {
 
 std::string shadow_mode_name(ShadowMode m) {
   switch (m) {
-    case ShadowMode::None: return "none";
-    case ShadowMode::Hard: return "hard";
-    case ShadowMode::Pcf: return "pcf";
-    case ShadowMode::Pcss: return "pcss";
+    case ShadowMode::None:
+      return "none";
+    case ShadowMode::Hard:
+      return "hard";
+    case ShadowMode::Pcf:
+      return "pcf";
+    case ShadowMode::Pcss:
+      return "pcss";
   }
   return "?";
 }

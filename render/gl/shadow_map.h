@@ -26,9 +26,9 @@ enum class ShadowMode { None, Hard, Pcf, Pcss };
 struct ShadowSettings {
   ShadowMode mode = ShadowMode::Pcf;
   int map_size = 2048;
-  float pcf_radius_texels = 2.5f;  // Pcf kernel radius
-  float light_size = 0.04f;        // Pcss: tangent of the light's angular radius
-  float slope_bias = 2.0f;         // glPolygonOffset factor while drawing the map
+  float pcf_radius_texels = 2.5f;     // Pcf kernel radius
+  float light_size = 0.04f;           // Pcss: tangent of the light's angular radius
+  float slope_bias = 2.0f;            // glPolygonOffset factor while drawing the map
   float normal_offset_texels = 1.0f;  // receiver offset along its normal, in texels
 };
 
@@ -44,8 +44,7 @@ class ShadowMap {
   // casters, +-1 or 0): a closed mesh draws only its faces turned away from the light, half
   // the triangles for the same silhouette (the light is outside: it is directional).
   void update(const GpuMesh& casters, unsigned casters_version, const Bounds& casters_bounds,
-              const Bounds& receivers_bounds, const glm::vec3& to_light, const ShadowSettings& s,
-              int closed = 0);
+              const Bounds& receivers_bounds, const glm::vec3& to_light, const ShadowSettings& s, int closed = 0);
   // Binds the depth texture to units `unit` (comparison sampler) and `unit + 1` (raw
   // depth) and sets the lookup uniforms of glsl().
   void bind(ShaderProgram& p, int unit, const ShadowSettings& s) const;

@@ -125,7 +125,8 @@ std::string specialize_int_uniform(std::string src, const std::string& name, int
 }
 
 std::string surface_fragment_glsl(const ShadingModule& module, const SurfaceVariant& v) {
-  std::string src = v.deferred ? kDeferredGlobals + shading_body(module) + kDeferredMain : surface_fragment_glsl(module);
+  std::string src =
+      v.deferred ? kDeferredGlobals + shading_body(module) + kDeferredMain : surface_fragment_glsl(module);
   src = specialize_int_uniform(std::move(src), "u_surface_kind", v.surface_kind);
   src = specialize_int_uniform(std::move(src), "u_shadow_mode", v.shadow_mode);
   src = specialize_int_uniform(std::move(src), "u_env_loaded", v.env_loaded);

@@ -29,23 +29,23 @@ namespace subdiv {
 //! \brief Differential geometry at one limit point. At an extraordinary vertex only the normal
 //! and tangent frame are defined (undefined_at_ev); elsewhere nothing is NaN.
 struct Differential {
-  Vec3 normal{0, 0, 0};  // unit normal; LimitPoint::normal_at_ev at an extraordinary vertex
+  Vec3 normal{0, 0, 0};                         // unit normal; LimitPoint::normal_at_ev at an extraordinary vertex
   Vec3 tangent_u{0, 0, 0}, tangent_v{0, 0, 0};  // orthonormal frame: du direction, normal x it
   // Fundamental forms in the sub-tile's parameterization (that of LimitPoint::du ...). They
   // are the true values there and may under- or overflow for points extremely close to an
   // EV; the curvatures below never depend on that. NaN at an EV.
-  double E = 0, F = 0, G = 0;  // first:  du.du, du.dv, dv.dv
-  double L = 0, M = 0, N = 0;  // second: duu.n, duv.n, dvv.n (sign as in do Carmo)
-  double K = 0, H = 0;         // Gaussian, mean (H = +1/r on an outward sphere)
-  double k1 = 0, k2 = 0;       // principal curvatures, k1 >= k2
+  double E = 0, F = 0, G = 0;         // first:  du.du, du.dv, dv.dv
+  double L = 0, M = 0, N = 0;         // second: duu.n, duv.n, dvv.n (sign as in do Carmo)
+  double K = 0, H = 0;                // Gaussian, mean (H = +1/r on an outward sphere)
+  double k1 = 0, k2 = 0;              // principal curvatures, k1 >= k2
   Vec3 dir1{0, 0, 0}, dir2{0, 0, 0};  // unit principal directions in 3D (NaN at an EV)
-  bool undefined_at_ev = false;  // at an EV: curvature, forms and directions are NaN
-  bool overflow = false;         // some curvature saturated to +-inf (true value > 1e308)
-  bool degenerate = false;       // du x dv == 0 off an EV (degenerate control geometry):
-                                 // normal and curvature are 0, not meaningful; or du, dv
-                                 // parallel to rounding (the chart folds, as it does deep
-                                 // at a one-face crease corner): normal kept, curvature 0
-                                 // and not meaningful
+  bool undefined_at_ev = false;       // at an EV: curvature, forms and directions are NaN
+  bool overflow = false;              // some curvature saturated to +-inf (true value > 1e308)
+  bool degenerate = false;            // du x dv == 0 off an EV (degenerate control geometry):
+                                      // normal and curvature are 0, not meaningful; or du, dv
+                                      // parallel to rounding (the chart folds, as it does deep
+                                      // at a one-face crease corner): normal kept, curvature 0
+                                      // and not meaningful
 };
 
 //! \brief Differential geometry at an evaluated limit point.

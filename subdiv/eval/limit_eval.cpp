@@ -67,15 +67,14 @@ enum class NodeKind : std::uint8_t { BSpline, Stam, Split4, SplitSub, Iterate };
 
 struct Node {
   NodeKind kind = NodeKind::BSpline;
-  std::uint8_t rot = 0;  // own frame (leaves: patch frame) relative to the base axes
-  std::int8_t level = 0; // the node covers a square of side 2^-level
-  double u0 = 0, v0 = 0; // its lower left corner in the base face's (u, v)
-  int data = -1;         // leaf: patch index; split: first child node
+  std::uint8_t rot = 0;   // own frame (leaves: patch frame) relative to the base axes
+  std::int8_t level = 0;  // the node covers a square of side 2^-level
+  double u0 = 0, v0 = 0;  // its lower left corner in the base face's (u, v)
+  int data = -1;          // leaf: patch index; split: first child node
 };
 
 // Bfr's quad sub-face tiling of an n-gon: tiles per row.
 int subface_udim(int n) { return n < 10 ? 2 + (n > 4) : 1 + static_cast<int>(std::sqrt(float(n - 1))); }
-
 
 // One block of zeroed memory for the evaluator's arrays, so that building an evaluator
 // touches as few fresh pages as possible: on Linux a 2 MiB-aligned anonymous mapping with
@@ -225,8 +224,8 @@ struct TreeBuild {
 
   // Node for face g of T (a local topology) with the given frame; refines locally (at most
   // `budget` steps) until every piece is a B-spline or Stam patch. False on failure.
-  bool build_node(const PolygonTopology& T, const std::vector<Vec3>& P, const std::vector<char>& valid, int g,
-                  int slot, int budget) {
+  bool build_node(const PolygonTopology& T, const std::vector<Vec3>& P, const std::vector<char>& valid, int g, int slot,
+                  int budget) {
     {
       Node node = nodes[slot];
       if (make_leaf(T, P, valid, g, node)) {
@@ -283,8 +282,8 @@ struct LimitEvaluator::Impl {
   Arena arena;
   TopologyView topo;  // arrays in the arena
   const Vec3* points = nullptr;
-  FaceSlot* faces = nullptr;             // per face
-  std::array<Vec3, 16>* tiles = nullptr; // per face, written when the face's tile is built
+  FaceSlot* faces = nullptr;              // per face
+  std::array<Vec3, 16>* tiles = nullptr;  // per face, written when the face's tile is built
   // Lazily built Stam patches (one per FaceKind::Stam face), valence per patch.
   mutable std::vector<StamPatch> stam_faces;
   std::vector<int> stam_valence;
@@ -361,7 +360,6 @@ struct LimitEvaluator::Impl {
     align_cached(sp, slot.rot);
     stam_faces[slot.data] = std::move(sp);
   }
-
 };
 
 namespace {
@@ -566,9 +564,8 @@ LimitEvaluator::LimitEvaluator(const Mesh& mesh, const EvalOptions& opts) : impl
     trees[i].ok = trees[i].build_node(local, lp, lvalid, 0, 0, 3);
   };
   if (tree_faces.size() >= 32) {
-    tbb::this_task_arena::isolate([&] {
-      tbb::parallel_for(size_t(0), tree_faces.size(), [&](size_t i) { build_tree(i); });
-    });
+    tbb::this_task_arena::isolate(
+        [&] { tbb::parallel_for(size_t(0), tree_faces.size(), [&](size_t i) { build_tree(i); }); });
   } else {
     for (size_t i = 0; i < tree_faces.size(); ++i) build_tree(i);
   }
@@ -652,7 +649,8 @@ namespace {
 
 void LimitEvaluator::evaluate(int f, const double* uv, int count, LimitPoint* out) const {
   const Impl& I = *impl_;
-  if (f < 0 || f >= n_faces()) throw EvalError("face " + std::to_string(f) + " out of range [0, " + std::to_string(n_faces()) + ")");
+  if (f < 0 || f >= n_faces())
+    throw EvalError("face " + std::to_string(f) + " out of range [0, " + std::to_string(n_faces()) + ")");
   const FaceSlot& slot = I.faces[f];
   if (slot.kind == FaceKind::Hole) throw EvalError("face " + std::to_string(f) + " is a hole");
   if (count <= 0) return;

@@ -45,11 +45,11 @@ struct EvalOptions {
 
 //! How a face is evaluated.
 enum class FaceMethod {
-  Hole,         //!< hole face: not part of the surface, cannot be evaluated
-  Regular,      //!< one bicubic B-spline patch, phantom points at sharp edges (exact)
-  Stam,         //!< one patch with an EV at a corner (exact)
-  LocalRefined, //!< refined locally into B-spline / Stam tiles (exact)
-  Iterated      //!< refined per point until it lies in a closed-form patch (exact)
+  Hole,          //!< hole face: not part of the surface, cannot be evaluated
+  Regular,       //!< one bicubic B-spline patch, phantom points at sharp edges (exact)
+  Stam,          //!< one patch with an EV at a corner (exact)
+  LocalRefined,  //!< refined locally into B-spline / Stam tiles (exact)
+  Iterated       //!< refined per point until it lies in a closed-form patch (exact)
 };
 
 //! Thrown by evaluation for a face out of range, a hole face, a point outside the face's
@@ -99,8 +99,7 @@ class LimitEvaluator {
 
   //! Counts of the construction's analysis.
   struct Stats {
-    int regular_faces = 0, stam_faces = 0, local_refined_faces = 0, iterated_faces = 0,
-        hole_faces = 0;
+    int regular_faces = 0, stam_faces = 0, local_refined_faces = 0, iterated_faces = 0, hole_faces = 0;
     int sharp_regular_faces = 0;  //!< of regular_faces: boundary / crease / corner patches
     //! Patches over all faces (those of Regular and Stam faces are counted at construction
     //! and built on first evaluation).

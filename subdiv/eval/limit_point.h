@@ -40,12 +40,12 @@ struct LimitPoint {
   // (du, dv, duu_c, duv_c, dvv_c) equals curvature from (du, dv, duu, duv, dvv) exactly in
   // exact arithmetic, and stays accurate at any depth. Equal to duu.. away from EVs.
   Vec3 duu_c{0, 0, 0}, duv_c{0, 0, 0}, dvv_c{0, 0, 0};
-  int level = 0;              // subdivision level of the evaluated tile (0: the base face)
-  bool exact = true;          // false: approximated by local refinement, see error_bound
-  double error_bound = 0.0;   // bound on the position error when !exact (absolute)
-  bool at_ev = false;         // (u,v) is an extraordinary vertex: Du/Dv/curvature undefined there
-  bool overflow = false;      // some D* saturated to +-inf because the true value exceeds 1e308
-  Vec3 normal_at_ev{0, 0, 0}; // when at_ev: unit normal from the limit tangent masks/eigenvectors
+  int level = 0;               // subdivision level of the evaluated tile (0: the base face)
+  bool exact = true;           // false: approximated by local refinement, see error_bound
+  double error_bound = 0.0;    // bound on the position error when !exact (absolute)
+  bool at_ev = false;          // (u,v) is an extraordinary vertex: Du/Dv/curvature undefined there
+  bool overflow = false;       // some D* saturated to +-inf because the true value exceeds 1e308
+  Vec3 normal_at_ev{0, 0, 0};  // when at_ev: unit normal from the limit tangent masks/eigenvectors
 };
 
 }  // namespace subdiv

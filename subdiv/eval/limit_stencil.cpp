@@ -22,7 +22,9 @@ std::vector<int> face_support(const Mesh& mesh, int face) {
 }
 
 StencilValues chart_values(const LimitPoint& p, int chart) {
-  auto scaled = [](const Vec3& x, int k) { return Vec3(std::ldexp(x[0], k), std::ldexp(x[1], k), std::ldexp(x[2], k)); };
+  auto scaled = [](const Vec3& x, int k) {
+    return Vec3(std::ldexp(x[0], k), std::ldexp(x[1], k), std::ldexp(x[2], k));
+  };
   const int k = p.depth - chart;
   return {p.P, scaled(p.du, k), scaled(p.dv, k), scaled(p.duu, 2 * k), scaled(p.duv, 2 * k), scaled(p.dvv, 2 * k)};
 }

@@ -92,7 +92,7 @@ class LimitStencilTable {
   int n_control_ = 0;
   std::vector<LimitSample> samples_;
   std::vector<int> support_offsets_, support_;  // by face
-  std::vector<long> weight_offsets_;             // by sample
+  std::vector<long> weight_offsets_;            // by sample
   std::vector<StencilWeights> weights_;
   std::vector<char> at_ev_;
   BuildStats stats_;

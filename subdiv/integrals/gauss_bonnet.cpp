@@ -35,8 +35,8 @@ struct EdgeSide {
 
 struct Topology {
   Level L;
-  std::vector<int> nf;       // non-hole faces on each edge
-  std::vector<char> in_g;    // edge of the crease graph G
+  std::vector<int> nf;           // non-hole faces on each edge
+  std::vector<char> in_g;        // edge of the crease graph G
   std::vector<int> first_patch;  // by face; -1 for holes
 };
 
@@ -278,7 +278,9 @@ void wedge_terms(const Topology& t, const std::vector<int>& corners, const std::
     if (!(error <= 100 * o.tol) || !std::isfinite(angle)) {
       out.converged = false;
       char buf[200];
-      std::snprintf(buf, sizeof buf, "vertex %d: corner angle %.12g not converged (extrapolations from 2^-20..2^-22 and 2^-23..2^-25 differ by %.2g)",
+      std::snprintf(buf, sizeof buf,
+                    "vertex %d: corner angle %.12g not converged (extrapolations from 2^-20..2^-22 and 2^-23..2^-25 "
+                    "differ by %.2g)",
                     v, angle, error);
       out.unconverged.push_back(buf);
     }
@@ -319,10 +321,10 @@ void corner_terms(const Topology& t, const PatchSurface& s, const GaussBonnetOpt
   std::vector<char> measured(L.n_vertices, 0);
   for (int v = 0; v < L.n_vertices; ++v) {
     const bool corner = is_infinite(L.vertex_sharp(v));
-    out.chi_crease_graph += n_g[v] > 0;  // V_G (the caller subtracts E_G)
-    if (!corner && n_g[v] == 0) continue;                      // smooth: angles sum to 2 pi
-    if (!corner && n_g[v] == 2 && n_inf[v] == 2) continue;     // crease vertex: interior angles pi
-    if (!corner && n_g[v] == 1 && n_inf[v] == 1) {             // dart: one corner of angle 2 pi
+    out.chi_crease_graph += n_g[v] > 0;                     // V_G (the caller subtracts E_G)
+    if (!corner && n_g[v] == 0) continue;                   // smooth: angles sum to 2 pi
+    if (!corner && n_g[v] == 2 && n_inf[v] == 2) continue;  // crease vertex: interior angles pi
+    if (!corner && n_g[v] == 1 && n_inf[v] == 1) {          // dart: one corner of angle 2 pi
       out.corner_angles -= M_PI;
       ++out.dart_vertices;
       continue;
@@ -341,9 +343,11 @@ void corner_terms(const Topology& t, const PatchSurface& s, const GaussBonnetOpt
   std::vector<long> evals(corners.size(), 0);
   std::vector<int> corner_face(corners.size());
   for (size_t k = 0; k < corners.size(); ++k)
-    corner_face[k] = L.face_offsets.empty() ? corners[k] / 4
-                                            : static_cast<int>(std::upper_bound(L.face_offsets.begin(), L.face_offsets.end(),
-                                                                                corners[k]) - L.face_offsets.begin()) - 1;
+    corner_face[k] = L.face_offsets.empty()
+                         ? corners[k] / 4
+                         : static_cast<int>(std::upper_bound(L.face_offsets.begin(), L.face_offsets.end(), corners[k]) -
+                                            L.face_offsets.begin()) -
+                               1;
   auto body = [&](size_t k) {
     const int f = corner_face[k];
     angle[k] = face_corner_angle(t, s, f, corners[k] - L.face_begin(f), error[k], evals[k]);

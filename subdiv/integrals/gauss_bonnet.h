@@ -55,22 +55,22 @@ struct GaussBonnetOptions {
 
 //! The terms of the generalised Gauss-Bonnet identity except int K dA (see integrate.h).
 struct GaussBonnetTerms {
-  bool applicable = true;         //!< false: non-manifold edges (see not_applicable)
-  std::string not_applicable;     //!< why the identity is not evaluated
-  int chi_surface = 0;            //!< V - E + F of the non-hole faces (those integrated)
-  int chi_crease_graph = 0;       //!< V_G - E_G of the crease graph G (sharp and boundary edges)
-  int chi_pieces = 0;             //!< chi_surface - chi_crease_graph: sum of the pieces' chi
-  int crease_edges = 0;           //!< infinitely sharp edges with two faces
-  int boundary_edges = 0;         //!< edges with one non-hole face
-  int corner_vertices = 0;        //!< vertices whose piece corners are measured (corner rule, holes)
-  int dart_vertices = 0;          //!< crease ends inside a smooth region (term -pi each)
-  int cone_vertices = 0;          //!< infinitely sharp corners with no sharp edge
-  double kg_creases = 0;          //!< int kg ds along both sides of every crease curve
-  double kg_boundary = 0;         //!< int kg ds along the boundary curves
-  double corner_angles = 0;       //!< sum of (pi - interior angle) and cone terms
+  bool applicable = true;      //!< false: non-manifold edges (see not_applicable)
+  std::string not_applicable;  //!< why the identity is not evaluated
+  int chi_surface = 0;         //!< V - E + F of the non-hole faces (those integrated)
+  int chi_crease_graph = 0;    //!< V_G - E_G of the crease graph G (sharp and boundary edges)
+  int chi_pieces = 0;          //!< chi_surface - chi_crease_graph: sum of the pieces' chi
+  int crease_edges = 0;        //!< infinitely sharp edges with two faces
+  int boundary_edges = 0;      //!< edges with one non-hole face
+  int corner_vertices = 0;     //!< vertices whose piece corners are measured (corner rule, holes)
+  int dart_vertices = 0;       //!< crease ends inside a smooth region (term -pi each)
+  int cone_vertices = 0;       //!< infinitely sharp corners with no sharp edge
+  double kg_creases = 0;       //!< int kg ds along both sides of every crease curve
+  double kg_boundary = 0;      //!< int kg ds along the boundary curves
+  double corner_angles = 0;    //!< sum of (pi - interior angle) and cone terms
   double kg_creases_error = 0, kg_boundary_error = 0, corner_error = 0;  //!< estimates
-  long evaluations = 0;           //!< limit-surface evaluations used
-  bool converged = true;          //!< every edge and corner met its tolerance
+  long evaluations = 0;                                                  //!< limit-surface evaluations used
+  bool converged = true;                                                 //!< every edge and corner met its tolerance
   std::vector<std::string> unconverged;  //!< where and why, one line each ("face 12 edge 2: ...")
   //! The left side without int K dA.
   double boundary_sum() const { return kg_creases + kg_boundary + corner_angles; }

@@ -46,12 +46,18 @@ QuadratureRule gauss_legendre(int n) {
 
 const char* integrand_name(Integrand i) {
   switch (i) {
-    case Integrand::Area: return "area";
-    case Integrand::Volume: return "volume";
-    case Integrand::K: return "K";
-    case Integrand::H: return "H";
-    case Integrand::H2: return "H2";
-    case Integrand::ThinPlate: return "k1^2+k2^2";
+    case Integrand::Area:
+      return "area";
+    case Integrand::Volume:
+      return "volume";
+    case Integrand::K:
+      return "K";
+    case Integrand::H:
+      return "H";
+    case Integrand::H2:
+      return "H2";
+    case Integrand::ThinPlate:
+      return "k1^2+k2^2";
   }
   return "?";
 }
@@ -88,8 +94,8 @@ struct Accum {
 IntegralValues integrands(const LimitPoint& lp) {
   const Differential d = differential(lp);
   // |du x dv| * 4^depth, with du, dv scaled by a power of two first (no under/overflow).
-  const double m1 = std::max({std::abs(lp.du[0]), std::abs(lp.du[1]), std::abs(lp.du[2]),
-                              std::abs(lp.dv[0]), std::abs(lp.dv[1]), std::abs(lp.dv[2])});
+  const double m1 = std::max({std::abs(lp.du[0]), std::abs(lp.du[1]), std::abs(lp.du[2]), std::abs(lp.dv[0]),
+                              std::abs(lp.dv[1]), std::abs(lp.dv[2])});
   IntegralValues f{};
   if (!(m1 > 0) || d.degenerate || d.undefined_at_ev) return f;  // measure zero
   const int e1 = std::ilogb(m1);
@@ -116,8 +122,8 @@ class PatchIntegrator {
       : surface_(s), opts_(o), rules_(rules) {}
 
   // Tensor Gauss rule on [u0, u0+s] x [v0, v0+s]; `absval` receives int |f|.
-  IntegralValues quad(int patch, double u0, double v0, double s, const QuadratureRule& r,
-                      IntegralValues& absval, Accum& acc) const {
+  IntegralValues quad(int patch, double u0, double v0, double s, const QuadratureRule& r, IntegralValues& absval,
+                      Accum& acc) const {
     IntegralValues sum{};
     absval = {};
     const size_t n = r.nodes.size();
@@ -134,8 +140,8 @@ class PatchIntegrator {
 
   // p-adaptive, then h-adaptive integration of a square with no EV on it. `near_ev`: the
   // square is a ring tile (or part of one) next to an EV; see kParamResolution.
-  void regular_square(int patch, double u0, double v0, double s, const IntegralValues& budget, int split,
-                      Accum& acc, bool near_ev = false) const {
+  void regular_square(int patch, double u0, double v0, double s, const IntegralValues& budget, int split, Accum& acc,
+                      bool near_ev = false) const {
     // Parameter rounding: the quadrature nodes are only placed to within kParamResolution
     // (absolute, in patch coordinates), i.e. to a relative kParamResolution / s of the
     // square, and the integrand is off by about that much relative to int |f|. Near an EV

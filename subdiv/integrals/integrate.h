@@ -62,27 +62,27 @@ struct IntegrateOptions {
   // Target error of each integral, relative to max(1, int |f| dA) (|f| the integrand,
   // estimated by a coarse pass): absolute for small integrals, relative for large ones.
   double tol = 1e-8;
-  int max_order = 24;       // largest Gauss order tried before splitting a patch
-  int max_split = 5;        // h-refinement depth limit of a (sub)patch
-  int max_ring_depth = 400; // ring limit around an EV
-  bool parallel = true;     // patches in parallel (TBB)
+  int max_order = 24;        // largest Gauss order tried before splitting a patch
+  int max_split = 5;         // h-refinement depth limit of a (sub)patch
+  int max_ring_depth = 400;  // ring limit around an EV
+  bool parallel = true;      // patches in parallel (TBB)
 };
 
 //! \brief Why a patch did not converge (bits of SurfaceIntegrals::patch_issue).
 enum PatchIssue : unsigned char {
-  kIssueNotFinite = 1,    // an integrand is not finite there (non-integrable or broken input)
-  kIssueOrderLimit = 2,   // Gauss orders still disagree at max_order after max_split splits
-  kIssueRingLimit = 4,    // EV rings still above the tolerance at max_ring_depth
+  kIssueNotFinite = 1,   // an integrand is not finite there (non-integrable or broken input)
+  kIssueOrderLimit = 2,  // Gauss orders still disagree at max_order after max_split splits
+  kIssueRingLimit = 4,   // EV rings still above the tolerance at max_ring_depth
 };
 //! One line naming the causes in `issue` ("order and split limits reached, ...").
 std::string patch_issue_text(unsigned char issue);
 
 struct SurfaceIntegrals {
-  IntegralValues value{};      // by Integrand
-  IntegralValues error{};      // estimated absolute error (order differences + tails)
-  long evaluations = 0;        // limit-surface evaluations used
-  int deepest_ring = 0;        // largest ring depth n used around an EV
-  bool converged = true;       // every patch met its tolerance share
+  IntegralValues value{};  // by Integrand
+  IntegralValues error{};  // estimated absolute error (order differences + tails)
+  long evaluations = 0;    // limit-surface evaluations used
+  int deepest_ring = 0;    // largest ring depth n used around an EV
+  bool converged = true;   // every patch met its tolerance share
   // Per patch (PatchSurface index): why it did not converge (PatchIssue bits, 0: it did)
   // and its estimated absolute error, so that a report can say where and why.
   std::vector<unsigned char> patch_issue;
@@ -118,13 +118,13 @@ PatchSurface limit_patch_surface(const Mesh& mesh, const LimitEvaluator& eval);
 
 struct LimitIntegrals {
   SurfaceIntegrals integrals;
-  int euler_characteristic = 0;      // chi of the integrated (non-hole) faces
-  bool closed = false;               // volume applies
-  bool exact = true;                 // every face evaluated exactly (else see limit_eval.h)
-  bool piecewise_smooth = false;     // infinitely sharp creases or corners, or a boundary
+  int euler_characteristic = 0;   // chi of the integrated (non-hole) faces
+  bool closed = false;            // volume applies
+  bool exact = true;              // every face evaluated exactly (else see limit_eval.h)
+  bool piecewise_smooth = false;  // infinitely sharp creases or corners, or a boundary
   // Crease, boundary and corner terms (gauss_bonnet.h); for a smooth closed surface all zero.
   GaussBonnetTerms gauss_bonnet;
-  std::vector<int> patch_face;       // control face of each patch of integrals.patch_*
+  std::vector<int> patch_face;  // control face of each patch of integrals.patch_*
   // int K dA + gauss_bonnet.boundary_sum(), the left side of the (generalised) identity.
   double gauss_bonnet_total = 0;
   // |gauss_bonnet_total - 2 pi chi(pieces)| (chi(pieces) = chi(S) for a smooth closed

@@ -110,17 +110,22 @@ Neighbourhood scan(const Level& L, const Vec3* P, int w) {
     h.edge_sum += P[o];
     h.ring_radius = std::max(h.ring_radius, (P[o] - P[w]).norm());
     const Sharpness s = L.edge_sharp(e);
-    if (s > 0.0f) { ++h.sharp; h.sharp_sum += P[o]; }
+    if (s > 0.0f) {
+      ++h.sharp;
+      h.sharp_sum += P[o];
+    }
     if (is_semi_sharp(s)) h.semi = true;
   }
   for (int f = 0; f < L.n_faces(); ++f) {
     const int b = L.face_begin(f), n = L.face_size(f);
     for (int j = 0; j < n; ++j) {
       if (L.face_verts[b + j] != w) continue;
-      if (n != 4) { h.non_quad = true; break; }
+      if (n != 4) {
+        h.non_quad = true;
+        break;
+      }
       h.diag_sum += P[L.face_verts[b + ((j + 2) & 3)]];
-      for (int k = 0; k < 4; ++k)
-        h.ring_radius = std::max(h.ring_radius, (P[L.face_verts[b + k]] - P[w]).norm());
+      for (int k = 0; k < 4; ++k) h.ring_radius = std::max(h.ring_radius, (P[L.face_verts[b + k]] - P[w]).norm());
     }
   }
   if (is_semi_sharp(L.vertex_sharp(w))) h.semi = true;
@@ -164,8 +169,8 @@ Vec3 followed_limit(const Level& L, const VertexFaces& vf, const SchemeOptions& 
 
 }  // namespace
 
-void limit_positions(const Level& L, const SchemeOptions& options, const std::vector<Vec3>& P,
-                     std::vector<Vec3>& out, LimitStats* stats) {
+void limit_positions(const Level& L, const SchemeOptions& options, const std::vector<Vec3>& P, std::vector<Vec3>& out,
+                     LimitStats* stats) {
   const int nV = L.n_vertices, nF = L.n_faces(), nE = L.n_edges();
   out.resize(nV);
   std::vector<Vec3> edge_sum(nV, Vec3(0, 0, 0)), diag_sum(nV, Vec3(0, 0, 0)), sharp_sum;
@@ -181,7 +186,8 @@ void limit_positions(const Level& L, const SchemeOptions& options, const std::ve
     edge_sum[b] += P[a];
     const Sharpness s = L.edge_sharp(e);
     if (s > 0.0f) {
-      ++sharp_count[a]; ++sharp_count[b];
+      ++sharp_count[a];
+      ++sharp_count[b];
       sharp_sum[a] += P[b];
       sharp_sum[b] += P[a];
       if (is_semi_sharp(s)) special[a] = special[b] = 1;
@@ -194,14 +200,19 @@ void limit_positions(const Level& L, const SchemeOptions& options, const std::ve
       continue;
     }
     const int* v = L.face_verts.data() + b;
-    diag_sum[v[0]] += P[v[2]]; diag_sum[v[2]] += P[v[0]];
-    diag_sum[v[1]] += P[v[3]]; diag_sum[v[3]] += P[v[1]];
+    diag_sum[v[0]] += P[v[2]];
+    diag_sum[v[2]] += P[v[0]];
+    diag_sum[v[1]] += P[v[3]];
+    diag_sum[v[3]] += P[v[1]];
   }
   LimitStats st;
   std::vector<int> followed;
   for (int v = 0; v < nV; ++v) {
     const int n = L.vertex_n_edges[v];
-    if (n == 0) { out[v] = P[v]; continue; }
+    if (n == 0) {
+      out[v] = P[v];
+      continue;
+    }
     const Sharpness vs = L.vertex_sharp(v);
     const VertexRule rule = vertex_rule(vs, sharp_count.empty() ? 0 : sharp_count[v]);
     if (special[v] || is_semi_sharp(vs) || !closed_form_applies(rule, n, false, false)) {

@@ -36,7 +36,7 @@ namespace {
 // Bytes of one level with `c` elements in our CSR form plus its points.
 std::int64_t level_bytes(const LevelCounts& c, bool sharp, bool holes) {
   const std::int64_t vec3 = sizeof(Vec3), crease = sizeof(RefineScratch::VertexCrease);
-  std::int64_t b = sat_mul(c.face_vertices, 2 * 4);  // face_verts, face_edges
+  std::int64_t b = sat_mul(c.face_vertices, 2 * 4);   // face_verts, face_edges
   b = sat_add(b, sat_mul(c.edges, 2 * 4 + 1));        // edge_verts, edge_n_faces
   b = sat_add(b, sat_mul(c.vertices, 2 * 4 + vec3));  // vertex_n_edges, vertex_n_faces, points
   if (sharp) b = sat_add(b, sat_add(sat_mul(c.edges, 4), sat_mul(c.vertices, 4 + crease)));
@@ -75,8 +75,8 @@ void check_refine_memory(const Level& base, int levels, std::int64_t avail, cons
   const std::int64_t need = refine_bytes_estimate(base, levels);
   if (avail >= 0 && need > avail) {
     throw std::runtime_error("refine: level " + std::to_string(levels) + " (" + std::to_string(c.faces) +
-                             " faces) needs " + about_bytes(need) + " but only " +
-                             format_bytes(avail) + " is available (" + source + ")");
+                             " faces) needs " + about_bytes(need) + " but only " + format_bytes(avail) +
+                             " is available (" + source + ")");
   }
 }
 

@@ -168,7 +168,7 @@ void refine_points(const Level& p, const SchemeOptions& options, const Vec3* P, 
   const int* fv = p.face_verts.data();
   const int* fe = p.face_edges.data();
   const int* ev = p.edge_verts.data();
-  Vec3* QV = Q;            // child vertices from vertices, faces, edges (Far's order)
+  Vec3* QV = Q;  // child vertices from vertices, faces, edges (Far's order)
   Vec3* QF = Q + nV;
   Vec3* QE = Q + nV + nF;
   std::memset(static_cast<void*>(QV), 0, sizeof(Vec3) * nV);
@@ -183,8 +183,14 @@ void refine_points(const Level& p, const SchemeOptions& options, const Vec3* P, 
       const int* e = fe + 4 * f;
       const Vec3 fp = 0.25 * (P[v[0]] + P[v[1]] + P[v[2]] + P[v[3]]);
       QF[f] = fp;
-      QE[e[0]] += fp; QE[e[1]] += fp; QE[e[2]] += fp; QE[e[3]] += fp;
-      QV[v[0]] += fp; QV[v[1]] += fp; QV[v[2]] += fp; QV[v[3]] += fp;
+      QE[e[0]] += fp;
+      QE[e[1]] += fp;
+      QE[e[2]] += fp;
+      QE[e[3]] += fp;
+      QV[v[0]] += fp;
+      QV[v[1]] += fp;
+      QV[v[2]] += fp;
+      QV[v[3]] += fp;
     }
   } else {
     for (int f = 0; f < nF; ++f) {
@@ -291,11 +297,14 @@ void refine_points(const Level& p, const SchemeOptions& options, const Vec3* P, 
       continue;
     }
     const Vec3 cp = (cr == VertexRule::Smooth || cr == VertexRule::Dart) ? smooth()
-                    : cr == VertexRule::Crease ? 0.75 * P[v] + 0.125 * I.child_sum
-                                               : P[v];
+                    : cr == VertexRule::Crease                           ? 0.75 * P[v] + 0.125 * I.child_sum
+                                                                         : P[v];
     int count = 0;
     float sum = 0.0f;
-    if (vs > 0.0f && cvs[v] <= 0.0f) { count = 1; sum = vs; }
+    if (vs > 0.0f && cvs[v] <= 0.0f) {
+      count = 1;
+      sum = vs;
+    }
     count += I.transitions;
     sum += I.transition_sum;
     float wf = count ? sum / static_cast<float>(count) : 0.0f;

@@ -37,9 +37,9 @@ namespace subdiv {
 struct RefineScratch {
   //! Per-vertex crease bookkeeping of one level.
   struct VertexCrease {
-    int parent_sharp = 0;      // incident edges sharp at the parent level
-    int child_sharp = 0;       // ... whose child edge at this vertex stays sharp
-    int transitions = 0;       // sharp edges that become smooth (fractional weight)
+    int parent_sharp = 0;  // incident edges sharp at the parent level
+    int child_sharp = 0;   // ... whose child edge at this vertex stays sharp
+    int transitions = 0;   // sharp edges that become smooth (fractional weight)
     float transition_sum = 0;
     Vec3 parent_sum{0, 0, 0};  // sum of the far ends of parent-sharp edges
     Vec3 child_sum{0, 0, 0};   // ... of child-sharp edges
@@ -57,8 +57,7 @@ struct RefineScratch {
 //! \param child    overwritten with the child level (all quads; its arrays are reused).
 //! \param scratch  working memory (see RefineScratch).
 //! \pre `parent` is complete (build_edges() done) and `child` is not `parent`.
-void refine_topology(const Level& parent, const SchemeOptions& options, Level& child,
-                     RefineScratch& scratch);
+void refine_topology(const Level& parent, const SchemeOptions& options, Level& child, RefineScratch& scratch);
 //! \brief The child's connectivity: face-vertex, face-edge and edge-vertex lists, edge face
 //! counts and vertex valences (Far's numbering, see the file comment).
 //!
@@ -81,8 +80,8 @@ void refine_tags(const Level& parent, const SchemeOptions& options, Level& child
 //! \param scratch  working memory (see RefineScratch).
 //! \pre refine_tags(parent, options, child, scratch) (or refine_topology) has run; P and Q do
 //! not overlap.
-void refine_points(const Level& parent, const SchemeOptions& options, const Vec3* P,
-                   const Level& child, Vec3* Q, RefineScratch& scratch);
+void refine_points(const Level& parent, const SchemeOptions& options, const Vec3* P, const Level& child, Vec3* Q,
+                   RefineScratch& scratch);
 
 //! Sdc's vertex rule (Sdc::Crease::Rule): which mask a vertex gets.
 enum class VertexRule { Smooth, Dart, Crease, Corner };
@@ -91,10 +90,10 @@ enum class VertexRule { Smooth, Dart, Crease, Corner };
 //! Crease, one a Dart, none Smooth.
 inline VertexRule vertex_rule(Sharpness vertex_sharpness, int sharp_edges) {
   if (is_sharp(vertex_sharpness)) return VertexRule::Corner;
-  return sharp_edges == 0 ? VertexRule::Smooth
-       : sharp_edges == 1 ? VertexRule::Dart
-       : sharp_edges == 2 ? VertexRule::Crease
-                          : VertexRule::Corner;
+  return sharp_edges == 0   ? VertexRule::Smooth
+         : sharp_edges == 1 ? VertexRule::Dart
+         : sharp_edges == 2 ? VertexRule::Crease
+                            : VertexRule::Corner;
 }
 
 //! \brief Sharpness after one level, uniform decrement (Sdc::Crease::decrementSharpness):

@@ -21,7 +21,10 @@ void Level::build_edges() {
       int e = -1;
       for (int cand : vertex_edges[v0]) {
         const int a = edge_verts[2 * cand], c = edge_verts[2 * cand + 1];
-        if ((a == v0 && c == v1) || (a == v1 && c == v0)) { e = cand; break; }
+        if ((a == v0 && c == v1) || (a == v1 && c == v0)) {
+          e = cand;
+          break;
+        }
       }
       if (e < 0) {
         e = static_cast<int>(edge_verts.size() / 2);
@@ -46,10 +49,10 @@ void Level::build_edges() {
 
 size_t Level::bytes() const {
   return face_offsets.capacity() * sizeof(int) + face_verts.capacity() * sizeof(int) +
-         face_edges.capacity() * sizeof(int) + edge_verts.capacity() * sizeof(int) +
-         edge_n_faces.capacity() + vertex_n_edges.capacity() * sizeof(int) +
-         vertex_n_faces.capacity() * sizeof(int) + edge_sharpness.capacity() * sizeof(Sharpness) +
-         vertex_sharpness.capacity() * sizeof(Sharpness) + face_hole.capacity();
+         face_edges.capacity() * sizeof(int) + edge_verts.capacity() * sizeof(int) + edge_n_faces.capacity() +
+         vertex_n_edges.capacity() * sizeof(int) + vertex_n_faces.capacity() * sizeof(int) +
+         edge_sharpness.capacity() * sizeof(Sharpness) + vertex_sharpness.capacity() * sizeof(Sharpness) +
+         face_hole.capacity();
 }
 
 SchemeOptions scheme_options(const Mesh& mesh) {
@@ -76,7 +79,10 @@ Level level_from_mesh(const Mesh& mesh, SchemeOptions* options) {
   bool all_quads = true;
   for (auto f : m.faces()) {
     int n = 0;
-    for (auto v : m.fv_ccw_range(f)) { L.face_verts.push_back(v.idx()); ++n; }
+    for (auto v : m.fv_ccw_range(f)) {
+      L.face_verts.push_back(v.idx());
+      ++n;
+    }
     all_quads = all_quads && n == 4;
     L.face_offsets.push_back(static_cast<int>(L.face_verts.size()));
   }
@@ -88,8 +94,8 @@ Level level_from_mesh(const Mesh& mesh, SchemeOptions* options) {
   std::vector<Sharpness> es(ne, 0.0f), vs(nv, 0.0f);
   bool any = false;
   for (int e = 0; e < ne; ++e) {
-    auto h = m.find_halfedge(PolyMesh::VertexHandle(L.edge_verts[2 * e]),
-                             PolyMesh::VertexHandle(L.edge_verts[2 * e + 1]));
+    auto h =
+        m.find_halfedge(PolyMesh::VertexHandle(L.edge_verts[2 * e]), PolyMesh::VertexHandle(L.edge_verts[2 * e + 1]));
     if (!h.is_valid()) throw std::runtime_error("level_from_mesh: edge missing from the half-edge mesh");
     const int oe = m.edge_handle(h).idx();
     if (oe < static_cast<int>(mesh.edge_sharpness.size()) && mesh.edge_sharpness[oe] > 0) {
@@ -98,32 +104,55 @@ Level level_from_mesh(const Mesh& mesh, SchemeOptions* options) {
     }
   }
   for (int v = 0; v < nv && v < static_cast<int>(mesh.vertex_sharpness.size()); ++v)
-    if (mesh.vertex_sharpness[v] > 0) { vs[v] = static_cast<Sharpness>(mesh.vertex_sharpness[v]); any = true; }
+    if (mesh.vertex_sharpness[v] > 0) {
+      vs[v] = static_cast<Sharpness>(mesh.vertex_sharpness[v]);
+      any = true;
+    }
   std::vector<char> holes(nf, 0);
   bool any_hole = false;
   for (int f = 0; f < nf && f < static_cast<int>(mesh.face_hole.size()); ++f)
-    if (mesh.face_hole[f]) { holes[f] = 1; any_hole = true; }
+    if (mesh.face_hole[f]) {
+      holes[f] = 1;
+      any_hole = true;
+    }
 
   // BOUNDARY_NONE: faces at a boundary vertex with a not infinitely sharp boundary edge
   // become holes (decided before boundary edges are sharpened, as Far does).
   if (mesh.boundary == BoundaryInterpolation::None) {
     std::vector<char> exclude(nv, 0);
     for (int e = 0; e < ne; ++e)
-      if (L.edge_n_faces[e] == 1 && !is_infinite(es[e])) exclude[L.edge_verts[2 * e]] = exclude[L.edge_verts[2 * e + 1]] = 1;
+      if (L.edge_n_faces[e] == 1 && !is_infinite(es[e]))
+        exclude[L.edge_verts[2 * e]] = exclude[L.edge_verts[2 * e + 1]] = 1;
     for (int f = 0; f < nf; ++f)
       for (int i = L.face_begin(f), end = i + L.face_size(f); i < end; ++i)
-        if (exclude[L.face_verts[i]]) { holes[f] = 1; any_hole = true; break; }
+        if (exclude[L.face_verts[i]]) {
+          holes[f] = 1;
+          any_hole = true;
+          break;
+        }
   }
   for (int e = 0; e < ne; ++e)
-    if (L.edge_n_faces[e] != 2) { es[e] = kSharpnessInfinite; any = true; }
+    if (L.edge_n_faces[e] != 2) {
+      es[e] = kSharpnessInfinite;
+      any = true;
+    }
   for (int v = 0; v < nv; ++v) {
     const bool topological_corner = L.vertex_n_faces[v] == 1 && L.vertex_n_edges[v] == 2;
-    if (topological_corner && mesh.boundary == BoundaryInterpolation::EdgeAndCorner) { vs[v] = kSharpnessInfinite; any = true; }
-    if (L.vertex_n_faces[v] == 0) { vs[v] = kSharpnessInfinite; any = true; }  // isolated: Far tags it non-manifold
+    if (topological_corner && mesh.boundary == BoundaryInterpolation::EdgeAndCorner) {
+      vs[v] = kSharpnessInfinite;
+      any = true;
+    }
+    if (L.vertex_n_faces[v] == 0) {
+      vs[v] = kSharpnessInfinite;
+      any = true;
+    }  // isolated: Far tags it non-manifold
   }
   for (auto& s : es) s = std::min(s, kSharpnessInfinite);
   for (auto& s : vs) s = std::min(s, kSharpnessInfinite);
-  if (any) { L.edge_sharpness = std::move(es); L.vertex_sharpness = std::move(vs); }
+  if (any) {
+    L.edge_sharpness = std::move(es);
+    L.vertex_sharpness = std::move(vs);
+  }
   if (any_hole) L.face_hole = std::move(holes);
   return L;
 }

@@ -55,20 +55,19 @@ struct Level {
   // face_offsets means every face is a quad (all levels after the first).
   std::vector<int> face_offsets;
   std::vector<int> face_verts;
-  std::vector<int> face_edges;       // edge between corners i and i+1, parallel to face_verts
-  std::vector<int> edge_verts;       // 2 per edge
-  std::vector<std::uint8_t> edge_n_faces;     // 1 (boundary) or 2; more only when non-manifold
-  std::vector<int> vertex_n_edges;   // valence
+  std::vector<int> face_edges;             // edge between corners i and i+1, parallel to face_verts
+  std::vector<int> edge_verts;             // 2 per edge
+  std::vector<std::uint8_t> edge_n_faces;  // 1 (boundary) or 2; more only when non-manifold
+  std::vector<int> vertex_n_edges;         // valence
   std::vector<int> vertex_n_faces;
   // Empty vectors mean "all zero": smooth meshes carry no sharpness arrays at all.
-  std::vector<Sharpness> edge_sharpness;    // boundary edges are infinitely sharp
+  std::vector<Sharpness> edge_sharpness;  // boundary edges are infinitely sharp
   std::vector<Sharpness> vertex_sharpness;
   std::vector<char> face_hole;
 
   //! \brief Number of faces (hole faces included).
   int n_faces() const {
-    return face_offsets.empty() ? static_cast<int>(face_verts.size() / 4)
-                                : static_cast<int>(face_offsets.size()) - 1;
+    return face_offsets.empty() ? static_cast<int>(face_verts.size() / 4) : static_cast<int>(face_offsets.size()) - 1;
   }
   //! \brief Number of edges.
   int n_edges() const { return static_cast<int>(edge_verts.size() / 2); }

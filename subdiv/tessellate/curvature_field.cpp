@@ -22,24 +22,36 @@ CurvatureField parse_curvature_field(const std::string& name) {
 
 std::string curvature_field_name(CurvatureField k) {
   switch (k) {
-    case CurvatureField::Mean: return "mean";
-    case CurvatureField::Gauss: return "gauss";
-    case CurvatureField::K1: return "k1";
-    case CurvatureField::K2: return "k2";
-    case CurvatureField::MaxAbs: return "maxabs";
-    case CurvatureField::Willmore: return "willmore";
+    case CurvatureField::Mean:
+      return "mean";
+    case CurvatureField::Gauss:
+      return "gauss";
+    case CurvatureField::K1:
+      return "k1";
+    case CurvatureField::K2:
+      return "k2";
+    case CurvatureField::MaxAbs:
+      return "maxabs";
+    case CurvatureField::Willmore:
+      return "willmore";
   }
   return "?";
 }
 
 std::string curvature_field_label(CurvatureField k) {
   switch (k) {
-    case CurvatureField::Mean: return "mean curvature H";
-    case CurvatureField::Gauss: return "Gaussian curvature K";
-    case CurvatureField::K1: return "principal curvature k1";
-    case CurvatureField::K2: return "principal curvature k2";
-    case CurvatureField::MaxAbs: return "max |k|";
-    case CurvatureField::Willmore: return "Willmore density (k1-k2)^2/4";
+    case CurvatureField::Mean:
+      return "mean curvature H";
+    case CurvatureField::Gauss:
+      return "Gaussian curvature K";
+    case CurvatureField::K1:
+      return "principal curvature k1";
+    case CurvatureField::K2:
+      return "principal curvature k2";
+    case CurvatureField::MaxAbs:
+      return "max |k|";
+    case CurvatureField::Willmore:
+      return "Willmore density (k1-k2)^2/4";
   }
   return "?";
 }
@@ -52,12 +64,24 @@ std::vector<double> curvature_values(const Tessellation& t, CurvatureField k) {
   for (size_t i = 0; i < out.size(); ++i) {
     const double a = t.k1[i], b = t.k2[i];
     switch (k) {
-      case CurvatureField::Mean: out[i] = t.H[i]; break;
-      case CurvatureField::Gauss: out[i] = t.K[i]; break;
-      case CurvatureField::K1: out[i] = a; break;
-      case CurvatureField::K2: out[i] = b; break;
-      case CurvatureField::MaxAbs: out[i] = std::max(std::abs(a), std::abs(b)); break;
-      case CurvatureField::Willmore: out[i] = 0.25 * (a - b) * (a - b); break;  // NaN propagates
+      case CurvatureField::Mean:
+        out[i] = t.H[i];
+        break;
+      case CurvatureField::Gauss:
+        out[i] = t.K[i];
+        break;
+      case CurvatureField::K1:
+        out[i] = a;
+        break;
+      case CurvatureField::K2:
+        out[i] = b;
+        break;
+      case CurvatureField::MaxAbs:
+        out[i] = std::max(std::abs(a), std::abs(b));
+        break;
+      case CurvatureField::Willmore:
+        out[i] = 0.25 * (a - b) * (a - b);
+        break;  // NaN propagates
     }
   }
   return out;
@@ -86,8 +110,14 @@ FieldStats field_stats(const std::vector<double>& values, const std::vector<doub
   double sum = 0;
   for (size_t i = 0; i < values.size(); ++i) {
     const double x = values[i];
-    if (std::isnan(x)) { ++s.undefined; continue; }
-    if (std::isinf(x)) { ++s.overflowed; continue; }
+    if (std::isnan(x)) {
+      ++s.undefined;
+      continue;
+    }
+    if (std::isinf(x)) {
+      ++s.overflowed;
+      continue;
+    }
     if (s.count == 0 || x < s.min) s.min = x, s.argmin = int(i);
     if (s.count == 0 || x > s.max) s.max = x, s.argmax = int(i);
     sum += x;

@@ -18,8 +18,8 @@ namespace subdiv {
 //! The one vocabulary of curvature fields: `curvature --field`, `render --shading
 //! curvature:FIELD`, the contact sheet and the viewer all take these.
 enum class CurvatureField { Mean, Gauss, K1, K2, MaxAbs, Willmore };
-inline constexpr CurvatureField kCurvatureFields[] = {CurvatureField::Mean, CurvatureField::Gauss,
-                                                      CurvatureField::K1,   CurvatureField::K2,
+inline constexpr CurvatureField kCurvatureFields[] = {CurvatureField::Mean,   CurvatureField::Gauss,
+                                                      CurvatureField::K1,     CurvatureField::K2,
                                                       CurvatureField::MaxAbs, CurvatureField::Willmore};
 
 //! \brief "mean" | "gauss" | "k1" | "k2" | "maxabs" | "willmore" (any case; also the aliases
@@ -44,12 +44,13 @@ struct FieldStats {
   int undefined = 0;   // NaN (at EVs)
   int overflowed = 0;  // +-inf
   double min = 0, max = 0, mean = 0;
-  int argmin = -1, argmax = -1;  // vertex of the extremes (finite values)
+  int argmin = -1, argmax = -1;                        // vertex of the extremes (finite values)
   std::vector<std::pair<double, double>> percentiles;  // (p in [0, 100], value), nearest rank
 };
 //! \brief Count, extremes (with their vertices), mean and the asked percentiles of the finite
 //! values; NaN and +-inf are counted apart.
-FieldStats field_stats(const std::vector<double>& values, const std::vector<double>& percentiles = {1, 5, 25, 50, 75, 95, 99});
+FieldStats field_stats(const std::vector<double>& values,
+                       const std::vector<double>& percentiles = {1, 5, 25, 50, 75, 95, 99});
 
 //! \brief Percentile p in [0, 100] of the finite values, by nearest rank (index
 //! round(p / 100 (n - 1)) of the sorted values); NaN if there is no finite value.

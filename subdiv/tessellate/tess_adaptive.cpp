@@ -258,7 +258,7 @@ class Quadtrees {
       nb = {P.first + (P.k + P.n - 1) % P.n, c.d, S - 1, c.i};
       return 1;
     }
-    if (s == 0) return across_edge(P.f, P.k, c.d + 1, c.i, nb);       // first half of edge k
+    if (s == 0) return across_edge(P.f, P.k, c.d + 1, c.i, nb);                    // first half of edge k
     return across_edge(P.f, (P.k + P.n - 1) % P.n, c.d + 1, 2 * S - 1 - c.j, nb);  // second half of edge k-1
   }
 
@@ -347,7 +347,8 @@ class Quadtrees {
   // Corner points of leaf c's polygons: a quad, or with finer sides a fan around the centre
   // through those sides' midpoints.
   static void leaf_polygons(const Cell& c, unsigned char sig, std::vector<IJ>& pts, std::vector<char>& sz) {
-    const int h = 1 << (kBits - c.d), x0 = c.i * h, y0 = c.j * h, x1 = x0 + h, y1 = y0 + h, xm = x0 + h / 2, ym = y0 + h / 2;
+    const int h = 1 << (kBits - c.d), x0 = c.i * h, y0 = c.j * h, x1 = x0 + h, y1 = y0 + h, xm = x0 + h / 2,
+              ym = y0 + h / 2;
     if (!sig) {
       pts.insert(pts.end(), {IJ{x0, y0}, IJ{x1, y0}, IJ{x1, y1}, IJ{x0, y1}});
       sz.push_back(4);
@@ -390,8 +391,8 @@ class Quadtrees {
     if (J == 0) return on_edge(f, k, I / 2);
     if (I == 0) return on_edge(f, (k + n - 1) % n, ONE_ - J / 2);
     if (I == ONE_ && J == ONE_) return {2, f, pack(0, ONE_, ONE_)};  // the centre
-    if (I == ONE_) return {2, f, pack(k, ONE_, J)};                 // spoke k
-    if (J == ONE_) return {2, f, pack((k + n - 1) % n, ONE_, I)};   // spoke k-1, as sub-face k-1 names it
+    if (I == ONE_) return {2, f, pack(k, ONE_, J)};                  // spoke k
+    if (J == ONE_) return {2, f, pack((k + n - 1) % n, ONE_, I)};    // spoke k-1, as sub-face k-1 names it
     return {2, f, pack(k, I, J)};
   }
   // Point at position q (from corner kl, in [0, ONE_]) along face f's edge kl.
@@ -463,7 +464,9 @@ class Quadtrees {
       UV u[4];
       Vec3 P[4];
       for (int a = 0; a < s; ++a) u[a] = local_uv(c.p, q[a]), P[a] = at(q[a]);
-      auto tri = [&](int a, int b, int d) { triangle_deviation(eval_, f, P[a], P[b], P[d], u[a], u[b], u[d], order, best); };
+      auto tri = [&](int a, int b, int d) {
+        triangle_deviation(eval_, f, P[a], P[b], P[d], u[a], u[b], u[d], order, best);
+      };
       if (s == 3) {
         tri(0, 1, 2);
       } else if (opts_.primitive == TessPrimitive::Quads || split_02(P[0], P[1], P[2], P[3])) {
@@ -482,7 +485,7 @@ class Quadtrees {
   double tol_;
   int R_, ONE_;
   size_t leaves_ = 0;
-  int rounds_ = 0;  // measure-and-split rounds so far, over all refine() calls
+  int rounds_ = 0;          // measure-and-split rounds so far, over all refine() calls
   std::vector<int> first_;  // per face its first patch (-1 for holes)
   std::vector<Patch> patches_;
 };

@@ -71,8 +71,8 @@ void finish(const Mesh& mesh, const LimitEvaluator& eval, Records&& rec, const s
   const bool F = opts.fields;
   const size_t nF = F ? count : 0;
   // Large arrays: their first touch (page faults) dominates big builds, so in parallel.
-  tbb::parallel_invoke([&] { t.polygons.points.resize(count); }, [&] { t.normal.assign(nF, Vec3(0, 0, 0)); }, [&] { t.dir1.assign(nF, Vec3(nan, nan, nan)); },
-                       [&] { t.dir2.assign(nF, Vec3(nan, nan, nan)); },
+  tbb::parallel_invoke([&] { t.polygons.points.resize(count); }, [&] { t.normal.assign(nF, Vec3(0, 0, 0)); },
+                       [&] { t.dir1.assign(nF, Vec3(nan, nan, nan)); }, [&] { t.dir2.assign(nF, Vec3(nan, nan, nan)); },
                        [&] {
                          t.K.assign(nF, nan);
                          t.H.assign(nF, nan);

@@ -40,7 +40,7 @@ namespace {
 
 enum class Pattern : char { Grid, RowsU, RowsV };
 
-constexpr double kFlipGain = 1.4;  // plans measured above kFlipGain x tolerance are given up
+constexpr double kFlipGain = 1.4;           // plans measured above kFlipGain x tolerance are given up
 constexpr size_t kPolishTriangles = 10000;  // per-row counts only below this size (each try re-measures a face)
 
 // One face's triangulation in its (u, v), with the measured deviation of each triangle.
@@ -54,9 +54,12 @@ struct Plan {
 
 size_t pattern_triangles(Pattern p, int a, int b) {
   switch (p) {
-    case Pattern::Grid: return size_t(2) * a * b;
-    case Pattern::RowsU: return size_t(b) * (2 * a + 1);
-    case Pattern::RowsV: return size_t(a) * (2 * b + 1);
+    case Pattern::Grid:
+      return size_t(2) * a * b;
+    case Pattern::RowsU:
+      return size_t(b) * (2 * a + 1);
+    case Pattern::RowsV:
+      return size_t(a) * (2 * b + 1);
   }
   return 0;
 }
@@ -151,8 +154,8 @@ class FacePlanner {
         size_t x = 0, y = 0;
         auto s = [&](int v) { return pl.uv[v][0]; };
         while (x + 1 < prev.size() || y + 1 < cur.size()) {
-          const bool lower = y + 1 >= cur.size() ||
-                             (x + 1 < prev.size() && s(prev[x]) + s(prev[x + 1]) <= s(cur[y]) + s(cur[y + 1]));
+          const bool lower =
+              y + 1 >= cur.size() || (x + 1 < prev.size() && s(prev[x]) + s(prev[x + 1]) <= s(cur[y]) + s(cur[y + 1]));
           if (lower) {
             pl.tri.push_back({prev[x], prev[x + 1], cur[y]});
             ++x;
@@ -327,8 +330,10 @@ class StripSearch {
           for (int j = 1; j < M; ++j) {
             if (counts[j] <= 1) continue;
             --counts[j];
-            if (planner_.build(f, a, b, p, true, counts).max_dev() <= tol_) improved = true;
-            else ++counts[j];
+            if (planner_.build(f, a, b, p, true, counts).max_dev() <= tol_)
+              improved = true;
+            else
+              ++counts[j];
           }
         }
         const size_t tris = rows_triangles(counts);
@@ -387,11 +392,11 @@ class StripSearch {
   const BaseTopology& T_;
   FacePlanner planner_;
   double tol_;
-  std::vector<int> chord_;                   // per edge
-  std::vector<std::vector<int>> faces_of_;   // per chord: its faces
-  std::vector<int> faces_;                   // non-hole faces
-  std::vector<int> count_;                   // per chord: segments per edge
-  std::vector<Choice> choice_;               // per face
+  std::vector<int> chord_;                  // per edge
+  std::vector<std::vector<int>> faces_of_;  // per chord: its faces
+  std::vector<int> faces_;                  // non-hole faces
+  std::vector<int> count_;                  // per chord: segments per edge
+  std::vector<Choice> choice_;              // per face
   std::map<std::tuple<int, int, int>, Choice> cache_;
 };
 
@@ -441,10 +446,14 @@ bool build_strips(const Mesh& mesh, const LimitEvaluator& eval, const BaseTopolo
     for (size_t i = 0; i < pl.uv.size(); ++i) {
       const double u = pl.uv[i][0], v = pl.uv[i][1];
       int k, p;  // boundary sample p of local edge k, counted from corner k
-      if (v == 0) k = 0, p = static_cast<int>(std::lround(u * a));
-      else if (u == 1) k = 1, p = static_cast<int>(std::lround(v * b));
-      else if (v == 1) k = 2, p = static_cast<int>(std::lround((1 - u) * a));
-      else if (u == 0) k = 3, p = static_cast<int>(std::lround((1 - v) * b));
+      if (v == 0)
+        k = 0, p = static_cast<int>(std::lround(u * a));
+      else if (u == 1)
+        k = 1, p = static_cast<int>(std::lround(v * b));
+      else if (v == 1)
+        k = 2, p = static_cast<int>(std::lround((1 - u) * a));
+      else if (u == 0)
+        k = 3, p = static_cast<int>(std::lround((1 - v) * b));
       else {
         g[i] = next++;
         rec.set(g[i], f, pl.uv[i]);

@@ -189,10 +189,22 @@ class FaceBuilder {
           loop.push_back(g(a, b));
           loop_st.push_back(st(a, b));
         };
-        if (j == 0 && m[0] > 1) run(sd[0], i * m[0], m[0]); else corner(i, j);
-        if (i == r - 1 && m[1] > 1) run(sd[1], j * m[1], m[1]); else corner(i + 1, j);
-        if (j == r - 1 && m[2] > 1) run(sd[2], (r - i - 1) * m[2], m[2]); else corner(i + 1, j + 1);
-        if (i == 0 && m[3] > 1) run(sd[3], (r - j - 1) * m[3], m[3]); else corner(i, j + 1);
+        if (j == 0 && m[0] > 1)
+          run(sd[0], i * m[0], m[0]);
+        else
+          corner(i, j);
+        if (i == r - 1 && m[1] > 1)
+          run(sd[1], j * m[1], m[1]);
+        else
+          corner(i + 1, j);
+        if (j == r - 1 && m[2] > 1)
+          run(sd[2], (r - i - 1) * m[2], m[2]);
+        else
+          corner(i + 1, j + 1);
+        if (i == 0 && m[3] > 1)
+          run(sd[3], (r - j - 1) * m[3], m[3]);
+        else
+          corner(i, j + 1);
         const int c = next_++;
         const UV cst{(i + 0.5) / r, (j + 0.5) / r};
         own(c, face_uv(k, cst));
@@ -213,7 +225,6 @@ class FaceBuilder {
   int f_, n_, r_;
   int next_ = 0;
 };
-
 
 }  // namespace
 

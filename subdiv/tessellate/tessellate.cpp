@@ -94,8 +94,8 @@ DeviationSample measure_deviation(const Tessellation& t, const LimitEvaluator& e
       for (int tri = 0; tri + 2 < n; ++tri) {  // fan (0, tri+1, tri+2)
         const int c[3] = {o, o + tri + 1, o + tri + 2};
         worst = std::max(worst, tess::triangle_deviation(eval, f, pt(P.face_vertices[c[0]]), pt(P.face_vertices[c[1]]),
-                                                         pt(P.face_vertices[c[2]]), t.corner_uv[c[0]], t.corner_uv[c[1]],
-                                                         t.corner_uv[c[2]], order, best));
+                                                         pt(P.face_vertices[c[2]]), t.corner_uv[c[0]],
+                                                         t.corner_uv[c[1]], t.corner_uv[c[2]], order, best));
       }
       if (per_polygon) (*per_polygon)[p] = worst;
     }

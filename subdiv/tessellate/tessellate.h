@@ -57,17 +57,17 @@ enum class TessLayout { Grid, Quadtree, Strips };
 //! Options of tessellate(); the defaults are the CLI's.
 struct TessellateOptions {
   TessMode mode = TessMode::Adaptive;
-  int grid = 8;              // Uniform: N x N per quad face (per n-gon sub-face)
-  double tolerance = 1e-3;   // Adaptive: max deviation, relative to the control bbox diagonal
-  int max_level = 14;        // Adaptive: finest edge level (R 2^max_level segments per base edge)
-  int max_passes = 64;       // Adaptive: at most this many measure-and-split rounds (each splits
-                             // the leaves above the tolerance once)
-  int root_grid = 0;         // Adaptive: each patch starts as R x R root cells (R <= 64); 0: the
-                             // odd R in 1..15 giving the fewest triangles (probed at 4x tolerance)
-  int measure_samples = 4;   // dense check: barycentric lattice of this order per triangle, plus
-                             // its centroid (Uniform: 0 skips the check; Adaptive: at least 2)
+  int grid = 8;             // Uniform: N x N per quad face (per n-gon sub-face)
+  double tolerance = 1e-3;  // Adaptive: max deviation, relative to the control bbox diagonal
+  int max_level = 14;       // Adaptive: finest edge level (R 2^max_level segments per base edge)
+  int max_passes = 64;      // Adaptive: at most this many measure-and-split rounds (each splits
+                            // the leaves above the tolerance once)
+  int root_grid = 0;        // Adaptive: each patch starts as R x R root cells (R <= 64); 0: the
+                            // odd R in 1..15 giving the fewest triangles (probed at 4x tolerance)
+  int measure_samples = 4;  // dense check: barycentric lattice of this order per triangle, plus
+                            // its centroid (Uniform: 0 skips the check; Adaptive: at least 2)
   TessPrimitive primitive = TessPrimitive::Triangles;
-  bool fields = true;        // compute normals, curvatures and directions at the vertices
+  bool fields = true;  // compute normals, curvatures and directions at the vertices
 };
 
 //! Where a deviation was measured: base face, its (u, v) and the distance there.
@@ -86,26 +86,26 @@ struct Tessellation {
   // Per vertex: where it was evaluated (base face, Bfr (u, v)) and what was found there.
   std::vector<int> face;
   std::vector<double> u, v;
-  std::vector<Vec3> normal, dir1, dir2;     // unit; dir* NaN at an EV
-  std::vector<double> K, H, k1, k2;         // NaN where undefined (at an EV)
-  std::vector<char> at_ev, overflow;        // curvature undefined / saturated (clamped to +-inf)
-  std::vector<char> approximate;            // evaluated approximately (LimitPoint::exact false)
+  std::vector<Vec3> normal, dir1, dir2;  // unit; dir* NaN at an EV
+  std::vector<double> K, H, k1, k2;      // NaN where undefined (at an EV)
+  std::vector<char> at_ev, overflow;     // curvature undefined / saturated (clamped to +-inf)
+  std::vector<char> approximate;         // evaluated approximately (LimitPoint::exact false)
   int approximate_vertices = 0;
   // Per output polygon: its base face and, per corner (parallel to face_vertices), the
   // corner's (u, v) in that face (a shared vertex may have been evaluated from another face).
   std::vector<int> polygon_face;
   std::vector<std::array<double, 2>> corner_uv;
-  std::vector<int> face_level;  // per base face: Uniform: N; Adaptive quadtrees: finest edge level
-                                // L_f of its leaves (R 2^L_f segments per base edge); Strips: the
-                                // larger of its two chord counts; -1 for holes
-  double diagonal = 0;          // control bounding-box diagonal
-  double tolerance = 0;         // absolute tolerance asked (Adaptive), 0 for Uniform
-  DeviationSample max_deviation;  // measured (absolute): Uniform by measure_deviation; Adaptive the
-                                  // largest leaf measurement, equal to measure_deviation of the output
+  std::vector<int> face_level;           // per base face: Uniform: N; Adaptive quadtrees: finest edge level
+                                         // L_f of its leaves (R 2^L_f segments per base edge); Strips: the
+                                         // larger of its two chord counts; -1 for holes
+  double diagonal = 0;                   // control bounding-box diagonal
+  double tolerance = 0;                  // absolute tolerance asked (Adaptive), 0 for Uniform
+  DeviationSample max_deviation;         // measured (absolute): Uniform by measure_deviation; Adaptive the
+                                         // largest leaf measurement, equal to measure_deviation of the output
   TessLayout layout = TessLayout::Grid;  // Uniform: Grid; Adaptive: Quadtree or Strips
-  int root_grid = 1;            // Adaptive quadtrees: R of the root grid (R 2^L segments per base edge)
-  int passes = 0;               // Adaptive: measure-and-split rounds done
-  bool tolerance_met = true;    // Adaptive: false when max_level stopped the refinement
+  int root_grid = 1;                     // Adaptive quadtrees: R of the root grid (R 2^L segments per base edge)
+  int passes = 0;                        // Adaptive: measure-and-split rounds done
+  bool tolerance_met = true;             // Adaptive: false when max_level stopped the refinement
 
   //! \brief Number of output vertices.
   size_t n_vertices() const { return polygons.points.size(); }

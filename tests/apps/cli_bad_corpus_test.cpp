@@ -45,9 +45,13 @@ bool have_command(const std::string& name) {
 
 // Each command reading a mesh, with options that would otherwise succeed ({in}: the input, {out}: output folder).
 std::vector<std::string> mesh_commands() {
-  std::vector<std::string> c = {"info {in}", "info {in} --json", "convert {in} -o {out}/c.ply",
-                                "refine {in} -l 1 -o {out}/r.obj", "eval {in} --grid 2 -o {out}/e.csv",
-                                "integrate {in}", "tessellate {in} --grid 2 -o {out}/t.ply",
+  std::vector<std::string> c = {"info {in}",
+                                "info {in} --json",
+                                "convert {in} -o {out}/c.ply",
+                                "refine {in} -l 1 -o {out}/r.obj",
+                                "eval {in} --grid 2 -o {out}/e.csv",
+                                "integrate {in}",
+                                "tessellate {in} --grid 2 -o {out}/t.ply",
                                 "curvature {in} --field mean --grid 2 -o {out}/k.ply"};
   if (have_command("render")) {
     c.push_back("render {in} --size 16x16 -o {out}/i.png");
@@ -57,7 +61,8 @@ std::vector<std::string> mesh_commands() {
 }
 
 std::string fill(std::string cmd, const std::string& in, const fs::path& out) {
-  for (auto [key, value] : {std::pair<std::string, std::string>{"{in}", "'" + in + "'"}, {"{out}", "'" + out.string() + "'"}}) {
+  for (auto [key, value] :
+       {std::pair<std::string, std::string>{"{in}", "'" + in + "'"}, {"{out}", "'" + out.string() + "'"}}) {
     for (size_t at; (at = cmd.find(key)) != std::string::npos;) cmd.replace(at, key.size(), value);
   }
   return cmd;
@@ -77,7 +82,8 @@ class CliBadCorpus : public ::testing::Test {
     const test::CliRun r = test::run_subdiv(args, test::Stderr::Capture);
     EXPECT_EQ(r.status, 1) << args << "\n" << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": not one line:\n" << r.err;
-    for (const auto& p : parts) EXPECT_NE(r.err.find(p), std::string::npos) << args << ": no '" << p << "' in " << r.err;
+    for (const auto& p : parts)
+      EXPECT_NE(r.err.find(p), std::string::npos) << args << ": no '" << p << "' in " << r.err;
     EXPECT_TRUE(fs::is_empty(out)) << args << " left " << fs::directory_iterator(out)->path();
     fs::remove_all(out);
     fs::create_directories(out);

@@ -96,7 +96,8 @@ int nearest(const std::vector<std::array<int, 3>>& table, const std::array<int, 
   int best = -1;
   double bd = 1e9;
   for (size_t i = 0; i < table.size(); ++i) {
-    const double d = std::pow(table[i][0] - c[0], 2) + std::pow(table[i][1] - c[1], 2) + std::pow(table[i][2] - c[2], 2);
+    const double d =
+        std::pow(table[i][0] - c[0], 2) + std::pow(table[i][1] - c[1], 2) + std::pow(table[i][2] - c[2], 2);
     if (d < bd) bd = d, best = int(i);
   }
   return best;
@@ -116,7 +117,8 @@ TEST(CliCurvature, TorusColoursMapBackToValuesAndLegendEnds) {
   const double lo = mn + 0.1 * span, hi = mx - 0.1 * span;
   char range[128];
   std::snprintf(range, sizeof range, "%.17g:%.17g", lo, hi);
-  CliRun r = subdiv("curvature '" + model + "' --field mean --grid 4 --map viridis --range " + range + " --json -o '" + out + "'");
+  CliRun r = subdiv("curvature '" + model + "' --field mean --grid 4 --map viridis --range " + range + " --json -o '" +
+                    out + "'");
   ASSERT_EQ(r.status, 0);
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["range"]["lo"].get<double>(), lo);
@@ -175,7 +177,8 @@ TEST(CliCurvature, UndefinedAtEVsIsNeutralAndExcluded) {
   ASSERT_FALSE(subdiv_binary().empty());
   const auto dir = temp_dir("cube");
   const std::string out = (dir / "cube.ply").string();
-  CliRun r = subdiv("curvature '" + subdiv::test::model("cube.obj") + "' --field gauss --grid 4 --json -o '" + out + "'");
+  CliRun r =
+      subdiv("curvature '" + subdiv::test::model("cube.obj") + "' --field gauss --grid 4 --json -o '" + out + "'");
   ASSERT_EQ(r.status, 0);
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["undefined"].get<int>(), 8);  // the 8 valence-3 corners
@@ -208,8 +211,9 @@ TEST(CliCurvature, BadOptionsFailWithoutOutput) {
   ASSERT_FALSE(subdiv_binary().empty());
   const auto dir = temp_dir("bad");
   const std::string m = "'" + subdiv::test::model("cube.obj") + "'", out = (dir / "x.ply").string();
-  for (const std::string args : {"--field nope", "--field mean --range 3:1", "--field mean --range 1", "--field mean --map rainbow",
-                                   "--field willmore --log --range 0:1", "--field mean --percentile 60"}) {
+  for (const std::string args :
+       {"--field nope", "--field mean --range 3:1", "--field mean --range 1", "--field mean --map rainbow",
+        "--field willmore --log --range 0:1", "--field mean --percentile 60"}) {
     CliRun r = subdiv("curvature " + m + " " + args + " -o '" + out + "'");
     EXPECT_EQ(r.status, 1) << args;
     EXPECT_FALSE(std::filesystem::exists(out)) << args;
@@ -222,14 +226,16 @@ TEST(CliTessellate, FieldsAndMeasuredDeviation) {
   ASSERT_FALSE(subdiv_binary().empty());
   const auto dir = temp_dir("tess");
   const std::string out = (dir / "t.ply").string();
-  CliRun r = subdiv("tessellate '" + subdiv::test::model("torus_grid.obj") + "' --tolerance 1e-3 --json -o '" + out + "'");
+  CliRun r =
+      subdiv("tessellate '" + subdiv::test::model("torus_grid.obj") + "' --tolerance 1e-3 --json -o '" + out + "'");
   ASSERT_EQ(r.status, 0);
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_TRUE(j["tolerance_met"].get<bool>());
   EXPECT_LE(j["max_deviation"]["relative"].get<double>(), 1e-3);
   EXPECT_GT(j["max_deviation"]["relative"].get<double>(), 1e-5);
   const Ply ply = read_ply(out);
-  for (const char* name : {"nx", "ny", "nz", "K", "H", "k1", "k2", "face", "u", "v"}) EXPECT_GE(ply.col(name), 0) << name;
+  for (const char* name : {"nx", "ny", "nz", "K", "H", "k1", "k2", "face", "u", "v"})
+    EXPECT_GE(ply.col(name), 0) << name;
   EXPECT_EQ(ply.faces, j["triangles"].get<size_t>());
   // Unit normals; H = (k1 + k2) / 2, K = k1 k2 as written.
   const int nx = ply.col("nx"), K = ply.col("K"), H = ply.col("H"), k1 = ply.col("k1"), k2 = ply.col("k2");

@@ -79,8 +79,8 @@ TEST_F(CliErrors, BadInputsExitOneWithOneLineAndNoOutput) {
 
 TEST_F(CliErrors, RepairableInputsConvertWithSplitNonmanifold) {
   const std::string dir = subdiv::test::source_dir() + "/tests/data/bad";
-  for (const char* file : {"nonmanifold_edge.obj", "nonmanifold_vertex.obj", "repeated_vertex.off",
-                           "inconsistent_orientation.obj"}) {
+  for (const char* file :
+       {"nonmanifold_edge.obj", "nonmanifold_vertex.obj", "repeated_vertex.off", "inconsistent_orientation.obj"}) {
     const fs::path out = work / "fixed.obj";
     CliRun r = run("convert --split-nonmanifold '" + dir + "/" + file + "' -o '" + out.string() + "'");
     EXPECT_EQ(r.status, 0) << file << ": " << r.err;

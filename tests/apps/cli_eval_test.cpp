@@ -27,8 +27,9 @@ class CliEval : public ::testing::Test {
     fs::create_directories(work);
     ASSERT_FALSE(test::subdiv_binary().empty()) << "the subdiv CLI is not built (target subdiv_cli)";
     // A cube (8 valence-3 EVs): every face a Stam patch.
-    std::ofstream(work / "cube.obj") << "v -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\nv 1 -1 1\nv 1 1 1\nv -1 1 1\n"
-                                        "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n";
+    std::ofstream(work / "cube.obj")
+        << "v -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\nv 1 -1 1\nv 1 1 1\nv -1 1 1\n"
+           "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n";
   }
   void TearDown() override { fs::remove_all(work); }
   // Exit status of `subdiv ARGS` run in the work directory; its stderr into *err when asked.
@@ -99,11 +100,11 @@ TEST_F(CliEval, GridCountsPoints) {
 
 TEST_F(CliEval, BadRowsNameTheRowAndWriteNothing) {
   const std::pair<const char*, const char*> cases[] = {
-      {"face,u,v\n0,0.5,0.5\n6,0.5,0.5\n", "s.csv:3:"},     // face out of range
-      {"face,u,v\n0,0.5,1.5\n", "s.csv:2:"},                // outside the domain
-      {"face,u,v\n0,0.5\n", "s.csv:2:"},                    // too few columns
-      {"face,u,v\n0,a,0.5\n", "s.csv:2:"},                  // not a number
-      {"x,y,z\n0,0.5,0.5\n", "s.csv:1:"},                   // wrong header
+      {"face,u,v\n0,0.5,0.5\n6,0.5,0.5\n", "s.csv:3:"},  // face out of range
+      {"face,u,v\n0,0.5,1.5\n", "s.csv:2:"},             // outside the domain
+      {"face,u,v\n0,0.5\n", "s.csv:2:"},                 // too few columns
+      {"face,u,v\n0,a,0.5\n", "s.csv:2:"},               // not a number
+      {"x,y,z\n0,0.5,0.5\n", "s.csv:1:"},                // wrong header
   };
   for (auto [text, where] : cases) {
     std::ofstream(work / "s.csv") << text;

@@ -34,7 +34,8 @@ class CliHardening : public ::testing::Test {
     const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     EXPECT_EQ(r.status, 1) << args << "\n" << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ":\n" << r.err;
-    for (const auto& p : parts) EXPECT_NE(r.err.find(p), std::string::npos) << args << ": no '" << p << "' in " << r.err;
+    for (const auto& p : parts)
+      EXPECT_NE(r.err.find(p), std::string::npos) << args << ": no '" << p << "' in " << r.err;
     EXPECT_TRUE(fs::is_empty(out)) << args;
     EXPECT_LT(took, seconds) << args;
   }
@@ -74,19 +75,23 @@ TEST_F(CliHardening, SizesThatCannotFitAreRefusedAtOnceWithTheEstimate) {
   expect_refused("refine " + cube + " -l 31 -o r.obj", {"refine: level 31 would have", "faces"}, 2);
   // Level 10 of the cube (6.3 M faces) needs more than 100 MiB: refused with the estimate.
   expect_refused("refine " + cube + " -l 10 -o r.obj --max-memory 100M",
-                 {"refine: level 10 (6291456 faces) needs about", "GiB but only 100.0 MiB is available (--max-memory)"}, 2);
+                 {"refine: level 10 (6291456 faces) needs about", "GiB but only 100.0 MiB is available (--max-memory)"},
+                 2);
   expect_refused("--max-memory 100M tessellate " + cube + " --grid 100000 -o t.ply",
                  {"tessellate --grid 100000 (120000000000 triangles) needs about", "(--max-memory)"}, 2);
   expect_refused("tessellate " + cube + " --grid 100000 -o t.ply", {"needs about", "TiB", "(MemAvailable)"}, 2);
   // 6 faces x 100000^2 samples = 6e10 rows: 894 GiB of samples, refused by memory; with the budget
   // raised to 1T, the 33 TiB of CSV rows (about 600 bytes each) are refused by the disk.
-  expect_refused("eval " + cube + " --grid 100000 -o e.csv", {"eval --grid 100000 (60000000000 samples) needs about 894.07 GiB"}, 2);
-  expect_refused("--max-memory 1T eval " + cube + " --grid 100000 -o e.csv", {"e.csv: the output would take about 32.74 TiB", "is free"}, 2);
+  expect_refused("eval " + cube + " --grid 100000 -o e.csv",
+                 {"eval --grid 100000 (60000000000 samples) needs about 894.07 GiB"}, 2);
+  expect_refused("--max-memory 1T eval " + cube + " --grid 100000 -o e.csv",
+                 {"e.csv: the output would take about 32.74 TiB", "is free"}, 2);
 }
 
 TEST_F(CliHardening, TessellationPlyFlagsTheEvPoints) {
   // The cube's 8 corners are EVs: uniform grid vertices there have nan curvature, flagged 1.
-  const test::CliRun r = test::run_subdiv("tessellate '" + test::model("cube.obj") + "' --grid 4 -o t.ply", test::Stderr::Capture, out);
+  const test::CliRun r =
+      test::run_subdiv("tessellate '" + test::model("cube.obj") + "' --grid 4 -o t.ply", test::Stderr::Capture, out);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("flagged vertices: 8 EV points"), std::string::npos) << r.out;
   std::ifstream in(out / "t.ply");
@@ -124,15 +129,19 @@ TEST_F(CliHardening, TessellationPlyFlagsTheEvPoints) {
 // --allow-unconverged; a tolerance that is met exits 0 with nothing on stderr.
 TEST_F(CliHardening, TessellateToleranceNotMetExitsThreeAndSaysWhere) {
   const std::string cube = "'" + test::model("cube.obj") + "'", ply = "'" + (out / "t.ply").string() + "'";
-  const test::CliRun r = test::run_subdiv("tessellate " + cube + " --tolerance 1e-9 --max-level 1 -o " + ply + " --json",
-                                          test::Stderr::Capture);
+  const test::CliRun r = test::run_subdiv(
+      "tessellate " + cube + " --tolerance 1e-9 --max-level 1 -o " + ply + " --json", test::Stderr::Capture);
   EXPECT_EQ(r.status, 3) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  for (const char* part : {"not converged: tolerance 1e-09 not met: --max-level 1 reached", "at face ", "--allow-unconverged"})
+  for (const char* part :
+       {"not converged: tolerance 1e-09 not met: --max-level 1 reached", "at face ", "--allow-unconverged"})
     EXPECT_NE(r.err.find(part), std::string::npos) << r.err;
   EXPECT_NE(r.out.find("\"unconverged_reason\""), std::string::npos) << r.out;
   EXPECT_TRUE(fs::exists(out / "t.ply"));
-  EXPECT_EQ(test::run_subdiv("tessellate " + cube + " --tolerance 1e-9 --max-level 1 -o " + ply + " --allow-unconverged").status, 0);
+  EXPECT_EQ(
+      test::run_subdiv("tessellate " + cube + " --tolerance 1e-9 --max-level 1 -o " + ply + " --allow-unconverged")
+          .status,
+      0);
   const test::CliRun ok = test::run_subdiv("tessellate " + cube + " --tolerance 1e-2 -o " + ply, test::Stderr::Capture);
   EXPECT_EQ(ok.status, 0) << ok.err;
   EXPECT_TRUE(ok.err.empty()) << ok.err;

@@ -11,7 +11,6 @@
 
 #include <cmath>
 
-
 using namespace subdiv;
 
 TEST(CliIntegrateStatus, SharpFeaturesAndConvergence) {
@@ -21,12 +20,13 @@ TEST(CliIntegrateStatus, SharpFeaturesAndConvergence) {
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_TRUE(j["gauss_bonnet_residual"].is_number()) << r.out;
   const auto& gb = j["gauss_bonnet"];
-  EXPECT_EQ(gb["crease_edges"].get<int>(), 1) << r.out;      // edge 0-4
-  EXPECT_EQ(gb["dart_vertices"].get<int>(), 1) << r.out;     // its end at vertex 4
-  EXPECT_EQ(gb["chi_pieces"].get<int>(), 1) << r.out;        // chi 2 - chi(G) 1: a slit sphere
+  EXPECT_EQ(gb["crease_edges"].get<int>(), 1) << r.out;   // edge 0-4
+  EXPECT_EQ(gb["dart_vertices"].get<int>(), 1) << r.out;  // its end at vertex 4
+  EXPECT_EQ(gb["chi_pieces"].get<int>(), 1) << r.out;     // chi 2 - chi(G) 1: a slit sphere
   EXPECT_NEAR(gb["two_pi_chi"].get<double>(), 2 * M_PI, 1e-15);
-  EXPECT_NEAR(gb["total"].get<double>(), gb["int_K_dA"].get<double>() + gb["int_kg_ds_creases"].get<double>() +
-                                             gb["int_kg_ds_boundary"].get<double>() + gb["corner_angles"].get<double>(),
+  EXPECT_NEAR(gb["total"].get<double>(),
+              gb["int_K_dA"].get<double>() + gb["int_kg_ds_creases"].get<double>() +
+                  gb["int_kg_ds_boundary"].get<double>() + gb["corner_angles"].get<double>(),
               1e-12);
   EXPECT_FALSE(gb["converged"].get<bool>()) << r.out;
   EXPECT_NE(gb["unconverged"][0].get<std::string>().find("vertex 0: corner angle"), std::string::npos) << r.out;

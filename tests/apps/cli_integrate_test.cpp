@@ -40,7 +40,8 @@ void refined_area_volume(const std::string& path, int level, double& area, doubl
       n[2] = e1[0] * e2[1] - e1[1] * e2[0];
       area += 0.5 * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
       volume += (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
-                 a[2] * (b[0] * c[1] - b[1] * c[0])) / 6.0;
+                 a[2] * (b[0] * c[1] - b[1] * c[0])) /
+                6.0;
     }
   }
 }
@@ -48,8 +49,7 @@ void refined_area_volume(const std::string& path, int level, double& area, doubl
 class CliIntegrate : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (subdiv::test::subdiv_binary().empty())
-      GTEST_SKIP() << "subdiv binary not built at " << subdiv::test::bin_dir();
+    if (subdiv::test::subdiv_binary().empty()) GTEST_SKIP() << "subdiv binary not built at " << subdiv::test::bin_dir();
   }
 };
 

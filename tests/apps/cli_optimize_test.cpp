@@ -32,9 +32,8 @@ TEST(CliOptimize, WillmoreWithVolumeKeptWritesMeshReportGradientAndFrames) {
   const std::string out = (d / "out.obj").string();
   const auto r = test::run_subdiv("optimize " + test::model("genus2.obj") +
                                       " --energy willmore=1 --keep volume --max-iter 15 --allow-unconverged -o " + out +
-                                      " --report " + (d / "r.json").string() + " --gradient " +
-                                      (d / "g.ply").string() + " --frames " + (d / "frames").string() +
-                                      " --frames-every 5",
+                                      " --report " + (d / "r.json").string() + " --gradient " + (d / "g.ply").string() +
+                                      " --frames " + (d / "frames").string() + " --frames-every 5",
                                   test::Stderr::Merge);
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_NE(r.out.find("wrote " + out), std::string::npos) << r.out;
@@ -70,9 +69,9 @@ TEST(CliOptimize, SmoothPresetKeepsTheBoundaryAndLowersThinPlate) {
   for (auto v : tube.poly.vertices())
     if (!tube.poly.is_boundary(v)) tube.poly.point(v) *= 1.0 + 0.15 * std::sin(1.7 * k++);
   write_mesh(tube, in);
-  const auto r = test::run_subdiv("smooth " + in + " -q --max-iter 40 --allow-unconverged -o " + out + " --report " +
-                                      (d / "r.json").string(),
-                                  test::Stderr::Merge);
+  const auto r = test::run_subdiv(
+      "smooth " + in + " -q --max-iter 40 --allow-unconverged -o " + out + " --report " + (d / "r.json").string(),
+      test::Stderr::Merge);
   ASSERT_EQ(r.status, 0) << r.out;
   const Mesh a = read_mesh(in), b = read_mesh(out);
   for (auto v : a.poly.vertices()) {
@@ -123,8 +122,8 @@ TEST(CliOptimize, SigtermWritesTheBestIterateAndExitsNonZero) {
   const fs::path d = fresh_dir("signal");
   const std::string out = (d / "out.obj").string();
   // A long run (Spot-sized work from our genus-2 cage at a high order), stopped after a second.
-  const pid_t pid = test::spawn_subdiv({"optimize", test::model("genus2.obj"), "--energy", "thinplate=1",
-                                        "--order", "8", "--max-iter", "100000", "--tol", "1e-300", "-q", "-o", out},
+  const pid_t pid = test::spawn_subdiv({"optimize", test::model("genus2.obj"), "--energy", "thinplate=1", "--order",
+                                        "8", "--max-iter", "100000", "--tol", "1e-300", "-q", "-o", out},
                                        d);
   ASSERT_GT(pid, 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(2500));

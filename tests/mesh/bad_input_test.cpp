@@ -116,9 +116,15 @@ TEST(BadInput, RandomCorruptionsGiveMeshErrorOrAMesh) {
       for (int e = 0; e < edits; ++e) {
         size_t at = rng() % text.size();
         switch (rng() % 3) {
-          case 0: text[at] = alphabet[rng() % std::strlen(alphabet)]; break;
-          case 1: text.erase(at, 1 + rng() % 8); break;
-          default: text.resize(at); break;  // truncate
+          case 0:
+            text[at] = alphabet[rng() % std::strlen(alphabet)];
+            break;
+          case 1:
+            text.erase(at, 1 + rng() % 8);
+            break;
+          default:
+            text.resize(at);
+            break;  // truncate
         }
         if (text.empty()) break;
       }

@@ -140,8 +140,9 @@ TEST(BuildMesh, RepeatedVertexRepairs) {
 
 TEST(BuildMesh, TagsFollowSplitCopies) {
   // Two quads share only vertex 0 (bowtie); crease on edge 0-1, corner at 0, hole on face 1.
-  Polygons p = parse("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv -1 0 0\nv -1 -1 0\nv 0 -1 0\n"
-                     "f 1 2 3 4\nf 1 5 6 7\nt crease 2/1/0 0 1 3\nt corner 1/1/0 0 2\nt hole 1/0/0 1\n");
+  Polygons p = parse(
+      "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv -1 0 0\nv -1 -1 0\nv 0 -1 0\n"
+      "f 1 2 3 4\nf 1 5 6 7\nt crease 2/1/0 0 1 3\nt corner 1/1/0 0 2\nt hole 1/0/0 1\n");
   Mesh m = build_mesh(p, "mem.obj", opts(true));
   ASSERT_EQ(m.n_vertices(), 8u);
   EXPECT_EQ(m.vertex_sharpness[0], 2.0);

@@ -80,7 +80,8 @@ TEST(ObjRead, NgonsCoordinatesCommentsAndIgnoredElements) {
 }
 
 TEST(ObjRead, CreaseTagsSharedAndPerEdgeSharpness) {
-  Polygons p = parse(std::string(kSquare) + "f 1 2 3 4\nf 2 5 6 3\n"
+  Polygons p = parse(std::string(kSquare) +
+                     "f 1 2 3 4\nf 2 5 6 3\n"
                      "t crease 4/1/0 0 1 1 2 2.5\nt crease 4/2/0 4 5 5 2 1.0 10.0\n");
   ASSERT_EQ(p.creases.size(), 4u);
   EXPECT_EQ(p.creases[0].first, (std::array<int, 2>{0, 1}));
@@ -102,7 +103,8 @@ TEST(ObjRead, CreaseTagsSharedAndPerEdgeSharpness) {
 }
 
 TEST(ObjRead, CornerHoleAndOptionTags) {
-  Polygons p = parse(std::string(kSquare) + "t hole 1/0/0 1\nf 1 2 3 4\nf 2 5 6 3\n"
+  Polygons p = parse(std::string(kSquare) +
+                     "t hole 1/0/0 1\nf 1 2 3 4\nf 2 5 6 3\n"
                      "t corner 2/1/0 0 5 3.0\nt corner 1/1/0 4 10\n"
                      "t interpolateboundary 1/0/0 1\nt creasemethod 0/0/1 chaikin\nt smoothtriangles 0/0/1 smooth\n");
   ASSERT_EQ(p.corners.size(), 3u);
@@ -133,7 +135,8 @@ TEST(ObjRead, BoundaryDefaultsToEdgeOnlyAndModesParse) {
 }
 
 TEST(ObjRead, UnknownAndHierarchicalEditTagsWarn) {
-  Polygons p = parse(std::string(kSquare) + "f 1 2 3 4\nt fancytag 1/0/0 3\n"
+  Polygons p = parse(std::string(kSquare) +
+                     "f 1 2 3 4\nt fancytag 1/0/0 3\n"
                      "t vertexedit 4/2/3 1 2 3 4 0.5 0.5 add P value\nt vertexedit 0/0/0\n");
   EXPECT_EQ(p.n_faces(), 1u);
   ASSERT_EQ(warnings.size(), 2u);  // one per tag name

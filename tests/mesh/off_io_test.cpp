@@ -42,7 +42,10 @@ Polygons tokens_off(const std::string& path, int face_extra) {
     in >> n;
     std::vector<int> vs(n);
     for (int& v : vs) in >> v;
-    for (int k = 0; k < face_extra; ++k) { double x; in >> x; }
+    for (int k = 0; k < face_extra; ++k) {
+      double x;
+      in >> x;
+    }
     p.add_face(vs.data(), n);
   }
   EXPECT_TRUE(static_cast<bool>(in)) << path;

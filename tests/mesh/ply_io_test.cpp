@@ -54,7 +54,8 @@ PlyData read_ply(const std::string& path) {
     std::istringstream ls(line);
     std::string key;
     ls >> key;
-    if (key == "format") ls >> d.format;
+    if (key == "format")
+      ls >> d.format;
     else if (key == "element") {
       d.elements.emplace_back();
       ls >> d.elements.back().name >> d.elements.back().count;
@@ -125,7 +126,8 @@ TEST_P(PlyWrite, PositionsScalarsColoursAndFacesReadBack) {
   }
   o.vertex_scalars = {k, h};
   std::string path = (std::filesystem::temp_directory_path() /
-                      ("subdiv_ply_" + std::to_string(::getpid()) + (binary ? "_b" : "_a") + ".ply")).string();
+                      ("subdiv_ply_" + std::to_string(::getpid()) + (binary ? "_b" : "_a") + ".ply"))
+                         .string();
   write_polygons(p, path, o);
   PlyData d = read_ply(path);
   std::filesystem::remove(path);
@@ -163,7 +165,8 @@ TEST(PlyWriteErrors, MismatchedScalarsAreRejectedWithoutAFile) {
   Polygons p = read_polygons(model("cube.obj"));
   WriteOptions o;
   o.vertex_scalars = {{"K", {1.0, 2.0}, true}};
-  std::string path = (std::filesystem::temp_directory_path() / ("subdiv_ply_bad_" + std::to_string(::getpid()) + ".ply")).string();
+  std::string path =
+      (std::filesystem::temp_directory_path() / ("subdiv_ply_bad_" + std::to_string(::getpid()) + ".ply")).string();
   EXPECT_THROW(write_polygons(p, path, o), MeshError);
   EXPECT_FALSE(std::filesystem::exists(path));
   o.vertex_scalars = {{"has space", std::vector<double>(8, 0.0), true}};

@@ -22,8 +22,7 @@ TEST(Primitives, QuadSphereCountsAndGeometry) {
       for (int i = 0; i < 4; ++i, h = m.poly.next_halfedge_handle(h)) {
         const auto& a = m.poly.point(m.poly.from_vertex_handle(h));
         const auto& b = m.poly.point(m.poly.to_vertex_handle(h));
-        n += subdiv::Vec3((a[1] - b[1]) * (a[2] + b[2]), (a[2] - b[2]) * (a[0] + b[0]),
-                          (a[0] - b[0]) * (a[1] + b[1]));
+        n += subdiv::Vec3((a[1] - b[1]) * (a[2] + b[2]), (a[2] - b[2]) * (a[0] + b[0]), (a[0] - b[0]) * (a[1] + b[1]));
         c += a;
       }
       EXPECT_GT(n.dot(c), 0.0);

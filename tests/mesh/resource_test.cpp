@@ -18,7 +18,8 @@ TEST(Resource, SaturatingArithmeticEqualsExactArithmeticCapped) {
   std::mt19937_64 rng(7);
   for (int i = 0; i < 100000; ++i) {
     const int sa = static_cast<int>(rng() % 62), sb = static_cast<int>(rng() % 62);
-    const std::int64_t a = static_cast<std::int64_t>(rng() >> (64 - sa - 1)), b = static_cast<std::int64_t>(rng() >> (64 - sb - 1));
+    const std::int64_t a = static_cast<std::int64_t>(rng() >> (64 - sa - 1)),
+                       b = static_cast<std::int64_t>(rng() >> (64 - sb - 1));
     const int128_ref cap = kSizeCap;
     const int128_ref p = static_cast<int128_ref>(a) * b, s = static_cast<int128_ref>(a) + b;
     EXPECT_EQ(sat_mul(a, b), static_cast<std::int64_t>(p < cap ? p : cap)) << a << " * " << b;

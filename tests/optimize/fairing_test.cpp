@@ -136,8 +136,8 @@ TEST(Fairing, WillmoreSphereFromACubeCage) {
   double rmin = INFINITY, rmax = 0;
   for (const Vec3& p : P) rmin = std::min(rmin, (p - c).norm()), rmax = std::max(rmax, (p - c).norm());
   std::printf("sphere: W %.8f vs 4 pi %.8f (%.4f%%), radius spread %.4f%%, volume %.12f vs %.12f, %d iterations, %s\n",
-              W, 4 * M_PI, 100 * (W - 4 * M_PI) / (4 * M_PI), 100 * (rmax - rmin) / rmax, R.kept_after,
-              R.kept_before, R.iterations, R.constraint_method.c_str());
+              W, 4 * M_PI, 100 * (W - 4 * M_PI) / (4 * M_PI), 100 * (rmax - rmin) / rmax, R.kept_after, R.kept_before,
+              R.iterations, R.constraint_method.c_str());
   EXPECT_NEAR(W, 4 * M_PI, 0.005 * 4 * M_PI);
   EXPECT_GE(W, 4 * M_PI - 1e-6);
   EXPECT_LE((rmax - rmin) / rmax, 0.01);
@@ -155,9 +155,9 @@ TEST(Fairing, AreaWithVolumeKeptByAugmentedLagrangian) {
   EXPECT_EQ(R.constraint_method, "augmented-lagrangian");
   const double V = R.kept_after, A = R.after.integrals[Integrand::Area];
   const double sphere_area = std::cbrt(36 * M_PI * V * V);  // the area of the sphere of volume V
-  std::printf("area with volume kept: volume %.12f vs %.12f (%.1e), area %.6f vs sphere %.6f (%+.4f%%), %d rounds\n",
-              V, R.kept_before, (V - R.kept_before) / R.kept_before, A, sphere_area,
-              100 * (A - sphere_area) / sphere_area, R.outer_rounds);
+  std::printf("area with volume kept: volume %.12f vs %.12f (%.1e), area %.6f vs sphere %.6f (%+.4f%%), %d rounds\n", V,
+              R.kept_before, (V - R.kept_before) / R.kept_before, A, sphere_area, 100 * (A - sphere_area) / sphere_area,
+              R.outer_rounds);
   EXPECT_NEAR(V, R.kept_before, 1e-9 * R.kept_before);
   EXPECT_GE(A, sphere_area * (1 - 1e-9));  // the isoperimetric inequality
   EXPECT_LE(A, sphere_area * 1.01);
@@ -178,8 +178,8 @@ TEST(Fairing, WillmoreTorusBecomesTheCliffordTorus) {
     rho_min = std::min(rho_min, rho), rho_max = std::max(rho_max, rho);
   }
   const double ratio = (rho_max + rho_min) / (rho_max - rho_min);
-  std::printf("torus: W %.6f vs 2 pi^2 %.6f (%.3f%%), R/r %.5f vs %.5f (%.3f%%), %d iterations\n", W,
-              2 * M_PI * M_PI, 100 * (W - 2 * M_PI * M_PI) / (2 * M_PI * M_PI), ratio, std::sqrt(2.0),
+  std::printf("torus: W %.6f vs 2 pi^2 %.6f (%.3f%%), R/r %.5f vs %.5f (%.3f%%), %d iterations\n", W, 2 * M_PI * M_PI,
+              100 * (W - 2 * M_PI * M_PI) / (2 * M_PI * M_PI), ratio, std::sqrt(2.0),
               100 * (ratio - std::sqrt(2.0)) / std::sqrt(2.0), R.iterations);
   EXPECT_NEAR(W, 2 * M_PI * M_PI, 0.005 * 2 * M_PI * M_PI);
   EXPECT_NEAR(ratio, std::sqrt(2.0), 0.01 * std::sqrt(2.0));

@@ -22,7 +22,6 @@ namespace subdiv::test {
 
 namespace Bfr = OpenSubdiv::Bfr;
 
-
 struct BfrEval {
   std::unique_ptr<osd::Far::TopologyRefiner> refiner;
   std::unique_ptr<Bfr::RefinerSurfaceFactory<>> factory;
@@ -136,9 +135,10 @@ inline void check_against_bfr(const Mesh& m, const char* what) {
   EXPECT_LT(d6.irregular_P, d2.irregular_P);
   EXPECT_LT(d10.irregular_P, d6.irregular_P);
   EXPECT_LT(d10.resolved_P, 1e-10);
-  std::printf("%s: Bfr vs ours, irregular faces, max |dP| at levels 2, 6, 10: %.3g %.3g %.3g (points "
-              "outside Bfr's last Gregory ring at level 10: %.3g); regular faces %.3g\n",
-              what, d2.irregular_P, d6.irregular_P, d10.irregular_P, d10.resolved_P, d10.regular_P);
+  std::printf(
+      "%s: Bfr vs ours, irregular faces, max |dP| at levels 2, 6, 10: %.3g %.3g %.3g (points "
+      "outside Bfr's last Gregory ring at level 10: %.3g); regular faces %.3g\n",
+      what, d2.irregular_P, d6.irregular_P, d10.irregular_P, d10.resolved_P, d10.regular_P);
 }
 
 inline void check_vertex_limits(const Mesh& m, int level_needed, const char* what) {
@@ -157,6 +157,5 @@ inline void check_vertex_limits(const Mesh& m, int level_needed, const char* wha
   EXPECT_LT(eP, 1e-12);
   EXPECT_LT(eN, 1e-12);
 }
-
 
 }  // namespace subdiv::test

@@ -25,9 +25,7 @@ using namespace subdiv;
 
 namespace {
 
-double angle(const Vec3& a, const Vec3& b) {
-  return std::atan2(OpenMesh::cross(a, b).norm(), OpenMesh::dot(a, b));
-}
+double angle(const Vec3& a, const Vec3& b) { return std::atan2(OpenMesh::cross(a, b).norm(), OpenMesh::dot(a, b)); }
 
 bool any_nan(const Vec3& a) { return std::isnan(a[0]) || std::isnan(a[1]) || std::isnan(a[2]); }
 bool all_finite(const Vec3& a) { return std::isfinite(a[0]) && std::isfinite(a[1]) && std::isfinite(a[2]); }
@@ -77,14 +75,14 @@ TEST_P(EvStability, SweepTowardsTheEv) {
     EXPECT_FALSE(p.at_ev);
     EXPECT_FALSE(d.undefined_at_ev || d.degenerate);
     // Nothing NaN.
-    for (const Vec3* v : {&p.P, &p.Du, &p.Dv, &p.Duu, &p.Duv, &p.Dvv, &p.du, &p.dv, &p.duu, &p.duv, &p.dvv,
-                          &d.normal, &d.tangent_u, &d.tangent_v, &d.dir1, &d.dir2})
+    for (const Vec3* v : {&p.P, &p.Du, &p.Dv, &p.Duu, &p.Duv, &p.Dvv, &p.du, &p.dv, &p.duu, &p.duv, &p.dvv, &d.normal,
+                          &d.tangent_u, &d.tangent_v, &d.dir1, &d.dir2})
       EXPECT_FALSE(any_nan(*v));
     for (double x : {d.K, d.H, d.k1, d.k2, d.E, d.F, d.G, d.L, d.M, d.N}) EXPECT_FALSE(std::isnan(x));
     // Sub-tile derivatives and position always finite; base-face ones only when flagged.
     for (const Vec3* v : {&p.P, &p.du, &p.dv, &p.duu, &p.duv, &p.dvv, &d.normal}) EXPECT_TRUE(all_finite(*v));
-    bool base_finite = all_finite(p.Du) && all_finite(p.Dv) && all_finite(p.Duu) && all_finite(p.Duv) &&
-                       all_finite(p.Dvv);
+    bool base_finite =
+        all_finite(p.Du) && all_finite(p.Dv) && all_finite(p.Duu) && all_finite(p.Duv) && all_finite(p.Dvv);
     EXPECT_EQ(!base_finite, p.overflow);
     if (!base_finite) {  // truly beyond the double range: |d| 2^depth or |dd| 4^depth > DBL_MAX
       double l1 = std::log2(std::max(p.du.norm(), p.dv.norm())) + p.depth;
@@ -161,9 +159,10 @@ TEST_P(EvStability, SweepTowardsTheEv) {
   const double slope = (count * sxy - sx * sy) / (count * sxx - sx * sx);
   EXPECT_NEAR(slope, predicted_slope, 0.05) << "valence " << n << " lambda " << lambda << " mu " << mu;
   RecordProperty("slope", std::to_string(slope));
-  std::printf("valence %2d: lambda %.6f mu %.6f slope measured %+.4f predicted %+.4f, overflowing samples %d, "
-              "normal error at 1e-300 %.2e\n",
-              n, lambda, mu, slope, predicted_slope, overflowing, err.back());
+  std::printf(
+      "valence %2d: lambda %.6f mu %.6f slope measured %+.4f predicted %+.4f, overflowing samples %d, "
+      "normal error at 1e-300 %.2e\n",
+      n, lambda, mu, slope, predicted_slope, overflowing, err.back());
 }
 
 INSTANTIATE_TEST_SUITE_P(Valences, EvStability, ::testing::Values(3, 5, 6, 8, 16, 64));

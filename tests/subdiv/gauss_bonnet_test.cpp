@@ -27,8 +27,9 @@ using subdiv::Vec3;
 namespace {
 
 Mesh unit_cube() {
-  return subdiv::test::make_mesh({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}},
-                                 {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}});
+  return subdiv::test::make_mesh(
+      {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}},
+      {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4}, {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}});
 }
 
 // An n x n grid of unit squares in z = 0 (one piece, one boundary loop).
@@ -180,8 +181,8 @@ TEST(GaussBonnetTermsLong, UnresolvedSharpShapesSayWhy) {
     bool surface_said = false;
     for (unsigned char issue : r.integrals.patch_issue) surface_said = surface_said || issue;
     const double k_error = r.integrals.error[static_cast<int>(Integrand::K)];
-    EXPECT_TRUE(gb_said || surface_said || !(k_error < 1e-9)) << path << ": residual " << r.gauss_bonnet_residual
-                                                              << " with nothing reported";
+    EXPECT_TRUE(gb_said || surface_said || !(k_error < 1e-9))
+        << path << ": residual " << r.gauss_bonnet_residual << " with nothing reported";
     if (gb_said) {
       const std::string& w = r.gauss_bonnet.unconverged[0];
       EXPECT_TRUE(w.find("vertex ") == 0 || w.find("face ") == 0) << w;  // says where

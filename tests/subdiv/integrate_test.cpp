@@ -25,13 +25,13 @@ using subdiv::Vec3;
 namespace {
 
 // x = r q/|q| + centre and its derivatives, for q(u, v) with the given derivatives.
-LimitPoint normalized(const Vec3& q, const Vec3& qu, const Vec3& qv, const Vec3& quu,
-                      const Vec3& quv, const Vec3& qvv, double r, const Vec3& centre) {
+LimitPoint normalized(const Vec3& q, const Vec3& qu, const Vec3& qv, const Vec3& quu, const Vec3& quv, const Vec3& qvv,
+                      double r, const Vec3& centre) {
   const double l = q.norm(), l3 = l * l * l, l5 = l3 * l * l;
   auto d1 = [&](const Vec3& h) { return h / l - q * (OpenMesh::dot(q, h) / l3); };
   auto d2 = [&](const Vec3& h, const Vec3& k) {
-    return -h * (OpenMesh::dot(q, k) / l3) - k * (OpenMesh::dot(q, h) / l3) -
-           q * (OpenMesh::dot(h, k) / l3) + q * (3 * OpenMesh::dot(q, h) * OpenMesh::dot(q, k) / l5);
+    return -h * (OpenMesh::dot(q, k) / l3) - k * (OpenMesh::dot(q, h) / l3) - q * (OpenMesh::dot(h, k) / l3) +
+           q * (3 * OpenMesh::dot(q, h) * OpenMesh::dot(q, k) / l5);
   };
   LimitPoint p;
   p.P = centre + r * q / l;

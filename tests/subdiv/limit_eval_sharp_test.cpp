@@ -25,19 +25,49 @@ namespace {
 
 // OpenSubdiv regression shapes with boundaries, creases, corners, darts, holes or
 // semi-sharp tags (manifold, no hierarchical edits; the val2 shapes trip Bfr 3.5).
-const char* kTaggedShapes[] = {
-    "catmark_edgeonly",        "catmark_edgenone",        "catmark_tent",           "catmark_tent_creases0",
-    "catmark_tent_creases1",   "catmark_chaikin0",        "catmark_chaikin1",       "catmark_chaikin2",
-    "catmark_cube_creases0",   "catmark_cube_creases1",   "catmark_cube_corner0",   "catmark_cube_corner1",
-    "catmark_cube_corner2",    "catmark_cube_corner3",    "catmark_cube_corner4",   "catmark_cubes_infsharp",
-    "catmark_cubes_semisharp", "catmark_dart_edgecorner", "catmark_dart_edgeonly",
-    "catmark_flap",            "catmark_flap2",           "catmark_hole_test1",     "catmark_hole_test2",
-    "catmark_hole_test3",      "catmark_hole_test4",      "catmark_inf_crease0",    "catmark_inf_crease1",
-    "catmark_pyramid_creases0", "catmark_pyramid_creases1", "catmark_pyramid_creases2", "catmark_torus_creases0",
-    "catmark_gregory_test0",   "catmark_gregory_test1",   "catmark_gregory_test2",  "catmark_gregory_test3",
-    "catmark_gregory_test6",   "catmark_gregory_test7",  "catmark_gregory_test8",
-    "catmark_fvar_bound0",     "catmark_fvar_bound1",     "catmark_fvar_bound2",    "catmark_smoothtris0",
-    "catmark_smoothtris1"};
+const char* kTaggedShapes[] = {"catmark_edgeonly",
+                               "catmark_edgenone",
+                               "catmark_tent",
+                               "catmark_tent_creases0",
+                               "catmark_tent_creases1",
+                               "catmark_chaikin0",
+                               "catmark_chaikin1",
+                               "catmark_chaikin2",
+                               "catmark_cube_creases0",
+                               "catmark_cube_creases1",
+                               "catmark_cube_corner0",
+                               "catmark_cube_corner1",
+                               "catmark_cube_corner2",
+                               "catmark_cube_corner3",
+                               "catmark_cube_corner4",
+                               "catmark_cubes_infsharp",
+                               "catmark_cubes_semisharp",
+                               "catmark_dart_edgecorner",
+                               "catmark_dart_edgeonly",
+                               "catmark_flap",
+                               "catmark_flap2",
+                               "catmark_hole_test1",
+                               "catmark_hole_test2",
+                               "catmark_hole_test3",
+                               "catmark_hole_test4",
+                               "catmark_inf_crease0",
+                               "catmark_inf_crease1",
+                               "catmark_pyramid_creases0",
+                               "catmark_pyramid_creases1",
+                               "catmark_pyramid_creases2",
+                               "catmark_torus_creases0",
+                               "catmark_gregory_test0",
+                               "catmark_gregory_test1",
+                               "catmark_gregory_test2",
+                               "catmark_gregory_test3",
+                               "catmark_gregory_test6",
+                               "catmark_gregory_test7",
+                               "catmark_gregory_test8",
+                               "catmark_fvar_bound0",
+                               "catmark_fvar_bound1",
+                               "catmark_fvar_bound2",
+                               "catmark_smoothtris0",
+                               "catmark_smoothtris1"};
 
 double max_finite_sharpness(const Mesh& m) {
   double s = 0;
@@ -53,7 +83,8 @@ bool has_dart(const Mesh& m) {
   for (auto v : m.poly.vertices()) {
     if (m.poly.is_boundary(v)) continue;
     int sharp = 0;
-    for (auto e : m.poly.ve_range(v)) sharp += e.idx() < static_cast<int>(m.edge_sharpness.size()) && m.edge_sharpness[e.idx()] > 0;
+    for (auto e : m.poly.ve_range(v))
+      sharp += e.idx() < static_cast<int>(m.edge_sharpness.size()) && m.edge_sharpness[e.idx()] > 0;
     if (sharp == 1) return true;
   }
   return false;
@@ -145,7 +176,8 @@ TEST(LimitEvalSharp, VertexLimitsAndNormals) {
       for (auto f : pm.vf_range(vh)) ++(ours.face_method(f.idx()) == FaceMethod::Hole ? holes : faces);
       for (auto e : pm.ve_range(vh)) {
         ++valence;
-        sharp += !pm.is_boundary(e) && e.idx() < static_cast<int>(m.edge_sharpness.size()) && m.edge_sharpness[e.idx()] > 0;
+        sharp +=
+            !pm.is_boundary(e) && e.idx() < static_cast<int>(m.edge_sharpness.size()) && m.edge_sharpness[e.idx()] > 0;
       }
       if (faces == 0) continue;
       const bool boundary = pm.is_boundary(vh);
@@ -183,9 +215,10 @@ TEST(LimitEvalSharp, VertexLimitsAndNormals) {
     }
     ++shapes;
   }
-  std::printf("vertex limits vs Far: %d shapes, max |dP| / diag %.2g; %d normals vs Far, max |dn| %.2g; %d irregular-vertex "
-              "normals vs 2^-40 inside, max |dn| %.2g\n",
-              shapes, worst_P, far_normals, worst_far, near_normals, worst_near);
+  std::printf(
+      "vertex limits vs Far: %d shapes, max |dP| / diag %.2g; %d normals vs Far, max |dn| %.2g; %d irregular-vertex "
+      "normals vs 2^-40 inside, max |dn| %.2g\n",
+      shapes, worst_P, far_normals, worst_far, near_normals, worst_near);
   EXPECT_GT(shapes, 20);
   EXPECT_GT(near_normals, 20);
 }
@@ -286,8 +319,9 @@ TEST(LimitEvalSharp, StabilityTowardsIrregularVertices) {
       }
     }
   }
-  std::printf("irregular sharp vertices swept to 1e-300: %d corners, %d points (%d with a folded chart), normal "
-              "at 1e-12 within %.2g of the vertex normal\n",
-              corners, points, degenerate, worst_normal);
+  std::printf(
+      "irregular sharp vertices swept to 1e-300: %d corners, %d points (%d with a folded chart), normal "
+      "at 1e-12 within %.2g of the vertex normal\n",
+      corners, points, degenerate, worst_normal);
   EXPECT_GT(corners, 20);
 }

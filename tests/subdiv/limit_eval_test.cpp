@@ -49,8 +49,18 @@ struct Torus {
 void power_basis(double t, int deriv, double out[4]) {
   static const double M[4][4] = {{1, 4, 1, 0}, {-3, 0, 3, 0}, {3, -6, 3, 0}, {-1, 3, -3, 1}};
   double mono[4] = {1, t, t * t, t * t * t};
-  if (deriv == 1) { mono[0] = 0; mono[1] = 1; mono[2] = 2 * t; mono[3] = 3 * t * t; }
-  if (deriv == 2) { mono[0] = 0; mono[1] = 0; mono[2] = 2; mono[3] = 6 * t; }
+  if (deriv == 1) {
+    mono[0] = 0;
+    mono[1] = 1;
+    mono[2] = 2 * t;
+    mono[3] = 3 * t * t;
+  }
+  if (deriv == 2) {
+    mono[0] = 0;
+    mono[1] = 0;
+    mono[2] = 2;
+    mono[3] = 6 * t;
+  }
   for (int c = 0; c < 4; ++c) {
     out[c] = 0;
     for (int r = 0; r < 4; ++r) out[c] += mono[r] * M[r][c] / 6.0;
@@ -86,9 +96,11 @@ TEST(LimitEval, RegularTorusEqualsDirectBSpline) {
       EXPECT_TRUE(p.exact);
       EXPECT_FALSE(p.at_ev);
       eP = std::max(eP, rel(p.P, direct_bspline(T, fi, fj, u, v, 0, 0)));
-      e1 = std::max({e1, rel(p.Du, direct_bspline(T, fi, fj, u, v, 1, 0)), rel(p.Dv, direct_bspline(T, fi, fj, u, v, 0, 1))});
+      e1 = std::max(
+          {e1, rel(p.Du, direct_bspline(T, fi, fj, u, v, 1, 0)), rel(p.Dv, direct_bspline(T, fi, fj, u, v, 0, 1))});
       e2 = std::max({e2, rel(p.Duu, direct_bspline(T, fi, fj, u, v, 2, 0)),
-                     rel(p.Duv, direct_bspline(T, fi, fj, u, v, 1, 1)), rel(p.Dvv, direct_bspline(T, fi, fj, u, v, 0, 2))});
+                     rel(p.Duv, direct_bspline(T, fi, fj, u, v, 1, 1)),
+                     rel(p.Dvv, direct_bspline(T, fi, fj, u, v, 0, 2))});
       // Local derivatives and depth are consistent with the base ones.
       EXPECT_EQ(p.depth, 0);
     }
@@ -255,7 +267,8 @@ double gaussian_curvature(Vec3 du, Vec3 dv, Vec3 duu, Vec3 duv, Vec3 dvv) {
   const int e = -std::ilogb(std::max(std::abs(du[0]), std::max(std::abs(du[1]), std::abs(du[2]))));
   du = Vec3(std::ldexp(du[0], e), std::ldexp(du[1], e), std::ldexp(du[2], e));
   dv = Vec3(std::ldexp(dv[0], e), std::ldexp(dv[1], e), std::ldexp(dv[2], e));
-  for (Vec3* d : {&duu, &duv, &dvv}) *d = Vec3(std::ldexp((*d)[0], 2 * e), std::ldexp((*d)[1], 2 * e), std::ldexp((*d)[2], 2 * e));
+  for (Vec3* d : {&duu, &duv, &dvv})
+    *d = Vec3(std::ldexp((*d)[0], 2 * e), std::ldexp((*d)[1], 2 * e), std::ldexp((*d)[2], 2 * e));
   const Vec3 n = OpenMesh::cross(du, dv).normalized();
   const double E = OpenMesh::dot(du, du), F = OpenMesh::dot(du, dv), G = OpenMesh::dot(dv, dv);
   const double L = OpenMesh::dot(duu, n), M = OpenMesh::dot(duv, n), N = OpenMesh::dot(dvv, n);

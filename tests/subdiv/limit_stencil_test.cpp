@@ -115,8 +115,8 @@ void compare(const Mesh& m, const std::string& name, Worst& worst, double bound 
       const double scale = mag[c] + (c > 0 ? mag[1] + mag[2] : 1e-3 * diag);
       const double err = (st[c] - ref[c]).norm() / std::max(scale, 1e-300);
       worst.value[c] = std::max(worst.value[c], err);
-      EXPECT_LE(err, bound) << name << " face " << q.face << " (" << q.u << ", " << q.v << ") part " << c
-                            << " method " << static_cast<int>(eval.face_method(q.face));
+      EXPECT_LE(err, bound) << name << " face " << q.face << " (" << q.u << ", " << q.v << ") part " << c << " method "
+                            << static_cast<int>(eval.face_method(q.face));
     }
     ++worst.compared;
   }
@@ -124,8 +124,8 @@ void compare(const Mesh& m, const std::string& name, Worst& worst, double bound 
 
 TEST(LimitStencil, EqualsEvaluatorOnOwnModels) {
   Worst worst;
-  for (const char* name : {"cube.obj", "creased_cube.obj", "genus2.obj", "ngons.obj", "valences.obj",
-                           "torus_grid.obj", "plane_grid.obj", "pyramid.obj", "tetrahedron.obj"})
+  for (const char* name : {"cube.obj", "creased_cube.obj", "genus2.obj", "ngons.obj", "valences.obj", "torus_grid.obj",
+                           "plane_grid.obj", "pyramid.obj", "tetrahedron.obj"})
     compare(read_mesh(test::model(name)), name, worst);
   EXPECT_GT(worst.compared, 300);
 }
@@ -155,9 +155,10 @@ void compare_shared_shapes(bool pole360_only) {
     compare(m, f, worst, pole360 ? 1e-12 : 1e-13);
     ++shapes;
   }
-  std::printf("shapes %d (unreadable %d), points %ld, worst relative P %.2e Du %.2e Dv %.2e Duu %.2e Duv %.2e Dvv %.2e\n",
-              shapes, unreadable, worst.compared, worst.value[0], worst.value[1], worst.value[2], worst.value[3],
-              worst.value[4], worst.value[5]);
+  std::printf(
+      "shapes %d (unreadable %d), points %ld, worst relative P %.2e Du %.2e Dv %.2e Duu %.2e Duv %.2e Dvv %.2e\n",
+      shapes, unreadable, worst.compared, worst.value[0], worst.value[1], worst.value[2], worst.value[3],
+      worst.value[4], worst.value[5]);
   EXPECT_GE(shapes, pole360_only ? 1 : 60);
 }
 

@@ -28,7 +28,8 @@ void for_samples(const LimitEvaluator& e, F f, int n = 4) {
     if (e.face_method(face) == FaceMethod::Hole) continue;
     for (int j = 0; j <= n; ++j)
       for (int i = 0; i <= n; ++i) {
-        const double u = e.face_size(face) == 4 ? double(i) / n : 0.1 + 0.3 * i / n, v = e.face_size(face) == 4 ? double(j) / n : 0.1 + 0.3 * j / n;
+        const double u = e.face_size(face) == 4 ? double(i) / n : 0.1 + 0.3 * i / n,
+                     v = e.face_size(face) == 4 ? double(j) / n : 0.1 + 0.3 * j / n;
         if (e.face_domain_contains(face, u, v)) f(face, u, v);
       }
   }
@@ -77,18 +78,23 @@ TEST(Numbers, Pole360StaysFinite) {
   ASSERT_EQ(max_valence, 360);
   const LimitEvaluator e(m);
   int points = 0;
-  for_samples(e, [&](int f, double u, double v) {
-    const LimitPoint p = e.evaluate(f, u, v);
-    const Differential d = differential(p);
-    ++points;
-    for (int c = 0; c < 3; ++c) ASSERT_TRUE(std::isfinite(p.P[c]) && std::isfinite(d.normal[c])) << f << " " << u << "," << v;
-    EXPECT_NEAR(d.normal.norm(), 1.0, 1e-9) << f << " " << u << "," << v;
-    if (d.undefined_at_ev) {
-      EXPECT_TRUE(p.at_ev);
-      return;
-    }
-    for (double x : {d.K, d.H, d.k1, d.k2}) EXPECT_TRUE(std::isfinite(x) || d.overflow) << f << " " << u << "," << v;
-  }, 2);
+  for_samples(
+      e,
+      [&](int f, double u, double v) {
+        const LimitPoint p = e.evaluate(f, u, v);
+        const Differential d = differential(p);
+        ++points;
+        for (int c = 0; c < 3; ++c)
+          ASSERT_TRUE(std::isfinite(p.P[c]) && std::isfinite(d.normal[c])) << f << " " << u << "," << v;
+        EXPECT_NEAR(d.normal.norm(), 1.0, 1e-9) << f << " " << u << "," << v;
+        if (d.undefined_at_ev) {
+          EXPECT_TRUE(p.at_ev);
+          return;
+        }
+        for (double x : {d.K, d.H, d.k1, d.k2})
+          EXPECT_TRUE(std::isfinite(x) || d.overflow) << f << " " << u << "," << v;
+      },
+      2);
   EXPECT_GT(points, 1000);
   // Every face's first corner, (0, 0) in Bfr's parameterization: the valence-360 pole among them.
   for (int f = 0; f < e.n_faces(); ++f) {

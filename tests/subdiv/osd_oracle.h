@@ -196,7 +196,8 @@ inline FarComparison expect_matches_far(const Mesh& mesh, int K, const std::stri
   EXPECT_EQ(face_mismatch, 0) << label << ": faces whose vertex list differs from Far's";
   EXPECT_EQ(hole_mismatch, 0) << label << ": hole flags differ from Far's";
   const double diag = bbox_diagonal(mesh);
-  for (int v = 0; v < L.n_vertices; ++v) out.max_error = std::max(out.max_error, distance(R.points()[v], lv[K][v]) / diag);
+  for (int v = 0; v < L.n_vertices; ++v)
+    out.max_error = std::max(out.max_error, distance(R.points()[v], lv[K][v]) / diag);
   EXPECT_LE(out.max_error, 1e-12) << label;
   out.vertices = L.n_vertices;
   out.faces = L.n_faces();

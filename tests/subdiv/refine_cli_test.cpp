@@ -13,9 +13,8 @@ class RefineCli : public ::testing::Test {
  protected:
   void SetUp() override {
     if (subdiv_binary().empty()) GTEST_SKIP() << "the subdiv binary is not built";
-    dir_ = std::filesystem::temp_directory_path() /
-           ("subdiv_refine_cli_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = std::filesystem::temp_directory_path() / ("subdiv_refine_cli_" + std::to_string(::getpid()) + "_" +
+                                                     ::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::filesystem::create_directories(dir_);
     Mesh m = cube_mesh();
     set_crease(m, 0, 1, 2.5);

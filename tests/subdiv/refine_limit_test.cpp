@@ -30,7 +30,7 @@ bool stationary_closed_form(const Level& L, const VertexFaces& vf, int v, const 
                             const std::vector<char>& semi) {
   if (!far_limit_exact(L, vf, v) || semi[v]) return false;
   const bool corner = is_sharp(L.vertex_sharp(v));
-  if (!corner && sharp[v] == 1) return false;                            // dart
+  if (!corner && sharp[v] == 1) return false;                              // dart
   if (!corner && sharp[v] == 0 && L.vertex_n_edges[v] == 2) return false;  // valence 2
   return true;
 }
@@ -177,8 +177,10 @@ TEST(RefineLimit, SharedShapesDeeper) {
 TEST(RefineLimit, RealMeshesAndModels) {
   std::vector<std::string> paths;
   if (!shared_dir().empty())
-    for (const char* name : {"spot_control_mesh.obj", "geomview_cube.off", "geomview_mushroom.off", "spot_low_resolution.obj"})
-      if (std::filesystem::exists(shared_dir() + "/models/meshes/" + name)) paths.push_back(shared_dir() + "/models/meshes/" + name);
+    for (const char* name :
+         {"spot_control_mesh.obj", "geomview_cube.off", "geomview_mushroom.off", "spot_low_resolution.obj"})
+      if (std::filesystem::exists(shared_dir() + "/models/meshes/" + name))
+        paths.push_back(shared_dir() + "/models/meshes/" + name);
   const std::string models = source_dir() + "/models";
   if (std::filesystem::is_directory(models))
     for (const auto& e : std::filesystem::directory_iterator(models))

@@ -36,16 +36,16 @@ TEST(RefineOsd, CreasesCornersHoles) {
     const std::string name = method == CreaseMethod::Uniform ? "uniform" : "chaikin";
     Mesh m = cube_mesh();
     m.crease_method = method;
-    set_crease(m, 0, 1, 0.5);   // fractional, decays in the first level
-    set_crease(m, 1, 2, 2.3);   // semi-sharp over three levels
+    set_crease(m, 0, 1, 0.5);  // fractional, decays in the first level
+    set_crease(m, 1, 2, 2.3);  // semi-sharp over three levels
     set_crease(m, 2, 3, 1.7);
     set_crease(m, 4, 5, kInfiniteSharpness);
     set_crease(m, 5, 6, kInfiniteSharpness);  // crease vertex 5 between two infinite edges
     set_crease(m, 6, 7, 3.0);
-    m.vertex_sharpness[7] = 1.5;              // semi-sharp corner
+    m.vertex_sharpness[7] = 1.5;  // semi-sharp corner
     m.vertex_sharpness[3] = kInfiniteSharpness;
     check_levels(m, "cube creases " + name);
-    Mesh d = cube_mesh();                     // a dart: one sharp edge at an interior vertex
+    Mesh d = cube_mesh();  // a dart: one sharp edge at an interior vertex
     d.crease_method = method;
     set_crease(d, 0, 1, kInfiniteSharpness);
     check_levels(d, "cube dart " + name);
@@ -71,7 +71,8 @@ TEST(RefineOsd, SharedOpenSubdivShapes) {
   const auto shapes = shared_shapes(&hedit);
   ASSERT_FALSE(shapes.empty());
   for (const auto& h : hedit)
-    std::cout << "  skipped (hierarchical edits, not supported by Far): " << std::filesystem::path(h).filename() << "\n";
+    std::cout << "  skipped (hierarchical edits, not supported by Far): " << std::filesystem::path(h).filename()
+              << "\n";
   int compared = 0, split = 0;
   for (const auto& path : shapes) {
     const std::string name = std::filesystem::path(path).filename().string();
@@ -97,8 +98,8 @@ TEST(RefineOsd, SharedRealMeshes) {
   SUBDIV_REQUIRE_SHARED();
   const std::string dir = shared_dir() + "/models/meshes";
   int n = 0;
-  for (const char* name : {"spot_control_mesh.obj", "spot_control_mesh.off", "geomview_cube.off", "geomview_mushroom.off",
-                           "spot_low_resolution.obj"}) {
+  for (const char* name : {"spot_control_mesh.obj", "spot_control_mesh.off", "geomview_cube.off",
+                           "geomview_mushroom.off", "spot_low_resolution.obj"}) {
     const std::string path = dir + "/" + name;
     if (!std::filesystem::exists(path)) continue;
     Mesh mesh = read_mesh(path, quiet_read(false));

@@ -115,8 +115,9 @@ double dense_distance(const Mesh& mesh, const LimitEvaluator& eval, const Tessel
       for (int p : by_face[f]) {
         const int o = P.face_offsets[p], m = P.face_size(p);
         for (int k = 1; k + 1 < m; ++k)
-          best = std::min(best, point_triangle_distance(q, point(t, P.face_vertices[o]), point(t, P.face_vertices[o + k]),
-                                                        point(t, P.face_vertices[o + k + 1])));
+          best =
+              std::min(best, point_triangle_distance(q, point(t, P.face_vertices[o]), point(t, P.face_vertices[o + k]),
+                                                     point(t, P.face_vertices[o + k + 1])));
       }
       worst = std::max(worst, best);
     }
@@ -138,9 +139,9 @@ TessellateOptions adaptive(double tol) {
 
 TEST(Tessellate, PointTriangleDistance) {
   const Vec3 a(0, 0, 0), b(2, 0, 0), c(0, 2, 0);
-  EXPECT_DOUBLE_EQ(point_triangle_distance(Vec3(0.5, 0.5, 3), a, b, c), 3.0);     // above the interior
-  EXPECT_DOUBLE_EQ(point_triangle_distance(Vec3(-3, -4, 0), a, b, c), 5.0);       // nearest corner a
-  EXPECT_DOUBLE_EQ(point_triangle_distance(Vec3(1, -2, 0), a, b, c), 2.0);        // nearest edge ab
+  EXPECT_DOUBLE_EQ(point_triangle_distance(Vec3(0.5, 0.5, 3), a, b, c), 3.0);         // above the interior
+  EXPECT_DOUBLE_EQ(point_triangle_distance(Vec3(-3, -4, 0), a, b, c), 5.0);           // nearest corner a
+  EXPECT_DOUBLE_EQ(point_triangle_distance(Vec3(1, -2, 0), a, b, c), 2.0);            // nearest edge ab
   EXPECT_DOUBLE_EQ(point_triangle_distance(Vec3(2, 2, 0), a, b, c), std::sqrt(2.0));  // edge bc
 }
 
@@ -244,7 +245,8 @@ TEST_P(TessellateShared, AdaptiveToleranceDense) {
   for (size_t i = 0; i < t.n_vertices(); ++i) approx += !eval.evaluate(t.face[i], t.u[i], t.v[i]).exact;
   EXPECT_EQ(approx, t.approximate_vertices) << c.path;
   // The reported deviation is the measurement of the output itself.
-  EXPECT_EQ(measure_deviation(t, eval, TessellateOptions{}.measure_samples).distance, t.max_deviation.distance) << c.path;
+  EXPECT_EQ(measure_deviation(t, eval, TessellateOptions{}.measure_samples).distance, t.max_deviation.distance)
+      << c.path;
   std::printf("%s tol %g: %zu triangles, measured %.3g, dense %.3g (of tolerance %.3g)\n", c.path, c.tol,
               t.n_triangles(), t.max_deviation.distance, d, c.tol * t.diagonal);
 }
@@ -275,7 +277,10 @@ size_t best_uniform(const Mesh& mesh, const LimitEvaluator& eval, double tol, in
   int lo = 0, hi = max_n;  // lo fails (0: none tried), hi meets
   while (hi - lo > 1) {
     const int mid = (lo + hi) / 2;
-    if (meets(mid, &tris)) hi = mid, best = tris; else lo = mid;
+    if (meets(mid, &tris))
+      hi = mid, best = tris;
+    else
+      lo = mid;
   }
   return best;
 }

@@ -39,8 +39,7 @@ struct CliRun {
 enum class Stderr { Discard, Merge, Capture };
 
 // Run the shell command CMD, in directory CWD when one is given.
-inline CliRun run_shell(const std::string& cmd, Stderr err = Stderr::Discard,
-                        const std::filesystem::path& cwd = {}) {
+inline CliRun run_shell(const std::string& cmd, Stderr err = Stderr::Discard, const std::filesystem::path& cwd = {}) {
   CliRun r;
   std::string err_file;
   if (err == Stderr::Capture) {
@@ -70,8 +69,7 @@ inline CliRun run_shell(const std::string& cmd, Stderr err = Stderr::Discard,
 }
 
 // Run `subdiv ARGS` (ARGS already quoted for the shell), in directory CWD when one is given.
-inline CliRun run_subdiv(const std::string& args, Stderr err = Stderr::Discard,
-                         const std::filesystem::path& cwd = {}) {
+inline CliRun run_subdiv(const std::string& args, Stderr err = Stderr::Discard, const std::filesystem::path& cwd = {}) {
   return run_shell("'" + subdiv_binary() + "' " + args, err, cwd);
 }
 

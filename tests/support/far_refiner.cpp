@@ -12,16 +12,21 @@ namespace subdiv::test {
 OpenSubdiv::Sdc::Options osd_options(const Mesh& mesh) {
   OpenSubdiv::Sdc::Options o;
   switch (mesh.boundary) {
-    case BoundaryInterpolation::None: o.SetVtxBoundaryInterpolation(OpenSubdiv::Sdc::Options::VTX_BOUNDARY_NONE); break;
-    case BoundaryInterpolation::EdgeOnly: o.SetVtxBoundaryInterpolation(OpenSubdiv::Sdc::Options::VTX_BOUNDARY_EDGE_ONLY); break;
+    case BoundaryInterpolation::None:
+      o.SetVtxBoundaryInterpolation(OpenSubdiv::Sdc::Options::VTX_BOUNDARY_NONE);
+      break;
+    case BoundaryInterpolation::EdgeOnly:
+      o.SetVtxBoundaryInterpolation(OpenSubdiv::Sdc::Options::VTX_BOUNDARY_EDGE_ONLY);
+      break;
     case BoundaryInterpolation::EdgeAndCorner:
       o.SetVtxBoundaryInterpolation(OpenSubdiv::Sdc::Options::VTX_BOUNDARY_EDGE_AND_CORNER);
       break;
   }
   o.SetCreasingMethod(mesh.crease_method == CreaseMethod::Chaikin ? OpenSubdiv::Sdc::Options::CREASE_CHAIKIN
                                                                   : OpenSubdiv::Sdc::Options::CREASE_UNIFORM);
-  o.SetTriangleSubdivision(mesh.triangle_subdivision == TriangleSubdivision::Smooth ? OpenSubdiv::Sdc::Options::TRI_SUB_SMOOTH
-                                                                                    : OpenSubdiv::Sdc::Options::TRI_SUB_CATMARK);
+  o.SetTriangleSubdivision(mesh.triangle_subdivision == TriangleSubdivision::Smooth
+                               ? OpenSubdiv::Sdc::Options::TRI_SUB_SMOOTH
+                               : OpenSubdiv::Sdc::Options::TRI_SUB_CATMARK);
   return o;
 }
 
@@ -32,7 +37,10 @@ std::unique_ptr<OpenSubdiv::Far::TopologyRefiner> far_base_refiner(const Mesh& m
   std::vector<float> crease_w, corner_w;
   for (auto f : m.faces()) {
     int n = 0;
-    for (auto v : m.fv_ccw_range(f)) { verts.push_back(v.idx()); ++n; }
+    for (auto v : m.fv_ccw_range(f)) {
+      verts.push_back(v.idx());
+      ++n;
+    }
     counts.push_back(n);
   }
   for (auto e : m.edges()) {

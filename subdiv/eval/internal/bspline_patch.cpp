@@ -40,7 +40,8 @@ BicubicWeights bicubic_bspline_weights(double u, double v) {
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 __attribute__((target_clones("arch=x86-64-v3", "default")))
 #endif
-PatchValue eval_bspline_patch(const Vec3* cp, double u, double v) {
+PatchValue
+eval_bspline_patch(const Vec3* cp, double u, double v) {
   double bu[4], dbu[4], d2bu[4], bv[4], dbv[4], d2bv[4];
   cubic_bspline_basis(u, bu, dbu, d2bu);
   cubic_bspline_basis(v, bv, dbv, d2bv);

@@ -92,8 +92,8 @@ bool gather_regular_grid(const TopologyView& t, int h0, int grid[16]) {
   if (!regular_ring(t, h0, e, d) || !regular_ring(t, h1, e1, d1) || !regular_ring(t, h2, e2, d2) ||
       !regular_ring(t, h3, e3, d3))
     return false;
-  const int p[16] = {t.from(h0), e[0], d[0], e[1], d[1], e[2], d[2], e[3], d[3],
-                     d1[2], d2[1], e2[2], d2[2], e2[3], d2[3], d3[2]};
+  const int p[16] = {t.from(h0), e[0],  d[0],  e[1],  d[1],  e[2],  d[2],  e[3],
+                     d[3],       d1[2], d2[1], e2[2], d2[2], e2[3], d2[3], d3[2]};
   grid_from_corner_patch(p, grid);
   return true;
 }
@@ -161,7 +161,10 @@ PolygonTopology refine_local_topology(const PolygonTopology& t, WeightRows& weig
   weights.assign(F + E + V, {});
   auto add = [](std::vector<std::pair<int, double>>& row, int v, double w) {
     for (auto& [u, x] : row)
-      if (u == v) { x += w; return; }
+      if (u == v) {
+        x += w;
+        return;
+      }
     row.emplace_back(v, w);
   };
   auto add_face_point = [&](std::vector<std::pair<int, double>>& row, int f, double w) {
@@ -217,7 +220,10 @@ PolygonTopology vertex_ring_faces(const TopologyView& t, int f, std::vector<int>
     do {  // counter-clockwise
       push(g);
       g = t.rotate_ccw(g);
-      if (g < 0) { open = true; break; }
+      if (g < 0) {
+        open = true;
+        break;
+      }
     } while (g != h && ++guard < 100000);
     if (open) {  // clockwise from h as well
       g = h;

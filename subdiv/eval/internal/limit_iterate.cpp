@@ -48,7 +48,6 @@ bool smooth_around_face0(const Level& L, const VertexFaces& vf) {
 
 int subface_udim(int n) { return n < 10 ? 2 + (n > 4) : 1 + static_cast<int>(std::sqrt(float(n - 1))); }
 
-
 // The local neighbourhood being refined: true point i = origin + 2^-scale * P[i].
 struct State {
   Level L;
@@ -87,7 +86,6 @@ int corner_at(double a, double b) {
 }
 
 Vec3 normal_part(const Vec3& d, const Vec3& n) { return OpenMesh::dot(d, n) * n; }
-
 
 }  // namespace
 

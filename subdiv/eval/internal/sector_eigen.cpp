@@ -102,9 +102,8 @@ bool sector_normal(const Level& L, const VertexFaces& vf, const SchemeOptions& o
   return best > 0.9;  // within about 25 degrees of the measured normal
 }
 
-
 CornerKind classify_corner(const Level& L, const VertexFaces& vf, const SchemeOptions& options, int f, int k,
-                          double& lambda, double& mu) {
+                           double& lambda, double& mu) {
   const int v = L.face_verts[L.face_begin(f) + k];
   bool quads = L.face_size(f) == 4;
   for (int j = vf.begin(v); j < vf.end(v); ++j) quads = quads && L.face_size(vf.faces[j]) == 4;

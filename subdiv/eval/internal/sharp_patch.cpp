@@ -29,15 +29,20 @@ CornerInfo corner_info(const Level& L, const VertexFaces& vf, int v) {
       if (L.face_verts[b + i] != v) continue;
       for (int e : {L.face_edges[b + i], L.face_edges[b + (i + m - 1) % m]}) {
         if (std::find(edges, edges + n, e) != edges + n) continue;
-        if (n == 64) { overflow = true; continue; }
+        if (n == 64) {
+          overflow = true;
+          continue;
+        }
         edges[n++] = e;
       }
     }
   }
   for (int i = 0; i < n; ++i) {
     const Sharpness s = L.edge_sharp(edges[i]);
-    if (is_infinite(s)) ++info.n_sharp;
-    else if (s > 0) info.semi = true;
+    if (is_infinite(s))
+      ++info.n_sharp;
+    else if (s > 0)
+      info.semi = true;
   }
   const Sharpness vs = L.vertex_sharp(v);
   if (vs > 0 && !is_infinite(vs)) info.semi = true;

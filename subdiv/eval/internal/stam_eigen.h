@@ -21,8 +21,8 @@ namespace subdiv {
 
 struct StamEigen {
   int valence = 0;
-  int size = 0;                 // 2N + 8
-  Eigen::MatrixXd A;            // the subdivision matrix (size x size)
+  int size = 0;       // 2N + 8
+  Eigen::MatrixXd A;  // the subdivision matrix (size x size)
   // Sub-patch picking: rows k = 1, 2, 3: the 16 control points (4x4 grid order, in the
   // sub-patch's own frame: corner k of the parent quad at its (0,0)) of the level-1 quad at
   // corner k, as weights on the level-0 points (16 x size).

@@ -6,7 +6,6 @@
 
 namespace subdiv::patch {
 
-
 StamPatch make_stam_patch(const StamEigen& E, const std::vector<Vec3>& C0) {
   StamPatch sp;
   sp.E = &E;

@@ -32,7 +32,6 @@ struct Frame {
 };
 constexpr Frame kFrames[4] = {{1, 0, 0, 1, 0, 0}, {0, 1, -1, 0, 1, 0}, {-1, 0, 0, -1, 1, 1}, {0, -1, 1, 0, 0, 1}};
 
-
 inline void to_own(int r, double a, double b, double& s, double& t) {
   const Frame& F = kFrames[r];
   const double da = a - F.cx, db = b - F.cy;
@@ -110,22 +109,18 @@ inline double pow2(int e) {
   return x;
 }
 
-inline Vec3 ldexp3(const Vec3& v, int e) {
-  return Vec3(std::ldexp(v[0], e), std::ldexp(v[1], e), std::ldexp(v[2], e));
-}
-inline bool finite3(const Vec3& v) {
-  return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
-}
+inline Vec3 ldexp3(const Vec3& v, int e) { return Vec3(std::ldexp(v[0], e), std::ldexp(v[1], e), std::ldexp(v[2], e)); }
+inline bool finite3(const Vec3& v) { return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]); }
 
 constexpr int kCachedLevels = 6;  // Stam levels 1..6 kept as B-spline control points
 
 struct StamPatch {
   const StamEigen* E = nullptr;
-  std::vector<Vec3> coef;  // per expansion term
-  std::vector<Vec3> cp;    // [level 1..kCachedLevels][sub-patch 1..3][16]
+  std::vector<Vec3> coef;        // per expansion term
+  std::vector<Vec3> cp;          // [level 1..kCachedLevels][sub-patch 1..3][16]
   std::vector<Vec3> cp_aligned;  // the same grids in the caller's aligned frame (align_cached)
   int aligned_rot = 0;           // the patch frame's rotation relative to that frame
-  double orientation = 1;  // sign making (t_cos, orientation * t_sin) follow du x dv
+  double orientation = 1;        // sign making (t_cos, orientation * t_sin) follow du x dv
 };
 
 // Expansion coefficients and cached control points of a patch (2N+8 points, stam_eigen order).
@@ -209,6 +204,5 @@ inline void fill_limit_point(const Local& L, LimitPoint& p) {
     p.overflow = !std::isfinite(a);
   }
 }
-
 
 }  // namespace subdiv::patch

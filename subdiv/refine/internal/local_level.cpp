@@ -5,7 +5,7 @@
 namespace subdiv {
 
 void crop_level(const Level& L, const VertexFaces& vf, const std::vector<Vec3>& P, int g, int rings, Level& out,
-          std::vector<Vec3>& Q) {
+                std::vector<Vec3>& Q) {
   std::vector<int> faces{g};
   std::unordered_map<int, char> in_set{{g, 1}};
   size_t begin = 0;

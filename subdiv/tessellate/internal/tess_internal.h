@@ -27,7 +27,7 @@ inline UV face_uv(int n, int k, double s, double t) {
 // Base-mesh connectivity, flattened: per face its corners and, per corner k, the edge from
 // corner k to k+1 and whether the face runs along the edge's canonical direction (halfedge 0).
 struct BaseTopology {
-  std::vector<int> offset;       // per face, into verts/edges/fwd (size n_faces + 1)
+  std::vector<int> offset;  // per face, into verts/edges/fwd (size n_faces + 1)
   std::vector<int> verts, edges;
   std::vector<char> fwd;
   std::vector<int> edge_from, edge_to;  // canonical end vertices
@@ -54,8 +54,9 @@ struct EdgeSampleRef {
   int index = -1;
   bool owned = false;
 };
-inline EdgeSampleRef edge_sample(const BaseTopology& T, const std::vector<int>& vertex, const std::vector<int>& edge_offset,
-                                 const std::vector<int>& samples, int f, int k, int p) {
+inline EdgeSampleRef edge_sample(const BaseTopology& T, const std::vector<int>& vertex,
+                                 const std::vector<int>& edge_offset, const std::vector<int>& samples, int f, int k,
+                                 int p) {
   const int n = T.size(f), at = T.offset[f] + (k + n) % n;
   const int e = T.edges[at], S = samples[e];
   const int j = T.fwd[at] ? p : S - p;

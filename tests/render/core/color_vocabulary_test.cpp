@@ -110,7 +110,8 @@ TEST(ColorVocabulary, LegendPixelsAreTheColourMap) {
   EXPECT_EQ(pixel(x, bar.bar_top), color_map_color8(ColorMap::Viridis, 1.0));
   EXPECT_EQ(pixel(x, bar.bar_bottom), color_map_color8(ColorMap::Viridis, 0.0));
   const int mid = (bar.bar_top + bar.bar_bottom + 1) / 2;
-  EXPECT_EQ(pixel(x, mid), color_map_color8(ColorMap::Viridis, double(bar.bar_bottom - mid) / (bar.bar_bottom - bar.bar_top)));
+  EXPECT_EQ(pixel(x, mid),
+            color_map_color8(ColorMap::Viridis, double(bar.bar_bottom - mid) / (bar.bar_bottom - bar.bar_top)));
   ASSERT_EQ(bar.ticks.size(), 5u);
   EXPECT_EQ(bar.ticks.front().first, -2.0);
   EXPECT_EQ(bar.ticks[2].first, 0.0);

@@ -25,8 +25,7 @@ EnvMap make_map(int w, int h) {
   m.width = w, m.height = h;
   m.rgb.assign(size_t(w) * h * 3, 0.0f);
   for (int j = 0; j < h; ++j)
-    for (int i = 0; i < w; ++i)
-      m.set_texel(i, j, smooth_radiance(equirect_texel_direction(w, h, i, j)));
+    for (int i = 0; i < w; ++i) m.set_texel(i, j, smooth_radiance(equirect_texel_direction(w, h, i, j)));
   return m;
 }
 
@@ -78,8 +77,7 @@ TEST(EnvMap, BadFilesThrowNamingTheFile) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find(missing), std::string::npos) << e.what();
   }
-  const std::string corrupt =
-      (std::filesystem::temp_directory_path() / "subdiv_env_map_test_corrupt.hdr").string();
+  const std::string corrupt = (std::filesystem::temp_directory_path() / "subdiv_env_map_test_corrupt.hdr").string();
   {
     std::ofstream f(corrupt, std::ios::binary);
     f << "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 64 +X 128\n" << std::string(40, '\x02');
@@ -94,9 +92,7 @@ TEST(EnvMap, BadFilesThrowNamingTheFile) {
 }
 
 TEST(EnvMap, EquirectConventions) {
-  auto near = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-    return (a - b).norm() < 1e-12;
-  };
+  auto near = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return (a - b).norm() < 1e-12; };
   EXPECT_TRUE(near(equirect_direction(0.5, 0.5), {0, 0, -1}));
   EXPECT_TRUE(near(equirect_direction(0.75, 0.5), {1, 0, 0}));
   EXPECT_TRUE(near(equirect_direction(0.25, 0.5), {-1, 0, 0}));
@@ -137,8 +133,7 @@ TEST(EnvMap, BilinearLookupHitsTexelsAndInterpolates) {
     }
   // Halfway between columns 31 and 0 (the u seam) and between rows 4 and 5.
   const Eigen::Vector3f mid = sample_equirect(m, equirect_direction(1.0, 5.0 / 16));
-  const Eigen::Vector3f ref =
-      0.25f * (m.texel(31, 4) + m.texel(0, 4) + m.texel(31, 5) + m.texel(0, 5));
+  const Eigen::Vector3f ref = 0.25f * (m.texel(31, 4) + m.texel(0, 4) + m.texel(31, 5) + m.texel(0, 5));
   EXPECT_LT((mid - ref).norm(), 1e-5f);
 }
 
@@ -193,17 +188,13 @@ TEST(CubeMap, TexelDirectionsFollowTheGlTable) {
         EXPECT_NEAR(f.t, (j + 0.5) / N, 1e-12);
       }
   // Face centres are the six axes in GL order.
-  const Eigen::Vector3d axes[6] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
-                                   {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
-  for (int face = 0; face < 6; ++face)
-    EXPECT_LT((cube_direction(face, 0.5, 0.5) - axes[face]).norm(), 1e-15);
+  const Eigen::Vector3d axes[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  for (int face = 0; face < 6; ++face) EXPECT_LT((cube_direction(face, 0.5, 0.5) - axes[face]).norm(), 1e-15);
   // Texel (0, 0), the first one uploaded, sits in this cube corner (worked out by hand from
   // the table: s = t = 0 means sc = tc = -1).
-  const Eigen::Vector3d first_corner[6] = {{1, 1, 1},   {-1, 1, -1}, {-1, 1, -1},
-                                           {-1, -1, 1}, {-1, 1, 1},  {1, 1, -1}};
+  const Eigen::Vector3d first_corner[6] = {{1, 1, 1}, {-1, 1, -1}, {-1, 1, -1}, {-1, -1, 1}, {-1, 1, 1}, {1, 1, -1}};
   for (int face = 0; face < 6; ++face) {
-    const double angle =
-        std::acos(cube_texel_direction(face, N, 0, 0).dot(first_corner[face].normalized()));
+    const double angle = std::acos(cube_texel_direction(face, N, 0, 0).dot(first_corner[face].normalized()));
     EXPECT_LT(angle, 1.0 / N) << "face " << face;
   }
 }
@@ -233,8 +224,7 @@ TEST(CubeMap, FacesSampleTheEquirectRadianceInTheirDirection) {
   const int N = 32;
   const CubeMap cube = to_cube_map(m, {N, 1});
   const CubeMap odd = to_cube_map(m, {N + 1, 1});
-  const Eigen::Vector3d axes[6] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
-                                   {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
+  const Eigen::Vector3d axes[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
   for (int face = 0; face < 6; ++face) {
     // Corners and the four texels around the centre; their directions are the GL ones (checked
     // against gl_cube_lookup above and here).
@@ -261,8 +251,7 @@ TEST(CubeMap, DownsampleKeepsTheIntegral) {
     Eigen::Vector3d s = Eigen::Vector3d::Zero();
     for (int f = 0; f < 6; ++f)
       for (int j = 0; j < c.size; ++j)
-        for (int i = 0; i < c.size; ++i)
-          s += cube_texel_solid_angle(c.size, i, j) * c.texel(f, i, j).cast<double>();
+        for (int i = 0; i < c.size; ++i) s += cube_texel_solid_angle(c.size, i, j) * c.texel(f, i, j).cast<double>();
     return s;
   };
   EXPECT_LT((integral(half) - integral(cube)).norm(), 1e-5 * integral(cube).norm());

@@ -16,8 +16,7 @@ Eigen::Vector3d mean_radiance(const CubeMap& c) {
   Eigen::Vector3d s = Eigen::Vector3d::Zero();
   for (int f = 0; f < 6; ++f)
     for (int j = 0; j < c.size; ++j)
-      for (int i = 0; i < c.size; ++i)
-        s += cube_texel_solid_angle(c.size, i, j) * c.texel(f, i, j).cast<double>();
+      for (int i = 0; i < c.size; ++i) s += cube_texel_solid_angle(c.size, i, j) * c.texel(f, i, j).cast<double>();
   return s / (4 * kPi);
 }
 }  // namespace
@@ -140,16 +139,14 @@ TEST(EnvPrefilter, SharedMapChainMatchesDirectConvolution) {
   const Eigen::Vector3d mean0 = mean_radiance(chain.levels[0]);
   for (size_t i = 1; i < chain.levels.size(); ++i) {
     const Eigen::Vector3d mean = mean_radiance(chain.levels[i]);
-    for (int ch = 0; ch < 3; ++ch)
-      EXPECT_NEAR(mean[ch], mean0[ch], 0.005 * mean0[ch]) << "level " << i;
+    for (int ch = 0; ch < 3; ++ch) EXPECT_NEAR(mean[ch], mean0[ch], 0.005 * mean0[ch]) << "level " << i;
   }
 
   std::vector<Eigen::Vector3d> dir, power;
   for (int j = 0; j < m.height; ++j)
     for (int i = 0; i < m.width; ++i) {
       dir.push_back(equirect_texel_direction(m.width, m.height, i, j));
-      power.push_back(equirect_texel_solid_angle(m.width, m.height, j) *
-                      m.texel(i, j).cast<double>());
+      power.push_back(equirect_texel_solid_angle(m.width, m.height, j) * m.texel(i, j).cast<double>());
     }
   for (int level = 2; level < 6; ++level) {
     const CubeMap& c = chain.levels[level];

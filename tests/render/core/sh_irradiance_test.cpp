@@ -34,9 +34,7 @@ EnvMap make_map(int w, int h, F radiance) {
   return m;
 }
 
-double luminance(const Eigen::Vector3d& c) {
-  return 0.2126 * c.x() + 0.7152 * c.y() + 0.0722 * c.z();
-}
+double luminance(const Eigen::Vector3d& c) { return 0.2126 * c.x() + 0.7152 * c.y() + 0.0722 * c.z(); }
 
 // E(n) = sum over texels of max(n.w, 0) L(w) dOmega: no SH involved. Texel directions and
 // L dOmega are tabulated once per map.
@@ -46,8 +44,7 @@ struct BruteForceIrradiance {
     for (int j = 0; j < m.height; ++j)
       for (int i = 0; i < m.width; ++i) {
         dir.push_back(equirect_texel_direction(m.width, m.height, i, j));
-        power.push_back(equirect_texel_solid_angle(m.width, m.height, j) *
-                        m.texel(i, j).cast<double>());
+        power.push_back(equirect_texel_solid_angle(m.width, m.height, j) * m.texel(i, j).cast<double>());
       }
   }
   Eigen::Vector3d operator()(const Eigen::Vector3d& n) const {
@@ -65,8 +62,7 @@ Eigen::Vector3d eval_matrices(const std::vector<float>& p, const Eigen::Vector3d
   const Eigen::Vector4d n4(n.x(), n.y(), n.z(), 1.0);
   Eigen::Vector3d e;
   for (int ch = 0; ch < 3; ++ch)
-    e[ch] =
-        n4.dot(Eigen::Map<const Eigen::Matrix4f>(&p[16 * ch]).cast<double>() * n4);  // column-major
+    e[ch] = n4.dot(Eigen::Map<const Eigen::Matrix4f>(&p[16 * ch]).cast<double>() * n4);  // column-major
   return e;
 }
 Eigen::Vector3d eval_convolved(const std::vector<float>& p, const Eigen::Vector3d& n) {
@@ -114,9 +110,8 @@ TEST(ShIrradiance, ClampedCosineSkyMatchesTheAnalyticResult) {
     return Eigen::Vector3f::Constant(static_cast<float>(std::max(w.y(), 0.0)));
   });
   const ShCoefficients sh = project_sh9(m);
-  const double expected[9] = {
-      std::sqrt(kPi) / 2, 0.488603 * 2 * kPi / 3, 0, 0, 0, 0, -0.315392 * kPi / 4, 0,
-      -0.546274 * kPi / 4};
+  const double expected[9] = {std::sqrt(kPi) / 2, 0.488603 * 2 * kPi / 3, 0, 0, 0, 0, -0.315392 * kPi / 4, 0,
+                              -0.546274 * kPi / 4};
   for (int k = 0; k < 9; ++k) EXPECT_NEAR(sh.c[k].x(), expected[k], 2e-5) << "coefficient " << k;
 
   // Irradiance as a function of the angle g between n and +Y. Exact cosine-cosine integral:
@@ -140,8 +135,7 @@ TEST(ShIrradiance, ClampedCosineSkyMatchesTheAnalyticResult) {
 // E_rotated(R_y(a) n) = E(n). A quarter turn of a 256-wide map is an exact texel shift.
 TEST(ShIrradiance, FollowsTheMapRotation) {
   const EnvMap m = make_map(256, 128, [](const Eigen::Vector3d& w) {
-    return Eigen::Vector3f(float(std::exp(3 * w.x())), float(1 + w.z() * w.y()),
-                           float(w.z() > 0.5 ? 4 : 1));
+    return Eigen::Vector3f(float(std::exp(3 * w.x())), float(1 + w.z() * w.y()), float(w.z() > 0.5 ? 4 : 1));
   });
   const ShCoefficients sh = project_sh9(m), rotated = project_sh9(rotate_about_up(m, kPi / 2));
   double wrong_sign = 0;
@@ -204,8 +198,7 @@ TEST(ShIrradiance, SharedMapsMatchBruteForceIrradiance) {
     const char* name;
     bool bound;
   };
-  const Case cases[] = {
-      {"lebombo_1k.hdr", true}, {"studio_small_03_1k.hdr", false}, {"venice_sunset_1k.hdr", true}};
+  const Case cases[] = {{"lebombo_1k.hdr", true}, {"studio_small_03_1k.hdr", false}, {"venice_sunset_1k.hdr", true}};
   const auto normals = sphere_points(100);
   for (const Case& c : cases) {
     const EnvMap full = load_env_map(subdiv::test::shared_dir() + "/envmaps/" + c.name);
@@ -222,8 +215,8 @@ TEST(ShIrradiance, SharedMapsMatchBruteForceIrradiance) {
       peak = std::max(peak, ref);
     }
     const double mean_rel = sum_rel / normals.size(), rel_to_peak = max_abs / peak;
-    std::printf("[ irradiance ] %-24s pointwise max %7.3f%%  mean %6.3f%%  max/peak %6.3f%%\n",
-                c.name, 100 * max_rel, 100 * mean_rel, 100 * rel_to_peak);
+    std::printf("[ irradiance ] %-24s pointwise max %7.3f%%  mean %6.3f%%  max/peak %6.3f%%\n", c.name, 100 * max_rel,
+                100 * mean_rel, 100 * rel_to_peak);
     if (c.bound) {
       EXPECT_LT(mean_rel, 0.03) << c.name;
       EXPECT_LT(rel_to_peak, 0.03) << c.name;

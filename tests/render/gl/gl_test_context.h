@@ -29,8 +29,8 @@ inline render::HeadlessContext* gl_context(std::string* why = nullptr) {
 
 }  // namespace subdiv::test
 
-#define SUBDIV_REQUIRE_GL()                                                          \
-  do {                                                                               \
-    std::string why_;                                                                \
+#define SUBDIV_REQUIRE_GL()                                                           \
+  do {                                                                                \
+    std::string why_;                                                                 \
     if (!subdiv::test::gl_context(&why_)) GTEST_SKIP() << "no EGL context: " << why_; \
   } while (0)

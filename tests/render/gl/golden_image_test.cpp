@@ -30,7 +30,9 @@ EnvMap gradient_env() {
   m.rgb.resize(size_t(m.width) * m.height * 3);
   for (int j = 0; j < m.height; ++j)
     for (int i = 0; i < m.width; ++i)
-      m.set_texel(i, j, Eigen::Vector3f(0.2f + 1.5f * float(i) / m.width, 1.2f - float(j) / m.height, 0.4f + (i / 8 + j / 8) % 2));
+      m.set_texel(
+          i, j,
+          Eigen::Vector3f(0.2f + 1.5f * float(i) / m.width, 1.2f - float(j) / m.height, 0.4f + (i / 8 + j / 8) % 2));
   return m;
 }
 

@@ -24,15 +24,19 @@ Eigen::Vector3f cube_lookup(const CubeMap& c, const glm::vec3& d) {
   glm::vec3 a = glm::abs(d);
   int face;
   float sc, tc, ma;
-  if (a.x >= a.y && a.x >= a.z) face = d.x > 0 ? 0 : 1, ma = a.x, sc = d.x > 0 ? -d.z : d.z, tc = -d.y;
-  else if (a.y >= a.z) face = d.y > 0 ? 2 : 3, ma = a.y, sc = d.x, tc = d.y > 0 ? d.z : -d.z;
-  else face = d.z > 0 ? 4 : 5, ma = a.z, sc = d.z > 0 ? d.x : -d.x, tc = -d.y;
+  if (a.x >= a.y && a.x >= a.z)
+    face = d.x > 0 ? 0 : 1, ma = a.x, sc = d.x > 0 ? -d.z : d.z, tc = -d.y;
+  else if (a.y >= a.z)
+    face = d.y > 0 ? 2 : 3, ma = a.y, sc = d.x, tc = d.y > 0 ? d.z : -d.z;
+  else
+    face = d.z > 0 ? 4 : 5, ma = a.z, sc = d.z > 0 ? d.x : -d.x, tc = -d.y;
   float s = 0.5f * (sc / ma + 1.0f), t = 0.5f * (tc / ma + 1.0f);
   float x = s * float(c.size) - 0.5f, y = t * float(c.size) - 0.5f;
   int i0 = int(std::floor(x)), j0 = int(std::floor(y));
   float fx = x - float(i0), fy = y - float(j0);
   auto tex = [&](int i, int j) { return c.texel(face, std::clamp(i, 0, c.size - 1), std::clamp(j, 0, c.size - 1)); };
-  return (1 - fy) * ((1 - fx) * tex(i0, j0) + fx * tex(i0 + 1, j0)) + fy * ((1 - fx) * tex(i0, j0 + 1) + fx * tex(i0 + 1, j0 + 1));
+  return (1 - fy) * ((1 - fx) * tex(i0, j0) + fx * tex(i0 + 1, j0)) +
+         fy * ((1 - fx) * tex(i0, j0 + 1) + fx * tex(i0 + 1, j0 + 1));
 }
 
 EnvMap synthetic_env() {
@@ -42,8 +46,9 @@ EnvMap synthetic_env() {
   for (int j = 0; j < m.height; ++j)
     for (int i = 0; i < m.width; ++i) {
       double theta = M_PI * (j + 0.5) / m.height, phi = 2 * M_PI * ((i + 0.5) / m.width - 0.5);
-      m.set_texel(i, j, Eigen::Vector3f(float(1.0 + 0.6 * std::sin(2 * phi) * std::sin(theta)),
-                                        float(0.8 + 0.5 * std::cos(theta)), float(0.5 + 0.4 * std::cos(phi))));
+      m.set_texel(i, j,
+                  Eigen::Vector3f(float(1.0 + 0.6 * std::sin(2 * phi) * std::sin(theta)),
+                                  float(0.8 + 0.5 * std::cos(theta)), float(0.5 + 0.4 * std::cos(phi))));
     }
   return m;
 }
@@ -65,7 +70,9 @@ void check_centre_pixels(const EnvMap& env, float tolerance) {
   s.show_ground = false;
   s.shadows.mode = ShadowMode::None;
   float max_rel = 0.0f;
-  struct View { float az, el, rot; };
+  struct View {
+    float az, el, rot;
+  };
   for (View v : {View{0, 0, 0}, View{70, 20, 0}, View{200, -15, 0}, View{0, 0, 90}, View{130, 30, -45}}) {
     Camera cam = Camera::framed(r.bounds(), v.az, v.el, 1.0f);
     s.env_rotation_deg = v.rot;
@@ -75,9 +82,11 @@ void check_centre_pixels(const EnvMap& env, float tolerance) {
     glm::vec3 to_eye = glm::normalize(cam.eye() - cam.target);
     // Radiance from d after rotating by a came from R_y(-a) d before (env_map.h).
     float a = -glm::radians(v.rot);
-    glm::vec3 d(std::cos(a) * to_eye.x + std::sin(a) * to_eye.z, to_eye.y, -std::sin(a) * to_eye.x + std::cos(a) * to_eye.z);
+    glm::vec3 d(std::cos(a) * to_eye.x + std::sin(a) * to_eye.z, to_eye.y,
+                -std::sin(a) * to_eye.x + std::cos(a) * to_eye.z);
     Eigen::Vector3f ref = cube_lookup(level0, d);
-    for (int c = 0; c < 3; ++c) max_rel = std::max(max_rel, std::abs(px[c] - ref[c]) / std::max(1.0f, std::abs(ref[c])));
+    for (int c = 0; c < 3; ++c)
+      max_rel = std::max(max_rel, std::abs(px[c] - ref[c]) / std::max(1.0f, std::abs(ref[c])));
     for (int c = 0; c < 3; ++c)
       EXPECT_NEAR(px[c], ref[c], tolerance * std::max(1.0f, std::abs(ref[c])))
           << "view az " << v.az << " el " << v.el << " rotation " << v.rot << " channel " << c;

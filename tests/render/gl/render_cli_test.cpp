@@ -31,7 +31,8 @@ double luminance_stddev(const render::Image& img) {
 TEST(RenderCli, WritesPngOfRequestedSize) {
   SUBDIV_REQUIRE_GL();
   std::string dir = test::temp_dir("cli_size"), cube = test::write_test_cube(dir);
-  auto r = test::run_shell(cli() + " render " + cube + " -o " + dir + "/out.png --size 96x64 --level 2 --cage --wire", test::Stderr::Merge);
+  auto r = test::run_shell(cli() + " render " + cube + " -o " + dir + "/out.png --size 96x64 --level 2 --cage --wire",
+                           test::Stderr::Merge);
   ASSERT_EQ(r.status, 0) << r.out;
   render::Image img = render::read_png(dir + "/out.png");
   EXPECT_EQ(img.width, 96);
@@ -45,7 +46,8 @@ TEST(RenderCli, ToleranceAndCurvatureRender) {
   std::string dir = test::temp_dir("cli_tol"), cube = test::write_test_cube(dir);
   for (std::string args : {"--tolerance 0.01", "--tolerance 0.01 --shading curvature:gaussian",
                            "--level 1 --shading curvature:k1 --range -1,2"}) {
-    auto r = test::run_shell(cli() + " render " + cube + " -o " + dir + "/t.png --size 64x64 " + args, test::Stderr::Merge);
+    auto r =
+        test::run_shell(cli() + " render " + cube + " -o " + dir + "/t.png --size 64x64 " + args, test::Stderr::Merge);
     ASSERT_EQ(r.status, 0) << args << ": " << r.out;
     EXPECT_GT(luminance_stddev(render::read_png(dir + "/t.png")), 5.0) << args;
   }
@@ -55,7 +57,8 @@ TEST(RenderCli, ToleranceAndCurvatureRender) {
 TEST(RenderCli, TurntableWritesNumberedFrames) {
   SUBDIV_REQUIRE_GL();
   std::string dir = test::temp_dir("cli_turn"), cube = test::write_test_cube(dir);
-  auto r = test::run_shell(cli() + " render " + cube + " -o " + dir + "/spin.png --size 48x48 --turntable 3", test::Stderr::Merge);
+  auto r = test::run_shell(cli() + " render " + cube + " -o " + dir + "/spin.png --size 48x48 --turntable 3",
+                           test::Stderr::Merge);
   ASSERT_EQ(r.status, 0) << r.out;
   for (int i = 0; i < 3; ++i) EXPECT_TRUE(fs::exists(dir + "/spin_00" + std::to_string(i) + ".png"));
   EXPECT_FALSE(fs::exists(dir + "/spin_003.png"));
@@ -67,11 +70,14 @@ TEST(RenderCli, TurntableWritesNumberedFrames) {
 
 TEST(RenderCli, BadInputGivesOneLineAndNoFile) {
   std::string dir = test::temp_dir("cli_bad"), cube = test::write_test_cube(dir), out = dir + "/out.png";
-  struct Case { std::string args, expect; };
+  struct Case {
+    std::string args, expect;
+  };
   for (const Case& c : {Case{"--size 12", "--size"}, Case{"--shading prt", "not available yet"},
                         Case{"--shading glass", "unknown shading"}, Case{"--shadows soft", "unknown shadow mode"},
-                        Case{"--camera 1,2", "--camera"}, Case{"--tolerance 2", "--tolerance"}, Case{"--tolerance 0.01 --level 2", "excludes"},
-                        Case{"--shading env", "--env"}, Case{"--level -1", "--level"}}) {
+                        Case{"--camera 1,2", "--camera"}, Case{"--tolerance 2", "--tolerance"},
+                        Case{"--tolerance 0.01 --level 2", "excludes"}, Case{"--shading env", "--env"},
+                        Case{"--level -1", "--level"}}) {
     auto r = test::run_shell(cli() + " render " + cube + " -o " + out + " " + c.args, test::Stderr::Merge);
     EXPECT_EQ(r.status, 1) << c.args << ": " << r.out;
     EXPECT_NE(r.out.find(c.expect), std::string::npos) << c.args << ": " << r.out;
@@ -112,18 +118,20 @@ TEST(RenderCli, EveryCurvatureFieldRenders) {
   for (const std::string field : {"mean", "gauss", "k1", "k2", "maxabs", "willmore"}) {
     for (const std::string extra : {"", " --log --map magma"}) {
       const std::string out = dir + "/" + field + ".png";
-      auto r = test::run_shell(cli() + " render " + cube + " -o " + out + " --size 96x96 --level 1 --shading curvature:" +
-                                   field + extra,
-                               test::Stderr::Merge);
+      auto r = test::run_shell(
+          cli() + " render " + cube + " -o " + out + " --size 96x96 --level 1 --shading curvature:" + field + extra,
+          test::Stderr::Merge);
       ASSERT_EQ(r.status, 0) << field << extra << ": " << r.out;
       render::Image img = render::read_png(out);
       EXPECT_GT(luminance_stddev(img), 5.0) << field << extra;
     }
   }
-  auto bad = test::run_shell(cli() + " render " + cube + " -o " + dir + "/x.png --shading curvature:nope", test::Stderr::Merge);
+  auto bad = test::run_shell(cli() + " render " + cube + " -o " + dir + "/x.png --shading curvature:nope",
+                             test::Stderr::Merge);
   EXPECT_EQ(bad.status, 1);
   EXPECT_NE(bad.out.find("mean, gauss, k1, k2, maxabs, willmore"), std::string::npos) << bad.out;
-  auto sheet = test::run_shell(cli() + " sheet " + cube + " -o " + dir + "/sheet.png --tile 48 --field willmore", test::Stderr::Merge);
+  auto sheet = test::run_shell(cli() + " sheet " + cube + " -o " + dir + "/sheet.png --tile 48 --field willmore",
+                               test::Stderr::Merge);
   EXPECT_EQ(sheet.status, 0) << sheet.out;
   fs::remove_all(dir);
 }

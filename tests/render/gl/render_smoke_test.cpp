@@ -75,8 +75,10 @@ TEST(RenderSmoke, EveryShadingModeDrawsTheObject) {
       for (int x = 0; x < img.width; ++x) {
         const auto* p = img.at(x, y);
         double l = (p[0] + p[1] + p[2]) / 3.0;
-        if (mask[size_t(y) * img.width + x]) obj_sum += l, obj_sq += l * l, n_obj += 1;
-        else if (y < 10) bg_sum += l, n_bg += 1;  // top rows: background
+        if (mask[size_t(y) * img.width + x])
+          obj_sum += l, obj_sq += l * l, n_obj += 1;
+        else if (y < 10)
+          bg_sum += l, n_bg += 1;  // top rows: background
       }
     double mean = obj_sum / n_obj, sd = std::sqrt(std::max(0.0, obj_sq / n_obj - mean * mean));
     EXPECT_GT(sd, 8.0) << "shading mode " << int(mode);

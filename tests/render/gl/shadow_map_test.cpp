@@ -48,8 +48,8 @@ Agreement compare_with_rays(const SurfaceMesh& object, ShadowMode mode, int map_
   }
   a.iou = either ? double(both) / double(either) : 1.0;
   a.fraction = a.ground ? double(agree) / double(a.ground) : 0.0;
-  std::printf("shadow map %d, mode %d: %.3f%% of %zu ground pixels agree (%zu shadowed by rays), IoU %.4f\n",
-              map_size, int(mode), 100.0 * a.fraction, a.ground, a.shadowed, a.iou);
+  std::printf("shadow map %d, mode %d: %.3f%% of %zu ground pixels agree (%zu shadowed by rays), IoU %.4f\n", map_size,
+              int(mode), 100.0 * a.fraction, a.ground, a.shadowed, a.iou);
   return a;
 }
 

@@ -96,7 +96,8 @@ TEST(Viewer, ScreenshotIsFullMsaa) {
   EXPECT_EQ(s.refined, 1) << moving.out;  // rendered for the screenshot
   auto still = run_viewer(cube + " --size 128x96 --keys .L --frames 6 --screenshot " + dir + "/still.png");
   ASSERT_EQ(still.status, 0) << still.out;
-  auto one = run_viewer(cube + " --size 128x96 --keys .L --frames 6 --samples 1 --stats --screenshot " + dir + "/one.png");
+  auto one =
+      run_viewer(cube + " --size 128x96 --keys .L --frames 6 --samples 1 --stats --screenshot " + dir + "/one.png");
   ASSERT_EQ(one.status, 0) << one.out;
   ViewerStats o = parse_stats(one.out);  // 1 sample: every render is already final
   EXPECT_EQ(o.interactive, 0) << one.out;
@@ -122,13 +123,15 @@ TEST(Viewer, PlaysTheFramesOfAFairingRun) {
   if (!have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed: the GLFW viewer needs an X server";
   std::string dir = test::temp_dir("viewer_run");
   auto opt = test::run_shell(test::bin_dir() + "/subdiv optimize " + test::model("genus2.obj") +
-                               " --energy willmore=1 --max-iter 4 --allow-unconverged -q -o " + dir + "/out.obj --frames " +
-                               dir + "/frames", test::Stderr::Merge);
+                                 " --energy willmore=1 --max-iter 4 --allow-unconverged -q -o " + dir +
+                                 "/out.obj --frames " + dir + "/frames",
+                             test::Stderr::Merge);
   ASSERT_EQ(opt.status, 0) << opt.out;
   int n = 0;
   for (const auto& e : fs::directory_iterator(dir + "/frames")) n += e.path().extension() == ".obj";
   ASSERT_GE(n, 3);
-  auto r = run_viewer("--frames " + dir + "/frames --size 160x120 --keys kkkjq --stats --screenshot " + dir + "/run.png");
+  auto r =
+      run_viewer("--frames " + dir + "/frames --size 160x120 --keys kkkjq --stats --screenshot " + dir + "/run.png");
   if (r.out.find("no window") != std::string::npos) GTEST_SKIP() << r.out;
   ASSERT_EQ(r.status, 0) << r.out;
   EXPECT_NE(r.out.find("showing frame 3 of " + std::to_string(n)), std::string::npos) << r.out;
