@@ -189,9 +189,9 @@ struct TreeBuild {
     std::vector<int> ids;
     for (int c = 0; c < 4; ++c) {
       if (!gather_corner_patch(T, T.face_offsets[g] + c, ids)) continue;
-      bool ok = true;
-      for (int i : ids) ok = ok && valid[i];
-      if (!ok) continue;
+      bool all_valid = true;
+      for (int i : ids) all_valid = all_valid && valid[i];
+      if (!all_valid) continue;
       const int N = (static_cast<int>(ids.size()) - 8) / 2;
       node.rot = static_cast<std::uint8_t>((node.rot + c) % 4);
       if (N == 4) {
@@ -240,12 +240,12 @@ struct TreeBuild {
     std::vector<char> cvalid(C.n_vertices, 0);
     for (int i = 0; i < C.n_vertices; ++i) {
       if (W[i].empty()) continue;
-      bool ok = true;
+      bool all_valid = true;
       for (auto [j, w] : W[i]) {
-        ok = ok && valid[j];
+        all_valid = all_valid && valid[j];
         Q[i] += w * P[j];
       }
-      cvalid[i] = ok;
+      cvalid[i] = all_valid;
     }
     const int n = T.face_size(g);
     const Node parent = nodes[slot];

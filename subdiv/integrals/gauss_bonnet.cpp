@@ -272,16 +272,16 @@ void wedge_terms(const Topology& t, const std::vector<int>& corners, const std::
   for (int r : roots) {
     Wedge& x = w[r];
     const int v = L.face_verts[r];
-    const double angle = x.sum, error = x.error;
-    out.corner_angles += (n_g[v] == 0 ? 2 * M_PI : M_PI) - angle;
-    out.corner_error += error;
-    if (!(error <= 100 * o.tol) || !std::isfinite(angle)) {
+    const double wedge_angle = x.sum, wedge_error = x.error;
+    out.corner_angles += (n_g[v] == 0 ? 2 * M_PI : M_PI) - wedge_angle;
+    out.corner_error += wedge_error;
+    if (!(wedge_error <= 100 * o.tol) || !std::isfinite(wedge_angle)) {
       out.converged = false;
       char buf[200];
       std::snprintf(buf, sizeof buf,
                     "vertex %d: corner angle %.12g not converged (extrapolations from 2^-20..2^-22 and 2^-23..2^-25 "
                     "differ by %.2g)",
-                    v, angle, error);
+                    v, wedge_angle, wedge_error);
       out.unconverged.push_back(buf);
     }
   }
