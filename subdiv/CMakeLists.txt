@@ -20,6 +20,7 @@ set(SUBDIV_PUBLIC_HEADERS
 set(SUBDIV_PRIVATE_HEADERS
   refine/internal/local_level.h
   eval/internal/bspline_patch.h
+  eval/internal/limit_eval_impl.h
   eval/internal/face_neighborhood.h
   eval/internal/limit_iterate.h
   eval/internal/sector_eigen.h
@@ -31,7 +32,7 @@ set(SUBDIV_PRIVATE_HEADERS
 set(SUBDIV_SOURCES
   refine/topology.cpp refine/refine_level.cpp refine/refine.cpp refine/limit_mask.cpp
   refine/internal/local_level.cpp
-  eval/limit_eval.cpp eval/differential.cpp eval/limit_stencil.cpp
+  eval/limit_eval.cpp eval/limit_eval_build.cpp eval/differential.cpp eval/limit_stencil.cpp
   eval/internal/bspline_patch.cpp eval/internal/face_neighborhood.cpp eval/internal/limit_iterate.cpp
   eval/internal/sector_eigen.cpp eval/internal/sharp_patch.cpp eval/internal/stam_eigen.cpp
   eval/internal/stam_patch.cpp
