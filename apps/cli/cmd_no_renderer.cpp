@@ -9,7 +9,11 @@ namespace {
 
 CommandSetup unavailable(const std::string& name) {
   return [name](CLI::App& sub) -> std::function<int()> {
-    sub.allow_extras();  // whatever options were given: the answer is the same
+    // Whatever was given (mesh, options): the answer is the same. prefix_command keeps every
+    // argument after the command with it, so that none reaches the main parser as unexpected.
+    sub.fallthrough(false);  // (main() lets commands pass what they do not know up; not here)
+    sub.prefix_command();
+    sub.allow_extras();
     return [name] {
       std::cerr << "subdiv " << name
                 << ": this build has no renderer (configured with SUBDIV_BUILD_RENDER=OFF: no OpenGL stack); "

@@ -38,9 +38,12 @@ std::vector<Entry> read_list(const fs::path& path) {
   return out;
 }
 
+// NAME is a command of this build (`render` and `sheet` are listed "not in this build" without
+// the renderer: tests/apps/cli_no_renderer_test.cpp checks what they say then).
 bool have_command(const std::string& name) {
   static const std::string help = test::run_subdiv("--help").out;
-  return help.find("\n  " + name + " ") != std::string::npos;
+  const size_t at = help.find("\n  " + name + " ");
+  return at != std::string::npos && help.substr(at + 1, help.find('\n', at + 1) - at - 1).find("not in this build") == std::string::npos;
 }
 
 // Each command reading a mesh, with options that would otherwise succeed ({in}: the input, {out}: output folder).

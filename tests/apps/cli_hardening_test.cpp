@@ -62,7 +62,7 @@ TEST_F(CliHardening, NumericOptionsStateAndCheckTheirRange) {
   expect_refused("info " + cube + " --max-memory 5", {"--max-memory", "expected a size"});
   const std::string help = test::run_subdiv("refine --help").out;
   EXPECT_NE(help.find("0..64"), std::string::npos) << help;
-  if (test::run_subdiv("--help").out.find("\n  render ") != std::string::npos) {
+  if (SUBDIV_TEST_HAVE_RENDER) {  // built with the renderer (else render says why: cli_no_renderer_test)
     expect_refused("render " + cube + " --exposure -1 -o i.png", {"--exposure", "not in range"});
     expect_refused("render " + cube + " --samples 0 -o i.png", {"--samples"});
   }
