@@ -43,7 +43,8 @@ std::vector<Entry> read_list(const fs::path& path) {
 bool have_command(const std::string& name) {
   static const std::string help = test::run_subdiv("--help").out;
   const size_t at = help.find("\n  " + name + " ");
-  return at != std::string::npos && help.substr(at + 1, help.find('\n', at + 1) - at - 1).find("not in this build") == std::string::npos;
+  return at != std::string::npos &&
+         help.substr(at + 1, help.find('\n', at + 1) - at - 1).find("not in this build") == std::string::npos;
 }
 
 // Each command reading a mesh, with options that would otherwise succeed ({in}: the input, {out}: output folder).
