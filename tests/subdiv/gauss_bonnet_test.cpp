@@ -144,7 +144,8 @@ void print_terms(const std::string& path, const LimitIntegrals& r) {
 // 1e-9 of 2 pi chi(pieces). fvar_project0: a closed crease loop (one-face piece inside, its
 // corners interior angle pi); edgeonly: infinitely sharp boundary corners and semi-sharp ones;
 // edgenone: interpolateboundary none (the boundary faces are holes) with a crease path and a corner.
-// About 2 minutes (4 under the sanitizers): CTest label `long` (ctest -L long).
+// 35 s on a quiet machine (2 minutes on a loaded one, several under the sanitizers): CTest label
+// `long` (ctest -L long), out of CI.
 TEST(GaussBonnetTermsLong, SharpOpenSubdivShapesClose) {
   SUBDIV_REQUIRE_SHARED();
   const std::string dir = subdiv::test::shared_dir() + "/models/opensubdiv/";
@@ -166,7 +167,7 @@ TEST(GaussBonnetTermsLong, SharpOpenSubdivShapesClose) {
 // vertices with several faces between crease edges (inf_crease0/1, creased_cube) neither the
 // face angles nor int K dA converge to 1e-9. Each must say so rather than print a number as if
 // it were right: the terms' own verdict or the surface integrals' is "not converged", with where.
-// About 45 s: CTest label `long`.
+// 13 s on a quiet machine (45 s loaded): CTest label `long`.
 TEST(GaussBonnetTermsLong, UnresolvedSharpShapesSayWhy) {
   std::vector<std::string> paths = {subdiv::test::model("creased_cube.obj")};
   if (!subdiv::test::shared_dir().empty())
