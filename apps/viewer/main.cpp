@@ -292,10 +292,16 @@ struct Viewer {
       ColorScale scale =
           auto_range || !settings.field_scale ? renderer->auto_field_scale(settings.field_log) : *settings.field_scale;
       float lo = float(scale.lo), hi = float(scale.hi);
-      if (ImGui::DragFloatRange2("range", &lo, &hi, 0.01f) && hi > lo && (!scale.log || scale.lin > 0 || lo > 0)) {
-        auto_range = false;
-        scale.lo = lo, scale.hi = hi;
-        if (scale.lin > 0) scale.lin = 1e-3 * std::max(std::abs(scale.lo), std::abs(scale.hi));
+      if (ImGui::DragFloatRange2("range", &lo, &hi, 0.01f)) {
+        ScaleOptions o;  // the dragged range, under the same rules as --range (color_scale.h)
+        o.range = std::make_pair(double(lo), double(hi));
+        o.log = scale.log;
+        o.symmetric = renderer->surface().field_signed;
+        try {
+          scale = make_color_scale({}, o);
+          auto_range = false;
+        } catch (const std::invalid_argument&) {  // an empty range, or a log one not above 0: ignored
+        }
       }
       settings.field_scale = scale;
     }
