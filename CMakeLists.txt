@@ -28,9 +28,10 @@ if(SUBDIV_SANITIZE OR SUBDIV_BUILD_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=address,undefined)
 endif()
-if(SUBDIV_BUILD_FUZZ)
-  add_compile_options(-fsanitize=fuzzer-no-link)
-endif()
+# SUBDIV_BUILD_FUZZ: libFuzzer's coverage hooks (-fsanitize=fuzzer-no-link) go only into the code
+# the fuzzers parse with (fuzz/CMakeLists.txt: mesh I/O, the commands' option parsing), not into
+# the numeric libraries, whose every comparison would otherwise call a hook: the same build
+# runs the sanitizer test suite (scripts/asan_build.sh), at ASan speed rather than 2-3x below it.
 
 # --- third-party (Debian packages; see scripts/deps.txt) ---
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

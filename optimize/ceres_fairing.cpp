@@ -152,10 +152,13 @@ struct TermsCache {
 class GradientFunction : public ceres::FirstOrderFunction {
  public:
   GradientFunction(const FairingEnergy& E, const Penalty& P, const std::vector<Vec3>& X, std::vector<int> free,
-                   TermsCache* cache)
-      : E_(E), P_(P), X_(X), free_(std::move(free)), cache_(cache) {}
+                   TermsCache* cache, const std::atomic<bool>* stop)
+      : E_(E), P_(P), X_(X), free_(std::move(free)), cache_(cache), stop_(stop) {}
   int NumParameters() const override { return 3 * static_cast<int>(free_.size()); }
   bool Evaluate(const double* y, double* cost, double* gradient) const override {
+    // A stop request fails every evaluation at once, so that a line search in progress (many
+    // evaluations, seconds each in a sanitizer build) ends within one evaluation, not one iteration.
+    if (stop_ && stop_->load()) return false;
     scratch_ = X_;
     for (size_t j = 0; j < free_.size(); ++j) scratch_[free_[j]] = Vec3(y[3 * j], y[3 * j + 1], y[3 * j + 2]);
     const bool pen = P_.kept != FairingEnergy::Kept::None;
@@ -182,6 +185,7 @@ class GradientFunction : public ceres::FirstOrderFunction {
   const std::vector<Vec3>& X_;
   std::vector<int> free_;
   TermsCache* cache_;
+  const std::atomic<bool>* stop_;
   mutable std::vector<Vec3> scratch_, g_, gk_;
 };
 
@@ -329,12 +333,17 @@ int polish(ceres::Problem& problem, std::vector<Vec3>& X, const std::vector<int>
 // The result of either Ceres solver: the best accepted iterate, and the monitor's verdict
 // (fold, NaN, interrupt) before Ceres' own.
 template <class Summary>
-void finish(const Monitor& monitor, const Summary& summary, std::vector<Vec3>& X, InnerResult& out) {
+void finish(const Monitor& monitor, const Summary& summary, const FairingOptions& opts, std::vector<Vec3>& X,
+            InnerResult& out) {
   out.iterations = monitor.last_iteration;
   out.report = summary.BriefReport();
   X = monitor.best();
   out.status = monitor.status != FairingStatus::Converged ? monitor.status : status_of(summary.termination_type);
   out.message = !monitor.message.empty() ? monitor.message : summary.message;
+  if (monitor.status == FairingStatus::Converged && opts.stop && opts.stop->load()) {  // stopped mid line search
+    out.status = FairingStatus::Interrupted;
+    out.message = "interrupted after iteration " + std::to_string(out.iterations);
+  }
 }
 
 }  // namespace
@@ -353,7 +362,7 @@ InnerResult solve_inner(const FairingEnergy& E, const std::vector<char>& fixed, 
       for (int i = 0; i < 3; ++i) y[3 * j + i] = X[free[j]][i];
     const std::vector<Vec3> base = X;
     TermsCache cache;
-    ceres::GradientProblem problem(new GradientFunction(E, penalty, base, free, &cache));
+    ceres::GradientProblem problem(new GradientFunction(E, penalty, base, free, &cache, opts.stop));
     Monitor monitor(E, opts, X, y.data(), free, iteration0, outer, t0, history, &cache);
     ceres::GradientProblemSolver::Options o;
     o.line_search_direction_type = opts.solver == Solver::LBFGS ? ceres::LBFGS : ceres::NONLINEAR_CONJUGATE_GRADIENT;
@@ -368,7 +377,7 @@ InnerResult solve_inner(const FairingEnergy& E, const std::vector<char>& fixed, 
     o.callbacks.push_back(&monitor);
     ceres::GradientProblemSolver::Summary summary;
     ceres::Solve(o, problem, y.data(), &summary);
-    finish(monitor, summary, X, out);
+    finish(monitor, summary, opts, X, out);
     return out;
   }
   ceres::Problem::Options po;
@@ -419,7 +428,7 @@ InnerResult solve_inner(const FairingEnergy& E, const std::vector<char>& fixed, 
   o.callbacks.push_back(&monitor);
   ceres::Solver::Summary summary;
   ceres::Solve(o, &problem, &summary);
-  finish(monitor, summary, X, out);
+  finish(monitor, summary, opts, X, out);
   if (out.status == FairingStatus::Converged) {
     const int steps = polish(problem, X, free);
     if (steps > 0) out.report += " + " + std::to_string(steps) + " Gauss-Newton polish step(s)";

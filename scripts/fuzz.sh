@@ -1,27 +1,27 @@
 #!/usr/bin/env bash
-# Build the libFuzzer targets (clang, ASan + UBSan) in build-fuzz/ and run each of them.
+# Build the libFuzzer targets (clang, ASan + UBSan; scripts/asan_build.sh) and run each of them.
 # Usage: scripts/fuzz.sh [SECONDS_PER_TARGET (default 30)] [TARGET...]
 #   FUZZ_RUNS=N      stop each target after N executions (local long runs); with SECONDS > 0
 #                    too, whichever comes first
 #   FUZZ_JOBS=N      parallel fuzzing processes per target (libFuzzer -fork; default 1)
-#   FUZZ_PARALLEL=N  targets fuzzed at the same time (default: the number of cores)
+#   FUZZ_PARALLEL=N  targets fuzzed at the same time (default: all)
+#   FUZZ_BUILD=DIR   build folder (default build-asan/, shared with scripts/sanitize.sh)
+#   FUZZ_CORPUS=DIR  corpus folder (default FUZZ_BUILD/corpus)
 # Each target first replays its regression inputs (fuzz/regressions/<target>/), then fuzzes
 # from a corpus seeded with models/, tests/data/ and fuzz/seeds/<target>/. Any crash, leak,
 # timeout (> 10 s for one input), allocation over 1 GiB or RSS over 2.5 GiB fails the script;
-# the offending input is left in build-fuzz/artifacts/. Figures: docs/ROBUSTNESS.md.
+# the offending input is left in FUZZ_BUILD/artifacts/. Figures: docs/ROBUSTNESS.md.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 seconds="${1:-30}"
 shift || true
 targets=("$@")
 ((${#targets[@]})) || targets=(fuzz_obj fuzz_off fuzz_ply fuzz_hdr fuzz_samples fuzz_cli)
-build="$root/build-fuzz"
-jobs="${JOBS:-$(nproc)}"
-
-cmake -S "$root" -B "$build" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang \
-  -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE=-O2 -DSUBDIV_BUILD_FUZZ=ON \
-  -DSUBDIV_BUILD_TESTS=OFF -DSUBDIV_BUILD_BENCH=OFF -DSUBDIV_BUILD_RENDER=OFF >/dev/null
-cmake --build "$build" -j "$jobs" --target "${targets[@]}"
+# The hardening build (scripts/asan_build.sh: clang, ASan + UBSan, the tests too); FUZZ_BUILD=DIR
+# fuzzes in another folder (e.g. a long local run's own), FUZZ_CORPUS=DIR keeps the corpus there.
+build="${FUZZ_BUILD:-$root/build-asan}"
+ASAN_BUILD="$build" bash "$root/scripts/asan_build.sh" "${targets[@]}"
+corpus_root="${FUZZ_CORPUS:-$build/corpus}"
 
 seed_dirs() {  # the seed folders of target $1
   case "$1" in
@@ -44,7 +44,7 @@ mkdir -p "$build/artifacts"
 # One target: seed its corpus, replay its regression inputs, fuzz. Its output goes to
 # artifacts/<target>.out; a failure is the function's exit status.
 fuzz_one() {
-  local t="$1" bin="$build/fuzz/$1" corpus="$build/corpus/$1"
+  local t="$1" bin="$build/fuzz/$1" corpus="$corpus_root/$1"
   mkdir -p "$corpus"
   for d in $(seed_dirs "$t") "$root/fuzz/seeds/${t#fuzz_}"; do
     [[ -d "$d" ]] && find "$d" -maxdepth 1 -type f -name "$(seed_filter "$t")" -exec cp {} "$corpus/" \;
@@ -72,8 +72,9 @@ fuzz_one() {
   echo "corpus $(ls "$corpus" | wc -l)"
 }
 
-# FUZZ_PARALLEL targets at a time (default: the number of cores; each fuzzer is one process).
-parallel="${FUZZ_PARALLEL:-$(nproc)}"
+# FUZZ_PARALLEL targets at a time (default: all of them, so that CI's wall time is one target's
+# SECONDS whatever the number of cores; each fuzzer is one process and shares the cores).
+parallel="${FUZZ_PARALLEL:-${#targets[@]}}"
 pids=() names=() failed=0
 for t in "${targets[@]}"; do
   while (( $(jobs -rp | wc -l) >= parallel )); do wait -n || failed=1; done

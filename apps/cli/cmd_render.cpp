@@ -2,6 +2,7 @@
 // control mesh at a subdivision level, with the shading, shadows, environment, overlays
 // and camera chosen on the command line; `--turntable N` writes N frames around the model.
 #include "apps/cli/commands.h"
+#include "apps/cli/prt_options.h"
 #include "apps/cli/render_options.h"
 #include "mesh/resource.h"
 #include "render/gl/renderer.h"
@@ -26,6 +27,7 @@ struct RenderArgs {
   int level = 2, turntable = 0, samples = 4, shadow_map = 2048, grid = 0;
   double tolerance = 0.0, exposure = 1.0, light_size = 0.04, light_intensity = 2.5, env_rotation = 0.0;
   bool limit = false, cage = false, wire = false, no_ground = false, linear = false;
+  PrtArgs prt;
 };
 
 // "A,B,..." -> exactly n numbers, else CliError naming the option.
@@ -90,6 +92,10 @@ int run_render(const RenderArgs& a) {
   }
   if ((choice.shading == Shading::Env || choice.shading == Shading::Mirror) && a.env.empty())
     throw CliError("--shading " + a.shading + " needs --env FILE.hdr");
+  const bool prt = choice.shading == Shading::Prt;
+  const PrtSettings prt_settings = prt ? prt_settings_from(a.prt) : PrtSettings{};
+  if (prt && prt_settings.basis != PrtBasis::Lights && a.env.empty())
+    throw CliError("--shading prt with --basis " + a.prt.basis + " needs --env FILE.hdr (or --basis lights:N)");
   std::vector<float> cam = a.camera.empty() ? std::vector<float>{35, 20, 1} : parse_numbers(a.camera, 3, "--camera");
   if (!(cam[2] > 0)) throw CliError("--camera: the distance must be > 0");
   std::vector<float> light = a.light.empty() ? std::vector<float>{-35, 55} : parse_numbers(a.light, 2, "--light");
@@ -125,12 +131,19 @@ int run_render(const RenderArgs& a) {
   so.field = choice.field;
   so.grid = a.grid;
   so.tolerance = a.tolerance;
+  so.exact_limit = prt;  // PRT lights the exact limit tessellation (exact normals)
   SceneGeometry scene = build_scene(in.mesh, so);
+  std::vector<glm::vec3> prt_irradiance;
+  if (prt) {
+    const PrtTransfer transfer = obtain_transfer(scene.surface, prt_settings, a.prt, "render");
+    prt_irradiance = relight_once(transfer, a.prt, in.env, a.env_rotation);
+  }
   Renderer renderer;
   renderer.set_surface(scene.surface);
   renderer.set_cage(scene.cage);
   renderer.set_wire(scene.wire);
   if (!a.env.empty()) renderer.set_environment(in.env);
+  if (prt) renderer.set_vertex_rgb(prt_irradiance);
 
   s.width = width, s.height = height;
   s.samples = a.samples;
@@ -138,7 +151,7 @@ int run_render(const RenderArgs& a) {
   s.shadows.mode = shadow_mode;
   s.shadows.map_size = a.shadow_map;
   s.shadows.light_size = float(a.light_size);
-  s.show_cage = a.cage, s.show_wire = a.wire, s.show_ground = !a.no_ground;
+  s.show_cage = a.cage, s.show_wire = a.wire, s.show_ground = !a.no_ground && !prt;  // PRT: no key light
   s.light_azimuth_deg = light[0], s.light_elevation_deg = light[1];
   s.light_intensity = float(a.light_intensity);
   s.env_rotation_deg = float(a.env_rotation);
@@ -186,7 +199,8 @@ SUBDIV_REGISTER_COMMAND(render, "render", "Render a mesh to PNG headlessly (Open
       ->excludes(level);
   sub.add_flag("--limit", args->limit, "Move the level's vertices to the limit surface");
   sub.add_option("--shading", args->shading,
-                 "phong | curvature[:mean|gauss|k1|k2|maxabs|willmore] | env | mirror | prt");
+                 "phong | curvature[:mean|gauss|k1|k2|maxabs|willmore] | env | mirror | prt (precomputed "
+                 "radiance transfer: see --basis, --transport)");
   sub.add_option("--shadows", args->shadows, "none | hard | pcf | pcss (default pcf)");
   sub.add_option("--shadow-map", args->shadow_map, "Shadow map size in texels, 16..16384 (default 2048)")
       ->check(CLI::Range(16, 16384));
@@ -216,6 +230,8 @@ SUBDIV_REGISTER_COMMAND(render, "render", "Render a mesh to PNG headlessly (Open
   sub.add_option("--samples", args->samples, "MSAA samples, 1..32 (default 4)")->check(CLI::Range(1, 32));
   sub.add_option("--turntable", args->turntable, "Write N frames around the model (and an MP4 with ffmpeg), 1..3600")
       ->check(CLI::Range(1, 3600));
+  sub.add_flag("-q,--quiet", args->prt.quiet, "No progress line");
+  add_prt_options(sub, args->prt, true);
   return [args]() { return run_render(*args); };
 });
 

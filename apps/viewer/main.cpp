@@ -17,6 +17,7 @@
 // for events (glfwWaitEventsTimeout) and only re-presents the kept image (a blit) under a
 // freshly drawn UI panel.
 #include "apps/viewer/frame_player.h"
+#include "apps/viewer/prt_mode.h"
 #include "mesh/mesh_io.h"
 #include "render/core/env_map.h"
 #include "render/gl/gl_context.h"
@@ -46,7 +47,7 @@ namespace {
 using namespace subdiv;
 using namespace subdiv::render;
 
-const char* kShadingNames[] = {"phong", "curvature", "env", "mirror"};
+const char* kShadingNames[] = {"phong", "curvature", "env", "mirror", "prt"};
 const char* kFieldNames[] = {"mean", "gauss", "k1", "k2", "maxabs", "willmore"};  // CurvatureField order
 constexpr int kFieldCount = int(sizeof(kFieldNames) / sizeof(kFieldNames[0]));
 static_assert(kFieldCount == int(sizeof(kCurvatureFields) / sizeof(kCurvatureFields[0])));
@@ -91,8 +92,10 @@ struct Viewer {
   // The last completed frame that rendered the scene (what the panel shows).
   FrameKind scene_kind = FrameKind::None;
   float scene_ms = 0.0f;
-  float frame_ms = 0.0f;               // duration of the last frame (any kind)
-  subdiv::viewer::FramePlayer player;  // iterates of a fairing run (--frames DIR)
+  float frame_ms = 0.0f;                         // duration of the last frame (any kind)
+  subdiv::viewer::FramePlayer player;            // iterates of a fairing run (--frames DIR)
+  std::unique_ptr<subdiv::viewer::PrtMode> prt;  // PRT shading (prt_mode.h)
+  unsigned prt_version = 0;                      // changes with every relit upload
 
   void show_frame() {
     const Mesh& m = player.mesh();
@@ -146,7 +149,8 @@ struct Viewer {
                  camera.azimuth_deg,
                  camera.elevation_deg,
                  camera.distance,
-                 camera.fov_y_deg};
+                 camera.fov_y_deg,
+                 float(prt_version)};
     k.text = s.field_label + '\n' + s.caption;
     return k;
   }
@@ -172,12 +176,14 @@ struct Viewer {
     SceneOptions o;
     o.level = level;
     o.curvature = settings.shading == Shading::Curvature;
+    o.exact_limit = settings.shading == Shading::Prt;  // PRT lights the exact limit (exact normals)
     o.field = field;
     try {
       SceneGeometry g = build_scene(mesh, o);
       renderer->set_surface(g.surface);
       renderer->set_cage(g.cage);
       renderer->set_wire(g.wire);
+      if (prt && o.exact_limit) prt->set_surface(g.surface);
       ++geometry_version;
       settings.field_label = g.field_label;
       if (auto_range && o.curvature) settings.field_scale = renderer->auto_field_scale(settings.field_log);
@@ -213,7 +219,7 @@ struct Viewer {
         settings.shadows.mode = ShadowMode((int(settings.shadows.mode) + 1) % 4);
         break;
       case GLFW_KEY_M: {
-        int n = renderer->has_environment() ? 4 : 2;
+        int n = renderer->has_environment() ? 5 : 2;
         set_shading(Shading((int(settings.shading) + 1) % n));
         break;
       }
@@ -251,10 +257,10 @@ struct Viewer {
   }
 
   void set_shading(Shading s) {
-    bool was_curv = settings.shading == Shading::Curvature;
+    bool was_curv = settings.shading == Shading::Curvature, was_prt = settings.shading == Shading::Prt;
     settings.shading = s;
     settings.tone_map.curve = s == Shading::Curvature ? ToneMapCurve::Linear : ToneMapCurve::Filmic;
-    if (was_curv != (s == Shading::Curvature)) dirty_geometry = true;
+    if (was_curv != (s == Shading::Curvature) || was_prt != (s == Shading::Prt)) dirty_geometry = true;
   }
 
   void panel() {
@@ -281,8 +287,9 @@ struct Viewer {
     ImGui::SameLine();
     ImGui::Checkbox("ground", &settings.show_ground);
     int shading = int(settings.shading);
-    if (ImGui::Combo("shading", &shading, kShadingNames, renderer->has_environment() ? 4 : 2))
+    if (ImGui::Combo("shading", &shading, kShadingNames, renderer->has_environment() ? 5 : 2))
       set_shading(Shading(shading));
+    if (settings.shading == Shading::Prt && prt) prt->panel();
     if (settings.shading == Shading::Curvature) {
       int f = int(field);
       if (ImGui::Combo("field", &f, kFieldNames, kFieldCount)) field = CurvatureField(f), dirty_geometry = true;
@@ -386,7 +393,13 @@ int main(int argc, char** argv) {
   app.add_option("--env", env_path, "Environment map (.hdr)");
   app.add_option("--level", level, "Initial subdivision level, 0..6 as in the panel (default 2)")
       ->check(CLI::Range(0, 6));
-  app.add_option("--shading", shading, "Initial shading (phong, curvature[:FIELD], env, mirror)");
+  app.add_option("--shading", shading, "Initial shading (phong, curvature[:FIELD], env, mirror, prt)");
+  std::string prt_basis = "sh:5", prt_transport = "shadowed";
+  int prt_samples = 1024;
+  app.add_option("--basis", prt_basis, "PRT basis sh:ORDER | haar:TERMS | lights:COUNT (default sh:5)");
+  app.add_option("--transport", prt_transport, "PRT transport unshadowed | shadowed | interreflected");
+  app.add_option("--prt-samples", prt_samples, "PRT directions a vertex integrates, 16..16777216 (default 1024)")
+      ->check(CLI::Range(16, 1 << 24));
   app.add_option("--size", size, "Window size WxH (default 1024x768)");
   app.add_option("--keys", keys, "Scripted keys, one a frame (e.g. \"+wcq\")");
   app.add_option("--frames", frames_arg,
@@ -425,6 +438,16 @@ int main(int argc, char** argv) {
     std::cerr << "subdiv-view: --samples: expected N >= 1, got " << samples << "\n";
     return 1;
   }
+  PrtSettings prt_settings;
+  try {
+    parse_prt_basis(prt_basis, prt_settings);
+    prt_settings.transport = parse_prt_transport(prt_transport);
+    prt_settings.samples = prt_samples;
+    check_prt_settings(prt_settings);
+  } catch (const std::exception& e) {
+    std::cerr << "subdiv-view: --basis/--transport: " << e.what() << "\n";
+    return 1;
+  }
   ShadingChoice choice;
   try {
     choice = parse_shading(shading);
@@ -443,7 +466,14 @@ int main(int argc, char** argv) {
     v.field = choice.field;
     v.screenshot_path = screenshot;
     v.settings.samples = samples;
-    if (!env_path.empty()) renderer.set_environment(load_env_map(env_path));
+    EnvMap env;  // kept: PRT relights from it
+    if (!env_path.empty()) env = load_env_map(env_path), renderer.set_environment(env);
+    v.prt = std::make_unique<subdiv::viewer::PrtMode>(prt_settings, !keys.empty() || frames > 0);
+    v.prt->set_environment(env_path.empty() ? nullptr : &env);
+    if (choice.shading == Shading::Prt && prt_settings.basis != PrtBasis::Lights && !renderer.has_environment()) {
+      std::cerr << "subdiv-view: --shading prt with --basis " << prt_basis << " needs --env FILE.hdr\n";
+      return 1;
+    }
     if ((choice.shading == Shading::Env || choice.shading == Shading::Mirror) && !renderer.has_environment()) {
       std::cerr << "subdiv-view: --shading " << shading << " needs --env FILE.hdr\n";
       return 1;
@@ -537,6 +567,7 @@ int main(int argc, char** argv) {
       SceneKey key;
       if (fw > 0 && fh > 0 && v.have_mesh) {
         v.settings.width = fw, v.settings.height = fh;
+        if (v.settings.shading == Shading::Prt) v.prt_version = v.prt->update(renderer, v.settings);
         key = v.scene_key(fw, fh);
         if (!have_image || key != rendered) {
           // Something changed: a quick one-sample frame (full quality if that is 1 anyway).

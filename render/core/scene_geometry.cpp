@@ -10,7 +10,7 @@ SceneGeometry build_scene(const Mesh& mesh, const SceneOptions& o) {
   SceneGeometry g;
   Polygons cage = to_polygons(mesh);
   g.cage = polygon_edges(cage);
-  if (o.tolerance > 0.0 || o.curvature) {
+  if (o.tolerance > 0.0 || o.curvature || o.exact_limit) {
     // The exact limit surface through subdiv::tessellate: adaptive to the tolerance, or a
     // uniform grid of max(8, 2^level) (or `grid`) samples per face edge for curvature.
     LimitTessOptions lo;

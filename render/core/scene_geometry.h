@@ -20,6 +20,9 @@ struct SceneOptions {
   // > 0: adaptive limit tessellation (subdiv/tessellate/tessellate.h) to this deviation, relative to
   // the control bounding-box diagonal, instead of `level`; normals and curvature exact.
   double tolerance = 0.0;
+  // The exact limit tessellation (positions and normals from the limit evaluator) at
+  // max(8, 2^level) (or `grid`) samples per face edge, without a field: what PRT lights.
+  bool exact_limit = false;
 };
 
 struct SceneGeometry {

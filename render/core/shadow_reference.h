@@ -1,5 +1,5 @@
-// shadow_reference: ray-traced visibility of the directional key light with Embree, the
-// independent reference the shadow-map tests and benchmarks compare against.
+// shadow_reference: ray-traced visibility of the directional key light (Embree, through
+// ray_scene.h), the independent reference the shadow-map tests and benchmarks compare against.
 #pragma once
 
 #include "render/core/surface_mesh.h"

@@ -19,6 +19,7 @@ struct SurfaceMesh {
   std::vector<glm::vec3> positions;
   std::vector<glm::vec3> normals;
   std::vector<float> field;              // empty, or one value per vertex
+  std::vector<glm::vec3> vertex_rgb;     // empty, or linear RGB per vertex (PRT irradiance)
   bool field_signed = true;              // field has both signs (diverging map, symmetric range)
   std::vector<std::uint32_t> triangles;  // 3 indices each
 

@@ -12,8 +12,9 @@ void GpuMesh::release() {
   if (vao_) glDeleteVertexArrays(1, &vao_);
   if (vbo_) glDeleteBuffers(1, &vbo_);
   if (ibo_) glDeleteBuffers(1, &ibo_);
-  vao_ = vbo_ = ibo_ = 0;
-  count_ = 0;
+  if (rgb_vbo_) glDeleteBuffers(1, &rgb_vbo_);
+  vao_ = vbo_ = ibo_ = rgb_vbo_ = 0;
+  count_ = vertices_ = 0;
 }
 
 void GpuMesh::upload(const SurfaceMesh& m) {
@@ -40,8 +41,29 @@ void GpuMesh::upload(const SurfaceMesh& m) {
     glVertexArrayAttribFormat(vao_, a, sizes[a], GL_FLOAT, GL_FALSE, offsets[a] * sizeof(float));
     glVertexArrayAttribBinding(vao_, a, 0);
   }
+  // Per-vertex RGB: its own buffer, rewritten by update_rgb().
+  vertices_ = m.positions.size();
+  glCreateBuffers(1, &rgb_vbo_);
+  glNamedBufferStorage(rgb_vbo_, GLsizeiptr(std::max<size_t>(1, vertices_) * sizeof(glm::vec3)), nullptr,
+                       GL_DYNAMIC_STORAGE_BIT);
+  glVertexArrayVertexBuffer(vao_, 1, rgb_vbo_, 0, sizeof(glm::vec3));
+  glEnableVertexArrayAttrib(vao_, 3);
+  glVertexArrayAttribFormat(vao_, 3, 3, GL_FLOAT, GL_FALSE, 0);
+  glVertexArrayAttribBinding(vao_, 3, 1);
+  update_rgb(m.vertex_rgb);
   count_ = m.triangles.size();
   mode_ = GL_TRIANGLES;
+}
+
+void GpuMesh::update_rgb(const std::vector<glm::vec3>& rgb) {
+  if (!rgb_vbo_ || vertices_ == 0) return;
+  if (rgb.size() >= vertices_) {
+    glNamedBufferSubData(rgb_vbo_, 0, GLsizeiptr(vertices_ * sizeof(glm::vec3)), rgb.data());
+    return;
+  }
+  std::vector<glm::vec3> padded(vertices_, glm::vec3(0.0f));
+  std::copy(rgb.begin(), rgb.end(), padded.begin());
+  glNamedBufferSubData(rgb_vbo_, 0, GLsizeiptr(vertices_ * sizeof(glm::vec3)), padded.data());
 }
 
 void GpuMesh::upload(const LineSet& l) {

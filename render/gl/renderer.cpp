@@ -6,6 +6,7 @@
 #include "render/gl/env_shading.h"
 #include "render/gl/gl_context.h"
 #include "render/gl/overlay.h"
+#include "render/gl/prt_shading.h"
 #include "render/gl/surface_shader.h"
 
 #include <epoxy/gl.h>
@@ -31,15 +32,15 @@ struct Renderer::Targets {
   GLuint probe_fbo = 0, probe_tex = 0, probe_depth = 0;
   // Deferred object shading, single-sample: G-buffer (position + field, normal) and, with
   // MSAA, its own depth and the per-pixel object colour the coverage pass copies.
-  GLuint gbuf_fbo = 0, gbuf_pos = 0, gbuf_normal = 0, gbuf_depth = 0;
+  GLuint gbuf_fbo = 0, gbuf_pos = 0, gbuf_normal = 0, gbuf_rgb = 0, gbuf_depth = 0;
   GLuint object_fbo = 0, object_tex = 0;
   ~Targets() {
     GLuint fbos[] = {msaa_fbo, resolve_fbo, ldr_fbo, probe_fbo, gbuf_fbo, object_fbo};
     GLuint rbs[] = {msaa_color, msaa_depth, probe_depth, gbuf_depth};
-    GLuint texs[] = {resolve_tex, ldr_tex, probe_tex, gbuf_pos, gbuf_normal, object_tex};
+    GLuint texs[] = {resolve_tex, ldr_tex, probe_tex, gbuf_pos, gbuf_normal, gbuf_rgb, object_tex};
     glDeleteFramebuffers(6, fbos);
     glDeleteRenderbuffers(4, rbs);
-    glDeleteTextures(6, texs);
+    glDeleteTextures(7, texs);
   }
 };
 
@@ -69,6 +70,11 @@ void Renderer::set_surface(const SurfaceMesh& surface) {
   closed_ = closed_orientation(surface_);
   ++surface_version_;
   place_ground(bounds_);
+}
+
+void Renderer::set_vertex_rgb(const std::vector<glm::vec3>& rgb) {
+  surface_.vertex_rgb = rgb;
+  surface_gpu_.update_rgb(surface_.vertex_rgb);
 }
 
 void Renderer::place_ground(const Bounds& b) {
@@ -148,6 +154,9 @@ ShadingModule& Renderer::module_for(Shading s) {
     case Shading::Mirror:
       m = std::make_unique<MirrorShading>();
       break;
+    case Shading::Prt:
+      m = std::make_unique<PrtShading>();
+      break;
   }
   return *(modules_[s] = std::move(m));
 }
@@ -211,11 +220,13 @@ void Renderer::ensure_targets(int w, int h, int samples) {
   };
   texture(t.gbuf_pos, GL_RGBA32F);
   texture(t.gbuf_normal, GL_RGBA16F);
+  texture(t.gbuf_rgb, GL_RGBA16F);
   glCreateFramebuffers(1, &t.gbuf_fbo);
   glNamedFramebufferTexture(t.gbuf_fbo, GL_COLOR_ATTACHMENT0, t.gbuf_pos, 0);
   glNamedFramebufferTexture(t.gbuf_fbo, GL_COLOR_ATTACHMENT1, t.gbuf_normal, 0);
-  const GLenum both[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
-  glNamedFramebufferDrawBuffers(t.gbuf_fbo, 2, both);
+  glNamedFramebufferTexture(t.gbuf_fbo, GL_COLOR_ATTACHMENT2, t.gbuf_rgb, 0);
+  const GLenum all3[3] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
+  glNamedFramebufferDrawBuffers(t.gbuf_fbo, 3, all3);
   GLuint depth = t.msaa_depth;  // single-sample: the HDR pass tests against the G-buffer's depth
   if (samples > 1) {
     glCreateRenderbuffers(1, &t.gbuf_depth);
@@ -325,8 +336,11 @@ void Renderer::draw_object(ShaderProgram& surf, const Camera& camera, const Rend
   glBindSampler(3, 0);
   glBindTextureUnit(4, t.gbuf_normal);
   glBindSampler(4, 0);
+  glBindTextureUnit(8, t.gbuf_rgb);
+  glBindSampler(8, 0);
   surf.set("u_gbuf_pos", 3);
   surf.set("u_gbuf_normal", 4);
+  surf.set("u_gbuf_rgb", 8);
   glBindVertexArray(empty_vao_);
   glDrawArrays(GL_TRIANGLES, 0, 3);
   glBindVertexArray(0);

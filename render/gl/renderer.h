@@ -40,7 +40,7 @@ class ShadingModule;
 class Overlay;
 class CurvatureShading;
 
-enum class Shading { Phong, Curvature, Env, Mirror };
+enum class Shading { Phong, Curvature, Env, Mirror, Prt };
 
 struct RenderSettings {
   int width = 512, height = 512;
@@ -91,6 +91,9 @@ class Renderer {
   void set_cage(const LineSet& cage);
   void set_wire(const LineSet& wire);
   void set_environment(const EnvMap& map, const EnvLightingOptions& opts = {});
+  // Per-vertex RGB of the surface (PRT irradiance, Shading::Prt), rewritten without
+  // re-uploading the geometry; a cheap per-frame call.
+  void set_vertex_rgb(const std::vector<glm::vec3>& rgb);
   bool has_environment() const { return env_.loaded(); }
   const EnvLighting& environment() const { return env_; }
 

@@ -21,10 +21,10 @@ ShadingChoice parse_shading(const std::string& text) {
   else if (head == "mirror")
     c.shading = Shading::Mirror;
   else if (head == "prt")
-    throw std::invalid_argument("shading 'prt' is not available yet (precomputed radiance transfer is a later issue)");
+    c.shading = Shading::Prt;
   else
     throw std::invalid_argument("unknown shading '" + text +
-                                "' (phong, curvature[:mean|gauss|k1|k2|maxabs|willmore], env, mirror)");
+                                "' (phong, curvature[:mean|gauss|k1|k2|maxabs|willmore], env, mirror, prt)");
   return c;
 }
 

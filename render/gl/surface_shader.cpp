@@ -11,14 +11,17 @@ std::string surface_vertex_glsl() {
 layout(location = 0) in vec3 a_pos;
 layout(location = 1) in vec3 a_normal;
 layout(location = 2) in float a_field;
+layout(location = 3) in vec3 a_rgb;
 uniform mat4 u_view_proj;
 out vec3 v_pos;
 out vec3 v_normal;
 out float v_field;
+out vec3 v_rgb;
 void main() {
   v_pos = a_pos;
   v_normal = a_normal;
   v_field = a_field;
+  v_rgb = a_rgb;
   gl_Position = u_view_proj * vec4(a_pos, 1.0);
 }
 )";
@@ -28,12 +31,13 @@ static const char* kVaryings = R"(
 in vec3 v_pos;
 in vec3 v_normal;
 in float v_field;
+in vec3 v_rgb;
 )";
 
 static const char* kPrelude = R"(
 out vec4 frag_color;
 
-struct SurfacePoint { vec3 P; vec3 N; vec3 V; float field; vec3 albedo; float roughness; };
+struct SurfacePoint { vec3 P; vec3 N; vec3 V; float field; vec3 albedo; float roughness; vec3 rgb; };
 uniform vec3 u_to_light, u_light_radiance;
 uniform vec3 u_eye;
 uniform vec3 u_albedo;
@@ -68,6 +72,7 @@ void shade_main() {
   s.P = v_pos;
   s.V = normalize(u_eye - v_pos);
   s.field = v_field;
+  s.rgb = v_rgb;
   s.roughness = u_roughness;
   if (u_surface_kind == 1) {
     s.N = vec3(0.0, 1.0, 0.0);
@@ -93,9 +98,11 @@ void main() { shade_main(); }
 static const char* kDeferredGlobals = R"(
 uniform sampler2D u_gbuf_pos;     // world position, field
 uniform sampler2D u_gbuf_normal;  // interpolated normal
+uniform sampler2D u_gbuf_rgb;     // per-vertex RGB, interpolated
 vec3 v_pos;
 vec3 v_normal;
 float v_field;
+vec3 v_rgb;
 )";
 static const char* kDeferredMain = R"(
 void main() {
@@ -104,6 +111,7 @@ void main() {
   v_pos = g.xyz;
   v_field = g.w;
   v_normal = texelFetch(u_gbuf_normal, px, 0).xyz;
+  v_rgb = texelFetch(u_gbuf_rgb, px, 0).rgb;
   shade_main();
 }
 )";
@@ -138,9 +146,11 @@ std::string gbuffer_fragment_glsl() {
   return std::string(kVaryings) + R"(
 layout(location = 0) out vec4 g_pos;
 layout(location = 1) out vec4 g_normal;
+layout(location = 2) out vec4 g_rgb;
 void main() {
   g_pos = vec4(v_pos, v_field);
   g_normal = vec4(v_normal, 0.0);
+  g_rgb = vec4(v_rgb, 0.0);
 }
 )";
 }

@@ -133,8 +133,9 @@ TEST(CliOptimize, SigtermWritesTheBestIterateAndExitsNonZero) {
   const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ASSERT_TRUE(WIFEXITED(status)) << status;
   EXPECT_EQ(WEXITSTATUS(status), 143);
-  // The solve stops at its next iteration and the run ends without the final integrals (20 s
-  // leaves room for the sanitizer build, where an iteration of this cage takes seconds).
+  // The solve stops within one energy evaluation (a line search in progress fails at once) and
+  // the run ends without the final integrals; 20 s leaves room for a loaded sanitizer build,
+  // where one evaluation of this cage takes seconds (the release build stops in well under one).
   EXPECT_LT(waited, 20.0);
   ASSERT_TRUE(fs::exists(out));
   EXPECT_EQ(read_mesh(out).n_faces(), 50u);

@@ -115,7 +115,9 @@ TEST(LimitEvalSharp, TaggedShapesAgainstBfr) {
               "irr L2", "irr L6", "irr L10", "resolved");
   double worst_P = 0, worst_D1 = 0, worst_D2 = 0, worst_resolved = 0;
   int n_regular = 0, n_irregular = 0;
-  for (const char* name : kTaggedShapes) {
+  const auto shapes =  // every 3rd shape in the ASan build
+      test::sanitizer_subset(std::vector<const char*>(std::begin(kTaggedShapes), std::end(kTaggedShapes)), 3);
+  for (const char* name : shapes) {
     SCOPED_TRACE(name);
     const Mesh m = read_mesh(shared_dir() + "/models/opensubdiv/" + name + ".obj");
     LimitEvaluator ours(m);

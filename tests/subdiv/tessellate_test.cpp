@@ -304,6 +304,7 @@ TEST(Tessellate, AdaptiveAgainstBestUniform) {
                              {subdiv::test::model("cube.obj"), 1e-4, 96, 1.5}};
   if (!subdiv::test::shared_dir().empty())
     cases.push_back({subdiv::test::shared_dir() + "/models/meshes/spot_control_mesh.obj", 1e-2, 8, 1.5});
+  if (subdiv::test::sanitized_build()) cases = {cases[0], cases[1]};  // the two cheap ones under ASan
   for (const Case& c : cases) {
     const Mesh mesh = load(c.path);
     const LimitEvaluator eval(mesh);
@@ -387,7 +388,7 @@ TEST(Tessellate, AdaptiveStripsOnOpenCreasedAndHoledShapes) {
                                                                         {"catmark_fvar_bound4", 1e-3},
                                                                         {"catmark_torus_creases0", 1e-3}})
       cases.push_back({subdiv::test::shared_dir() + "/models/opensubdiv/" + name + ".obj", tol});
-  for (const auto& [path, tol] : cases) {
+  for (const auto& [path, tol] : subdiv::test::sanitizer_subset(cases, 3)) {  // every 3rd in the ASan build
     const Mesh mesh = load(path);
     const LimitEvaluator eval(mesh);
     const Tessellation t = tessellate(mesh, eval, adaptive(tol));

@@ -73,11 +73,11 @@ TEST(RenderCli, BadInputGivesOneLineAndNoFile) {
   struct Case {
     std::string args, expect;
   };
-  for (const Case& c : {Case{"--size 12", "--size"}, Case{"--shading prt", "not available yet"},
-                        Case{"--shading glass", "unknown shading"}, Case{"--shadows soft", "unknown shadow mode"},
-                        Case{"--camera 1,2", "--camera"}, Case{"--tolerance 2", "--tolerance"},
-                        Case{"--tolerance 0.01 --level 2", "excludes"}, Case{"--shading env", "--env"},
-                        Case{"--level -1", "--level"}}) {
+  for (const Case& c :
+       {Case{"--size 12", "--size"}, Case{"--shading prt", "needs --env"}, Case{"--shading glass", "unknown shading"},
+        Case{"--shadows soft", "unknown shadow mode"}, Case{"--camera 1,2", "--camera"},
+        Case{"--tolerance 2", "--tolerance"}, Case{"--tolerance 0.01 --level 2", "excludes"},
+        Case{"--shading env", "--env"}, Case{"--level -1", "--level"}}) {
     auto r = test::run_shell(cli() + " render " + cube + " -o " + out + " " + c.args, test::Stderr::Merge);
     EXPECT_EQ(r.status, 1) << c.args << ": " << r.out;
     EXPECT_NE(r.out.find(c.expect), std::string::npos) << c.args << ": " << r.out;

@@ -1,0 +1,60 @@
+// prt_options: what `subdiv prt` and `subdiv render --shading prt` share: the PRT options
+// (basis, transport, sampling, the cache), the drawn mesh PRT lights (the exact limit
+// tessellation at --level, or adaptive to --tolerance) and getting a transfer: read from
+// --transfer (refused when it was computed for another mesh or settings), reused from
+// --cache when its key matches (recomputed and rewritten when not), or computed with a
+// progress bar. No GL here: `prt` builds without the renderer.
+#pragma once
+
+#include "apps/cli/commands.h"
+#include "mesh/mesh.h"
+#include "render/core/env_map.h"
+#include "render/core/surface_mesh.h"
+#include "render/prt/transfer.h"
+
+#include <string>
+
+namespace subdiv::cli {
+
+struct PrtArgs {
+  std::string basis = "sh:5", transport = "shadowed", lights_file, transfer, cache;
+  int samples = 1024, bounces = 2, haar_size = 32, haar_bits = 16;
+  std::uint64_t seed = 1;
+  double albedo = 0.7, haar_threshold = 1e-3;
+  bool quiet = false;
+};
+
+// Adds --basis, --transport, --samples (`prt`; --prt-samples in `render`, whose --samples is
+// MSAA), --seed, --bounces, --albedo, --haar-size, --haar-bits, --haar-threshold, --lights-file
+// and, with `files` (render), --transfer and --cache.
+void add_prt_options(CLI::App& sub, PrtArgs& a, bool files);
+
+// The settings the options describe; CliError naming the option for anything out of range.
+render::PrtSettings prt_settings_from(const PrtArgs& a);
+
+// The surface PRT lights for `mesh`: the exact limit tessellation (exact normals) at
+// max(8, 2^level) samples per face edge, or adaptive to `tolerance` when > 0.
+render::SurfaceMesh prt_surface(const Mesh& mesh, int level, double tolerance);
+
+// Refuses (CliError with the estimate) a precompute that cannot fit in memory.
+void check_prt_memory(size_t n_vertices, const render::PrtSettings& s);
+
+// The transfer for `surface`: from a.transfer, from a.cache (when it matches), or computed
+// (then written to a.cache when set). `what` prefixes the progress line.
+render::PrtTransfer obtain_transfer(const render::SurfaceMesh& surface, const render::PrtSettings& s, const PrtArgs& a,
+                                    const std::string& what);
+
+// Lights basis: each light's RGB intensity (irradiance at normal incidence): from
+// --lights-file where a line gives one, else 4 pi / N white, which lights a surface about as a
+// uniform sky of radiance 1 would (the mean of max(n.l, 0) over the sphere is 1/4).
+std::vector<glm::vec3> prt_light_intensities(const PrtArgs& a, const render::PrtSettings& s);
+
+// Relights `t` once (environment rotated by `env_rotation_deg` about +y, or the lights) and
+// returns the per-vertex irradiance; `env` is ignored by the lights basis.
+std::vector<glm::vec3> relight_once(const render::PrtTransfer& t, const PrtArgs& a, const render::EnvMap& env,
+                                    double env_rotation_deg);
+
+// Prints the transfer's summary lines (vertices, terms, rays, time, storage) to stdout.
+void print_transfer_summary(const render::PrtTransfer& t);
+
+}  // namespace subdiv::cli

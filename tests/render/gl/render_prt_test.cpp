@@ -1,0 +1,113 @@
+// `subdiv render --shading prt`: relit images from the transfer (computed, cached, or read from
+// `subdiv prt`'s file), and the refusals: a transfer of another mesh, a missing map.
+#include "cli_run.h"
+#include "gl_test_context.h"
+#include "render/core/image.h"
+#include "test_paths.h"
+
+#include <gtest/gtest.h>
+#include <stb_image_write.h>
+
+#include <cmath>
+#include <filesystem>
+
+namespace {
+
+using namespace subdiv;
+namespace fs = std::filesystem;
+
+std::string cli() { return test::subdiv_binary(); }
+
+// A sky that is bright towards +x only: objects relit by it are lit on one side.
+std::string write_sky(const std::string& dir) {
+  const int w = 64, h = 32;
+  std::vector<float> rgb(3 * w * h);
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i) {
+      const double th = M_PI * (j + 0.5) / h, ph = 2 * M_PI * ((i + 0.5) / w - 0.5);
+      const double x = std::sin(th) * std::sin(ph);
+      const float v = float(0.05 + 4.0 * std::pow(std::max(0.0, x), 3.0));
+      for (int c = 0; c < 3; ++c) rgb[3 * (j * w + i) + c] = v;
+    }
+  const std::string path = dir + "/sky.hdr";
+  stbi_write_hdr(path.c_str(), w, h, 3, rgb.data());
+  return path;
+}
+
+// Mean luminance of two boxes left and right of the image centre (on the object: a cube's
+// limit surface, framed, fills the middle of the frame).
+std::pair<double, double> halves(const render::Image& img) {
+  auto box = [&](double x0, double x1) {
+    double sum = 0;
+    int n = 0;
+    for (int y = int(0.45 * img.height); y < int(0.55 * img.height); ++y)
+      for (int x = int(x0 * img.width); x < int(x1 * img.width); ++x, ++n) {
+        const unsigned char* p = &img.rgba[4 * (size_t(y) * img.width + x)];
+        sum += 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2];
+      }
+    return sum / n;
+  };
+  return {box(0.30, 0.45), box(0.55, 0.70)};
+}
+
+TEST(RenderPrt, RelitByTheMapAndReusedFromTheCache) {
+  SUBDIV_REQUIRE_GL();
+  const std::string dir = test::temp_dir("render_prt"), sky = write_sky(dir);
+  const std::string base = cli() + " render " + test::model("cube.obj") + " --size 96x96 --level 1 --camera 0,0,1 " +
+                           "--env " + sky + " --shading prt --basis sh:4 --prt-samples 256 -q";
+  auto r = test::run_shell(base + " --cache " + dir + "/c.prt -o " + dir + "/a.png", test::Stderr::Merge);
+  ASSERT_EQ(r.status, 0) << r.out;
+  ASSERT_TRUE(fs::exists(dir + "/c.prt"));
+  // The camera looks down -z with +x to the right: the sky's bright side lights the right side.
+  const auto [left, right] = halves(render::read_png(dir + "/a.png"));
+  EXPECT_GT(right, left + 10) << left << " " << right;
+  // Turning the map half a turn swaps the sides; the cache is reused (same mesh and settings).
+  r = test::run_shell(base + " --cache " + dir + "/c.prt --env-rotation 180 -o " + dir + "/b.png", test::Stderr::Merge);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto [left2, right2] = halves(render::read_png(dir + "/b.png"));
+  EXPECT_GT(left2, right2 + 10) << left2 << " " << right2;
+  fs::remove_all(dir);
+}
+
+TEST(RenderPrt, LightsAndHaarBasesRender) {
+  SUBDIV_REQUIRE_GL();
+  const std::string dir = test::temp_dir("render_prt_bases"), sky = write_sky(dir);
+  const std::string model = test::model("genus2.obj");
+  for (const std::string& basis : {std::string("--basis lights:8"), "--basis haar:50 --haar-size 8 --env " + sky}) {
+    const auto r =
+        test::run_shell(cli() + " render " + model + " --size 64x64 --level 1 --shading prt --prt-samples 384 " +
+                            basis + " -q -o " + dir + "/x.png",
+                        test::Stderr::Merge);
+    ASSERT_EQ(r.status, 0) << basis << "\n" << r.out;
+    const auto [l, rr] = halves(render::read_png(dir + "/x.png"));
+    EXPECT_GT(l + rr, 10.0) << basis;  // lit, not black
+    fs::remove(dir + "/x.png");
+  }
+  fs::remove_all(dir);
+}
+
+TEST(RenderPrt, ForeignTransferAndMissingMapAreRefused) {
+  const std::string dir = test::temp_dir("render_prt_bad"), out = dir + "/out.png";
+  const std::string cube = test::model("cube.obj");
+  ASSERT_EQ(test::run_shell(cli() + " prt " + test::model("tetrahedron.obj") + " --samples 64 -q -o " + dir + "/t.prt")
+                .status,
+            0);
+  struct Case {
+    std::string args, expect;
+  };
+  for (const Case& c : {Case{"--shading prt", "needs --env"},
+                        Case{"--shading prt --basis lights:4 --prt-samples 64 --transfer " + dir + "/t.prt",
+                             "another mesh or other settings"},
+                        Case{"--shading prt --basis lights:4 --transfer " + dir + "/none.prt", "none.prt"},
+                        Case{"--shading prt --basis sh:0 --env x.hdr", "--basis"}}) {
+    const auto r =
+        test::run_shell(cli() + " render " + cube + " --size 16x16 -q -o " + out + " " + c.args, test::Stderr::Merge);
+    EXPECT_EQ(r.status, 1) << c.args << ": " << r.out;
+    EXPECT_NE(r.out.find(c.expect), std::string::npos) << c.args << ": " << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << c.args << ": " << r.out;
+    EXPECT_FALSE(fs::exists(out)) << c.args;
+  }
+  fs::remove_all(dir);
+}
+
+}  // namespace
