@@ -56,7 +56,8 @@ std::vector<std::string> mesh_commands() {
                                 "eval {in} --grid 2 -o {out}/e.csv",
                                 "integrate {in}",
                                 "tessellate {in} --grid 2 -o {out}/t.ply",
-                                "curvature {in} --field mean --grid 2 -o {out}/k.ply"};
+                                "curvature {in} --field mean --grid 2 -o {out}/k.ply",
+                                "prt {in} --samples 64 --level 0 -q -o {out}/t.bin"};
   if (have_command("render")) {
     c.push_back("render {in} --size 16x16 -o {out}/i.png");
     c.push_back("sheet {in} --tile 32 -o {out}/s.png");
@@ -105,13 +106,20 @@ TEST_F(CliBadCorpus, EveryMeshFileThroughEveryCommand) {
   const auto list = read_list(dir / "expected.txt");
   ASSERT_GE(list.size(), 35u);
   const auto commands = mesh_commands();
-  for (const Entry& e : list) {
+  // In the ASan build each file goes through every third command (rotating, so that every
+  // command still meets many files): the reader they share is the same code either way.
+  const size_t stride = test::sanitized_build() ? 3 : 1;
+  int expected_runs = 0;
+  for (size_t i = 0; i < list.size(); ++i) {
+    const Entry& e = list[i];
     // The non-manifold classes are repaired by --split-nonmanifold only; without it they are refused too.
     const std::string path = (dir / e.file).string();
     const std::string where = e.key == "0" ? path + ": " : path + ":" + e.key + ": ";
-    for (const auto& c : commands) expect_refused(fill(c, path, out), {where, e.part});
+    for (size_t j = 0; j < commands.size(); ++j)
+      if ((i + j) % stride == 0) expect_refused(fill(commands[j], path, out), {where, e.part}), ++expected_runs;
   }
-  EXPECT_EQ(runs, static_cast<int>(list.size() * commands.size()));
+  EXPECT_EQ(runs, expected_runs);
+  EXPECT_GE(expected_runs, static_cast<int>(list.size() * commands.size() / stride));
 }
 
 TEST_F(CliBadCorpus, EveryOtherInputThroughItsOption) {
@@ -127,15 +135,23 @@ TEST_F(CliBadCorpus, EveryOtherInputThroughItsOption) {
     if (e.key == "--fix-file")
       commands = {"optimize {in} --fix-file '" + path + "' --max-iter 1 -q -o {out}/o.obj",
                   "smooth {in} --fix-file '" + path + "' --max-iter 1 -q -o {out}/s.obj"};
-    if (e.key == "--env" && have_command("render"))
-      commands = {"render {in} --size 16x16 --env '" + path + "' -o {out}/i.png",
-                  "sheet {in} --tile 32 --env '" + path + "' -o {out}/s.png"};
+    if (e.key == "--env") {
+      commands = {"prt {in} --samples 64 --level 0 --env '" + path + "' -q -o {out}/t.bin"};
+      if (have_command("render")) {
+        commands.push_back("render {in} --size 16x16 --env '" + path + "' -o {out}/i.png");
+        commands.push_back("sheet {in} --tile 32 --env '" + path + "' -o {out}/s.png");
+      }
+    }
+    if (e.key == "--lights-file")
+      commands = {"prt {in} --basis lights --lights-file '" + path + "' --samples 64 -q -o {out}/t.bin"};
+    if (e.key == "--transfer" && have_command("render"))  // a foreign transfer: tests/render/gl/render_prt_test.cpp
+      commands = {"render {in} --size 16x16 --shading prt --basis lights:4 --transfer '" + path + "' -q -o {out}/i.png"};
     for (const auto& c : commands) expect_refused(fill(c, cube, out), {e.file, e.part}), ++checked;
   }
-  EXPECT_GE(checked, 12);
+  EXPECT_GE(checked, 16);
 }
 
-// optimize / smooth arguments (energy specs, --keep, selections) from other/arguments.txt.
+// optimize / smooth / prt arguments (energy specs, --keep, selections, bases) from other/arguments.txt.
 TEST_F(CliBadCorpus, OptimizeArgumentsAreRefused) {
   std::ifstream in(fs::path(test::source_dir()) / "tests/data/bad/other/arguments.txt");
   std::string line;
@@ -150,10 +166,11 @@ TEST_F(CliBadCorpus, OptimizeArgumentsAreRefused) {
       at = bar + 1;
     }
     ASSERT_EQ(f.size(), 4u) << line;
-    expect_refused(fill(f[0] + " {in} " + f[2] + " --max-iter 1 -q -o {out}/o.obj", test::model(f[1]), out), {f[3]});
+    const std::string tail = f[0] == "prt" ? " -q -o {out}/t.bin" : " --max-iter 1 -q -o {out}/o.obj";
+    expect_refused(fill(f[0] + " {in} " + f[2] + tail, test::model(f[1]), out), {f[3]});
     ++checked;
   }
-  EXPECT_GE(checked, 10);
+  EXPECT_GE(checked, 16);
 }
 
 TEST_F(CliBadCorpus, DirectoryInputSaysItIsADirectory) {

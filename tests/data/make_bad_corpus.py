@@ -95,8 +95,19 @@ add_other("fix_bad_line.txt", "0, 1\n# corners\n2 x7\n", "--fix-file", "fix_bad_
 add_other("fix_out_of_range.txt", "0\n99\n", "--fix-file", "fix_out_of_range.txt:2:")
 add_other("fix_empty.txt", "# no index\n\n", "--fix-file", "no vertex index in the file")
 
-# optimize / smooth arguments that must be refused (other/arguments.txt: COMMAND|MODEL|ARGS|MESSAGE-PART,
-# MODEL a file of models/, the command run as `subdiv COMMAND MODEL ARGS -o OUT`).
+# PRT: transfer files read by `render --transfer` and lights files read by --lights-file.
+add_other("prt_text.bin", "this is not a transfer\n", "--transfer", "not a PRT transfer file")
+add_other("prt_version.bin", b"SUBDIVPRT" + (99).to_bytes(4, "little") + bytes(16), "--transfer",
+          "format version 99, this build reads version 1")
+add_other("prt_truncated.bin", b"SUBDIVPRT" + (1).to_bytes(4, "little") + bytes(40), "--transfer",
+          "corrupted or truncated PRT transfer file")
+add_other("lights_bad_line.txt", "# two lights\n0 1 0\n1 0 zero\n", "--lights-file", "lights_bad_line.txt:3:")
+add_other("lights_zero.txt", "0 0 0\n", "--lights-file", "lights_zero.txt:1: the direction is zero")
+add_other("lights_empty.txt", "# none\n", "--lights-file", "no lights in the file")
+
+# optimize / smooth / prt arguments that must be refused (other/arguments.txt:
+# COMMAND|MODEL|ARGS|MESSAGE-PART, MODEL a file of models/, the command run as
+# `subdiv COMMAND MODEL ARGS -q -o OUT`).
 arguments = [
     "optimize|cube.obj|--energy willmore=abc|--energy willmore=abc: weight of 'willmore' is not a finite number",
     "optimize|cube.obj|--energy nosuch=1|unknown energy 'nosuch'",
@@ -109,6 +120,12 @@ arguments = [
     "optimize|cube.obj|--fix all|every vertex is fixed: nothing to optimise",
     "smooth|cube.obj|--strength 0|--strength",
     "smooth|cube.obj|--fix 0-99|out of range",
+    "prt|cube.obj|--basis sh:1|--basis",
+    "prt|cube.obj|--basis spline:3|expected sh:ORDER",
+    "prt|cube.obj|--basis haar:500 --haar-size 4|has only 96 terms",
+    "prt|cube.obj|--transport soft|--transport",
+    "prt|cube.obj|--samples 8|--samples",
+    "prt|cube.obj|--albedo 1.5|--albedo",
 ]
 
 os.makedirs(OTHER, exist_ok=True)

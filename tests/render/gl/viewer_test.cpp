@@ -141,3 +141,23 @@ TEST(Viewer, PlaysTheFramesOfAFairingRun) {
   EXPECT_NE(bad.out.find("not a folder"), std::string::npos) << bad.out;
   fs::remove_all(dir);
 }
+
+// PRT in the viewer: the precompute runs (synchronously in scripted runs) and the relit surface
+// shows; the lights basis needs no map. A light turned by 'e' (environment rotation) does not
+// apply to lights, so the picture stays; the image is lit, not black.
+TEST(Viewer, PrtShadingRelightsTheSurface) {
+  if (!have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed: the GLFW viewer needs an X server";
+  std::string dir = test::temp_dir("viewer_prt"), cube = test::write_test_cube(dir);
+  auto r = run_viewer(cube + " --size 96x96 --shading prt --basis lights:6 --prt-samples 128 --frames 3 --screenshot " +
+                      dir + "/prt.png");
+  if (r.out.find("no window") != std::string::npos) GTEST_SKIP() << r.out;
+  ASSERT_EQ(r.status, 0) << r.out;
+  const render::Image img = render::read_png(dir + "/prt.png");
+  const unsigned char* c = &img.rgba[4 * (size_t(img.height / 2) * img.width + img.width / 2)];
+  EXPECT_GT(int(c[0]) + c[1] + c[2], 60) << "centre pixel " << int(c[0]) << "," << int(c[1]) << "," << int(c[2]);
+  // A non-lights basis without a map is refused with one line.
+  auto bad = run_viewer(cube + " --size 96x96 --shading prt --basis sh:3 --frames 1");
+  EXPECT_EQ(bad.status, 1) << bad.out;
+  EXPECT_NE(bad.out.find("needs --env"), std::string::npos) << bad.out;
+  fs::remove_all(dir);
+}
