@@ -25,7 +25,14 @@ option(SUBDIV_BUILD_RENDER "Build the OpenGL renderer, render CLI and viewer" ON
 option(SUBDIV_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(SUBDIV_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (clang; implies the sanitizers)" OFF)
 if(SUBDIV_SANITIZE OR SUBDIV_BUILD_FUZZ)
-  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+  # Line tables only: enough for symbolised sanitizer reports, much cheaper to compile than -g.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    set(SUBDIV_SANITIZER_DEBUG -gline-tables-only)
+  else()
+    set(SUBDIV_SANITIZER_DEBUG -g1)
+  endif()
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+                      ${SUBDIV_SANITIZER_DEBUG})
   add_link_options(-fsanitize=address,undefined)
 endif()
 # SUBDIV_BUILD_FUZZ: libFuzzer's coverage hooks (-fsanitize=fuzzer-no-link) go only into the code
@@ -61,6 +68,16 @@ target_compile_definitions(openmesh_core INTERFACE _USE_MATH_DEFINES)
 set(SUBDIV_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Shared read-only models and env maps")
 
 # --- libraries, one per folder, one-way deps: mesh <- subdiv <- optimize; render uses mesh+subdiv ---
+# One precompiled header for each library (OpenMesh through mesh/mesh.h, Eigen's core, the
+# standard library): they are parsed by nearly every source file, and CI builds twice.
+option(SUBDIV_LIB_PCH "Precompiled headers for the libraries (faster builds)" ON)
+function(subdiv_library_pch target)
+  if(SUBDIV_LIB_PCH)
+    target_precompile_headers(${target} PRIVATE <mesh/mesh.h> <Eigen/Core> <algorithm> <cmath> <memory> <string>
+                              <vector>)
+  endif()
+endfunction()
+
 add_subdirectory(mesh)
 add_subdirectory(subdiv)
 add_subdirectory(optimize)

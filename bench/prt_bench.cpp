@@ -13,7 +13,7 @@
 #include "render/core/env_map.h"
 #include "render/core/ray_scene.h"
 #include "render/core/scene_geometry.h"
-#include "render/prt/haar_cube.h"
+#include "render/prt/sparse_transfer.h"
 #include "render/prt/prt_directions.h"
 #include "render/prt/relight.h"
 #include "render/prt/transfer.h"

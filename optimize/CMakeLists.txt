@@ -17,3 +17,4 @@ add_library(optimize STATIC
   ${OPTIMIZE_PUBLIC_HEADERS} ${OPTIMIZE_PRIVATE_HEADERS})
 target_include_directories(optimize PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(optimize PUBLIC subdiv PRIVATE Ceres::ceres)
+subdiv_library_pch(optimize)

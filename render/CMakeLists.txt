@@ -38,11 +38,11 @@ target_compile_definitions(render_core PUBLIC GLM_FORCE_RADIANS)
 # render_prt (prt/): precomputed radiance transfer without GL: SH and Haar bases, the Embree
 # precompute, the transfer cache and the CPU relighting (docs/PRT.md). Always built.
 set(RENDER_PRT_HEADERS
-  prt/haar_cube.h prt/prt_directions.h prt/prt_settings.h prt/relight.h prt/sh_basis.h prt/transfer.h
-  prt/transfer_file.h)
+  prt/haar_cube.h prt/prt_directions.h prt/prt_settings.h prt/relight.h prt/sh_basis.h prt/sparse_transfer.h
+  prt/transfer.h prt/transfer_file.h)
 set(RENDER_PRT_SOURCES
-  prt/haar_cube.cpp prt/prt_directions.cpp prt/prt_settings.cpp prt/relight.cpp prt/sh_basis.cpp prt/transfer.cpp
-  prt/transfer_file.cpp)
+  prt/haar_cube.cpp prt/prt_directions.cpp prt/prt_settings.cpp prt/relight.cpp prt/sh_basis.cpp
+  prt/sparse_transfer.cpp prt/transfer.cpp prt/transfer_file.cpp)
 add_library(render_prt STATIC ${RENDER_PRT_SOURCES} ${RENDER_PRT_HEADERS})
 target_link_libraries(render_prt PUBLIC render_core)
 
@@ -63,4 +63,9 @@ if(SUBDIV_BUILD_RENDER)
   add_library(render STATIC ${RENDER_GL_SOURCES} ${RENDER_GL_HEADERS})
   target_link_libraries(render PUBLIC render_core render_prt PkgConfig::EPOXY PkgConfig::EGL PkgConfig::GLFW3
                         PkgConfig::IMGUI)
+endif()
+subdiv_library_pch(render_core)
+subdiv_library_pch(render_prt)
+if(SUBDIV_BUILD_RENDER)
+  subdiv_library_pch(render)
 endif()

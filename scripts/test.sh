@@ -3,7 +3,7 @@
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 bash "$root/scripts/install_deps.sh"
-bash "$root/scripts/build.sh" -DSUBDIV_STRICT=ON
+bash "$root/scripts/build.sh" -DSUBDIV_STRICT=ON -DSUBDIV_BUILD_BENCH=OFF
 cd "$root/build"
 # Labels (docs/ARCHITECTURE.md): unit and gl run here; `ctest -L long` runs the long suites.
 ctest --output-on-failure -j "${JOBS:-$(nproc)}" --timeout 600 -LE long

@@ -43,3 +43,4 @@ set(SUBDIV_SOURCES
 add_library(subdiv STATIC ${SUBDIV_SOURCES} ${SUBDIV_PUBLIC_HEADERS} ${SUBDIV_PRIVATE_HEADERS})
 target_include_directories(subdiv PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(subdiv PUBLIC mesh Eigen3::Eigen TBB::tbb Threads::Threads)
+subdiv_library_pch(subdiv)

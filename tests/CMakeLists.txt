@@ -12,12 +12,16 @@ find_package(GTest REQUIRED)
 # Each part's tests share one precompiled header (GoogleTest, the Mesh with OpenMesh, the standard
 # library): its first test builds it, the others reuse it (same libraries, so the same flags).
 option(SUBDIV_TEST_PCH "Precompiled header for the tests (faster builds)" ON)
+# The test drivers are compiled at -O1 whatever the build type: they are half of the build's
+# files and their own loops are light; the libraries they test keep the build type's flags.
+set(SUBDIV_TEST_OPT_FLAGS "-O1" CACHE STRING "Optimisation flags of the test drivers")
 function(subdiv_add_tests part label libs)
   file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/*_test.cpp)
   set(pch_owner "")
   foreach(src ${TEST_SOURCES})
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
+    target_compile_options(${name} PRIVATE ${SUBDIV_TEST_OPT_FLAGS})
     if(SUBDIV_TEST_PCH)
       if(pch_owner)
         target_precompile_headers(${name} REUSE_FROM ${pch_owner})

@@ -31,10 +31,11 @@ void ProgressBar::update(size_t done, size_t total, const std::string& rate_text
   const int full = static_cast<int>(frac * kWidth);
   for (int i = 0; i < kWidth; ++i) bar[i] = i < full ? '#' : ' ';
   bar[kWidth] = '\0';
-  char eta[32] = "";
+  char eta[32] = "", rate[48] = "";
   if (frac > 0.01 && frac < 1.0) std::snprintf(eta, sizeof eta, ", ETA %.0f s", elapsed * (1.0 - frac) / frac);
-  std::fprintf(stderr, "\r%s: [%s] %3.0f%% %zu/%zu %s%s%s%s\033[K", label_.c_str(), bar, 100.0 * frac, done, total,
-               unit_.c_str(), rate_text.empty() ? "" : ", ", rate_text.c_str(), eta);
+  if (elapsed > 0.05) std::snprintf(rate, sizeof rate, ", %.3g %s/s", double(done) / elapsed, unit_.c_str());
+  std::fprintf(stderr, "\r%s: [%s] %3.0f%% %zu/%zu %s%s%s%s%s\033[K", label_.c_str(), bar, 100.0 * frac, done, total,
+               unit_.c_str(), rate, rate_text.empty() ? "" : ", ", rate_text.c_str(), eta);
   std::fflush(stderr);
   drawn_ = true;
 }

@@ -1,5 +1,5 @@
 // progress_bar: one self-rewriting line on stderr for long work ("prt: [#####     ] 48%
-// 1200/2500 vertices, 3.1 Mrays/s, ETA 12 s"), shown only when stderr is a terminal and the
+// 1200/2500 vertices, 850 vertices/s, ETA 12 s"), shown only when stderr is a terminal and the
 // command was not asked to be quiet; thread-safe (the PRT precompute reports from a thread of
 // its own).
 #pragma once

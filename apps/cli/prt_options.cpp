@@ -153,7 +153,7 @@ render::PrtTransfer obtain_transfer(const render::SurfaceMesh& surface, const re
     }
   }
   check_prt_memory(surface.positions.size(), s);
-  ProgressBar bar(what, "vertex passes", !a.quiet && ProgressBar::stderr_is_terminal());
+  ProgressBar bar(what, "vertices", !a.quiet && ProgressBar::stderr_is_terminal());
   render::PrtRunOptions run;
   run.progress = [&](size_t done, size_t total) { bar.update(done, total); };
   render::PrtTransfer t = render::compute_transfer(surface, s, run);

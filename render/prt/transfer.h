@@ -19,7 +19,7 @@
 #pragma once
 
 #include "render/core/surface_mesh.h"
-#include "render/prt/haar_cube.h"
+#include "render/prt/sparse_transfer.h"
 #include "render/prt/prt_settings.h"
 
 #include <atomic>

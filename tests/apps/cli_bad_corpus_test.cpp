@@ -145,7 +145,8 @@ TEST_F(CliBadCorpus, EveryOtherInputThroughItsOption) {
     if (e.key == "--lights-file")
       commands = {"prt {in} --basis lights --lights-file '" + path + "' --samples 64 -q -o {out}/t.bin"};
     if (e.key == "--transfer" && have_command("render"))  // a foreign transfer: tests/render/gl/render_prt_test.cpp
-      commands = {"render {in} --size 16x16 --shading prt --basis lights:4 --transfer '" + path + "' -q -o {out}/i.png"};
+      commands = {"render {in} --size 16x16 --shading prt --basis lights:4 --transfer '" + path +
+                  "' -q -o {out}/i.png"};
     for (const auto& c : commands) expect_refused(fill(c, cube, out), {e.file, e.part}), ++checked;
   }
   EXPECT_GE(checked, 16);

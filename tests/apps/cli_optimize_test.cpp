@@ -28,6 +28,9 @@ fs::path fresh_dir(const std::string& name) {
 }
 
 TEST(CliOptimize, WillmoreWithVolumeKeptWritesMeshReportGradientAndFrames) {
+  SUBDIV_SKIP_UNDER_SANITIZERS(
+      "a Willmore solve with the volume kept; the CLI's files are written instrumented by "
+      "SmoothPresetKeepsTheBoundaryAndLowersThinPlate");
   const fs::path d = fresh_dir("run");
   const std::string out = (d / "out.obj").string();
   const auto r = test::run_subdiv("optimize " + test::model("genus2.obj") +
@@ -119,14 +122,19 @@ TEST(CliOptimize, BadSpecsNameTheOptionAndWriteNothing) {
 }
 
 TEST(CliOptimize, SigtermWritesTheBestIterateAndExitsNonZero) {
-  const fs::path d = fresh_dir("signal");
+  const fs::path d = fresh_dir("signal"), frames = fresh_dir("signal_frames");
   const std::string out = (d / "out.obj").string();
-  // A long run (Spot-sized work from our genus-2 cage at a high order), stopped after a second.
-  const pid_t pid = test::spawn_subdiv({"optimize", test::model("genus2.obj"), "--energy", "thinplate=1", "--order",
-                                        "8", "--max-iter", "100000", "--tol", "1e-300", "-q", "-o", out},
-                                       d);
+  // A long run (Spot-sized work from our genus-2 cage at a high order), stopped once the solver
+  // runs: its first iterate frame is the sign (the setup before it takes seconds in the
+  // sanitizer build, well under one in the release build).
+  const pid_t pid =
+      test::spawn_subdiv({"optimize", test::model("genus2.obj"), "--energy", "thinplate=1", "--order", "8",
+                          "--max-iter", "100000", "--tol", "1e-300", "-q", "--frames", frames.string(), "-o", out},
+                         d);
   ASSERT_GT(pid, 0);
-  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+  for (int i = 0; i < 1200 && fs::is_empty(frames); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  ASSERT_FALSE(fs::is_empty(frames)) << "no iterate after 120 s";
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
   kill(pid, SIGTERM);
   const auto t0 = std::chrono::steady_clock::now();
   const int status = test::wait_exit(pid);
@@ -142,6 +150,7 @@ TEST(CliOptimize, SigtermWritesTheBestIterateAndExitsNonZero) {
   for (const auto& e : fs::directory_iterator(d))  // nothing but the output
     EXPECT_EQ(e.path().filename(), "out.obj");
   fs::remove_all(d);
+  fs::remove_all(frames);
 }
 
 }  // namespace

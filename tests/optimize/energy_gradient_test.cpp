@@ -160,11 +160,13 @@ TEST(FairingEnergy, GradientEqualsCentralDifferencesOnRandomCages) {
   Mesh creased = read_mesh(test::model("creased_cube.obj"));
   std::fill(creased.vertex_sharpness.begin(), creased.vertex_sharpness.end(), 0.0);
   check_energy_gradient(creased, w, 3, "creased cube without corners (iterated faces)");
-  check_energy_gradient(make_torus(6, 4, 2, 0.7), w, 4, "torus");
+  if (!test::sanitized_build()) check_energy_gradient(make_torus(6, 4, 2, 0.7), w, 4, "torus");  // regular: as above
 }
 
 // The fixed quadrature agrees with subdiv::integrate (the rings around EVs included).
 TEST(FairingQuadrature, EnergiesAgreeWithIntegrate) {
+  SUBDIV_SKIP_UNDER_SANITIZERS(
+      "a quadrature sweep against integrate; both run instrumented in the other fairing and integral tests");
   for (const Mesh& m : {make_box_grid(3), read_mesh(test::model("genus2.obj")), make_torus(8, 5, 2, 0.6)}) {
     QuadratureOptions qo;
     qo.order = 8;

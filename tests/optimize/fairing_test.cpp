@@ -110,6 +110,7 @@ TEST(Fairing, CatenoidBetweenTwoFixedRings) {
 }
 
 TEST(Fairing, CatenoidBeyondTheCriticalHeightReportsThePinchingNeck) {
+  SUBDIV_SKIP_UNDER_SANITIZERS("a long solve to a fold; CatenoidBetweenTwoFixedRings runs the same code instrumented");
   const int around = 16, along = 8;
   const Mesh m = make_tube(around, along, 1.0, 0.85);  // h / r = 0.85 > 0.6627
   std::vector<char> fixed(m.n_vertices(), 0);
@@ -123,6 +124,9 @@ TEST(Fairing, CatenoidBeyondTheCriticalHeightReportsThePinchingNeck) {
 }
 
 TEST(Fairing, WillmoreSphereFromACubeCage) {
+  SUBDIV_SKIP_UNDER_SANITIZERS(
+      "a long Willmore solve; the energy and solver run instrumented in AreaMinimisationFlattensALiftedPlane and the "
+      "gradient tests");
   const Mesh m = make_box_grid(4);  // 96 faces, 8 EVs of valence 3
   FairingOptions o = options(0, 1);
   o.keep = Keep::Volume;
@@ -164,6 +168,7 @@ TEST(Fairing, AreaWithVolumeKeptByAugmentedLagrangian) {
 }
 
 TEST(Fairing, WillmoreTorusBecomesTheCliffordTorus) {
+  SUBDIV_SKIP_UNDER_SANITIZERS("a long Willmore solve on a torus (as WillmoreSphereFromACubeCage)");
   const Mesh m = make_torus(24, 12, 3, 1);  // R / r = 3
   const FairingResult R = fair(m, std::vector<char>(m.n_vertices(), 0), options(0, 1));
   ASSERT_EQ(R.status, FairingStatus::Converged) << R.message;
@@ -186,6 +191,7 @@ TEST(Fairing, WillmoreTorusBecomesTheCliffordTorus) {
 }
 
 TEST(Fairing, FixedVerticesAreBitIdenticalAndTagsSurvive) {
+  SUBDIV_SKIP_UNDER_SANITIZERS("a long solve; fixed vertices are also checked by CatenoidBetweenTwoFixedRings");
   // Creases (semi-sharp and infinite) and a semi-sharp corner; no infinitely sharp cone
   // corner, where int k^2 dA diverges.
   Mesh m = read_mesh(test::model("creased_cube.obj"));

@@ -250,6 +250,8 @@ TEST(GaussBonnet, RepoModels) {
 // int |K| dA (well above 1 here: tol 1e-9 estimates the int K error at 1.3e-8), so the 1e-9
 // target needs tol ~ 1e-11: residual about 7e-11 with 3.1 M points (about 1.5 s on 2 cores).
 TEST(GaussBonnet, Spot) {
+  SUBDIV_SKIP_UNDER_SANITIZERS(
+      "integrals over Spot to 1e-10; the same integrator runs instrumented in GaussBonnet.RepoModels");
   SUBDIV_REQUIRE_SHARED();
   gauss_bonnet(subdiv::test::shared_dir() + "/models/meshes/spot_control_mesh.obj", 2, 1e-11, 1e-9);
 }

@@ -110,6 +110,9 @@ double diagonal(const Mesh& m) {
 }  // namespace
 
 TEST(LimitEvalSharp, TaggedShapesAgainstBfr) {
+  SUBDIV_SKIP_UNDER_SANITIZERS(
+      "OpenSubdiv Bfr at levels 2, 6 and 10 on every tagged shape; our evaluator's paths run instrumented in "
+      "VertexLimitsAndNormals and DyadicPointsEqualFarLimit");
   SUBDIV_REQUIRE_SHARED();
   std::printf("%-26s %6s %6s %9s %9s %9s | %9s %9s %9s %9s\n", "shape", "faces", "iter", "reg P", "reg D1", "reg D2",
               "irr L2", "irr L6", "irr L10", "resolved");

@@ -23,8 +23,8 @@ Mesh scaled(Mesh m, double s) {
 
 // Samples of every face: an (n+1) x (n+1) grid (in the first sub-face of n-gons), corners included.
 template <class F>
-void for_samples(const LimitEvaluator& e, F f, int n = 4) {
-  for (int face = 0; face < e.n_faces(); ++face) {
+void for_samples(const LimitEvaluator& e, F f, int n = 4, int face_stride = 1) {
+  for (int face = 0; face < e.n_faces(); face += face_stride) {
     if (e.face_method(face) == FaceMethod::Hole) continue;
     for (int j = 0; j <= n; ++j)
       for (int i = 0; i <= n; ++i) {
@@ -77,6 +77,10 @@ TEST(Numbers, Pole360StaysFinite) {
   for (auto v : m.poly.vertices()) max_valence = std::max(max_valence, static_cast<int>(m.poly.valence(v)));
   ASSERT_EQ(max_valence, 360);
   const LimitEvaluator e(m);
+  // Every 12th face in the ASan build (each face at the pole projects onto the 728-vector
+  // eigenbasis: minutes instrumented); faces 0, 12, ... include pole faces, and StamEigen covers
+  // the valence-360 eigenstructure itself there.
+  const int stride = test::sanitized_build() ? 12 : 1;
   int points = 0;
   for_samples(
       e,
@@ -94,10 +98,10 @@ TEST(Numbers, Pole360StaysFinite) {
         for (double x : {d.K, d.H, d.k1, d.k2})
           EXPECT_TRUE(std::isfinite(x) || d.overflow) << f << " " << u << "," << v;
       },
-      2);
-  EXPECT_GT(points, 1000);
+      2, stride);
+  EXPECT_GT(points, 1000 / stride);
   // Every face's first corner, (0, 0) in Bfr's parameterization: the valence-360 pole among them.
-  for (int f = 0; f < e.n_faces(); ++f) {
+  for (int f = 0; f < e.n_faces(); f += stride) {
     const LimitPoint p = e.evaluate(f, 0, 0);
     const Differential d = differential(p);
     EXPECT_NEAR(d.normal.norm(), 1.0, 1e-9) << "corner of face " << f;

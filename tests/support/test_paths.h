@@ -46,3 +46,11 @@ T sanitizer_subset(T v, size_t keep_every = 4) {
   return out;
 }
 }  // namespace subdiv::test
+
+// Leaves a test out of the sanitizer build with the reason (a long numeric sweep or solve whose
+// code paths other tests run instrumented); it runs in the normal build. docs/ROBUSTNESS.md
+// lists these tests.
+#define SUBDIV_SKIP_UNDER_SANITIZERS(why)                                                            \
+  do {                                                                                               \
+    if (subdiv::test::sanitized_build()) GTEST_SKIP() << "left out of the sanitizer build: " << why; \
+  } while (0)

@@ -1,6 +1,7 @@
 // Haar wavelets on cube maps and the sparse transfer matrix of all-frequency PRT (Ng,
 // Ramamoorthi & Hanrahan 2003) against brute-force texel-domain references.
 #include "render/prt/haar_cube.h"
+#include "render/prt/sparse_transfer.h"
 
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>

@@ -1,0 +1,458 @@
+#include "render/prt/sparse_transfer.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <istream>
+#include <limits>
+#include <numeric>
+#include <ostream>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+
+namespace subdiv::render {
+
+namespace {
+
+struct Entry {
+  std::uint32_t vertex, index;
+  float value;
+};
+struct Slot {
+  std::uint16_t local;
+  float value;
+};
+
+int quantisation_max(TransferQuantisation q) {
+  return q == TransferQuantisation::Int16 ? 32767 : q == TransferQuantisation::Int8 ? 127 : 0;
+}
+
+// Per-row factors scale_i * L_i of a relighting call.
+struct Factor {
+  std::size_t row;
+  double f[3];
+};
+
+std::vector<Factor> make_factors(const std::vector<LightingTerm>& terms, const std::vector<float>& scale) {
+  std::vector<Factor> factors;
+  factors.reserve(terms.size());
+  for (const LightingTerm& t : terms) {
+    if (t.index < 0 || static_cast<std::size_t>(t.index) >= scale.size())
+      throw std::invalid_argument("SparseTransfer::relight: term index " + std::to_string(t.index) + " outside [0, " +
+                                  std::to_string(scale.size()) + ")");
+    const double s = scale[t.index];
+    factors.push_back({static_cast<std::size_t>(t.index), {s * t.rgb.x(), s * t.rgb.y(), s * t.rgb.z()}});
+  }
+  return factors;
+}
+
+struct BuilderLocal {
+  std::vector<Entry> entries;
+  std::vector<std::uint32_t> kept;  // scratch: candidate indices of one vertex
+};
+using Locals = tbb::enumerable_thread_specific<BuilderLocal>;
+
+}  // namespace
+
+struct SparseTransferBuilder::Impl {
+  int size = 0, vertex_count = 0, count = 0;
+  TransferOptions options;
+  bool built = false;
+  Locals locals;
+  std::vector<std::atomic<unsigned char>> added;   // value-initialised: 0
+  std::vector<double> energy_all, energy_dropped;  // per vertex: sum T^2 of all / of dropped values
+};
+
+SparseTransferBuilder::SparseTransferBuilder(int size, int vertex_count, const TransferOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->count = haar_cube_coefficients(size);
+  if (vertex_count < 0) throw std::invalid_argument("SparseTransferBuilder: vertex_count < 0");
+  if (!(options.relative_threshold >= 0.0 && options.relative_threshold <= 1.0))
+    throw std::invalid_argument("SparseTransferBuilder: relative_threshold not in [0, 1]");
+  if (options.max_terms < 0) throw std::invalid_argument("SparseTransferBuilder: max_terms < 0");
+  if (options.tile_vertices < 1 || options.tile_vertices > 65536)
+    throw std::invalid_argument("SparseTransferBuilder: tile_vertices " + std::to_string(options.tile_vertices) +
+                                " not in [1, 65536]");
+  impl_->size = size;
+  impl_->vertex_count = vertex_count;
+  impl_->options = options;
+  impl_->added = std::vector<std::atomic<unsigned char>>(vertex_count);
+  impl_->energy_all.assign(vertex_count, 0.0);
+  impl_->energy_dropped.assign(vertex_count, 0.0);
+}
+
+SparseTransferBuilder::~SparseTransferBuilder() = default;
+
+void SparseTransferBuilder::add(int v, const float* T) {
+  Impl& m = *impl_;
+  if (m.built) throw std::logic_error("SparseTransferBuilder::add after build()");
+  if (v < 0 || v >= m.vertex_count)
+    throw std::invalid_argument("SparseTransferBuilder::add: vertex " + std::to_string(v) + " out of range");
+  double max_abs = 0.0, all = 0.0;
+  for (int i = 0; i < m.count; ++i) {
+    if (!std::isfinite(T[i]))
+      throw std::invalid_argument("SparseTransferBuilder::add: vertex " + std::to_string(v) + " coefficient " +
+                                  std::to_string(i) + " is not finite");
+    const double a = std::abs(static_cast<double>(T[i]));
+    max_abs = std::max(max_abs, a), all += a * a;
+  }
+  if (m.added[v].exchange(1))
+    throw std::invalid_argument("SparseTransferBuilder::add: vertex " + std::to_string(v) + " added twice");
+  BuilderLocal& local = m.locals.local();
+  std::vector<std::uint32_t>& kept = local.kept;
+  kept.clear();
+  const double threshold = m.options.relative_threshold * max_abs;
+  for (int i = 0; i < m.count; ++i)
+    if (T[i] != 0.0f && std::abs(static_cast<double>(T[i])) >= threshold) kept.push_back(i);
+  const std::size_t limit = m.options.max_terms;
+  if (limit > 0 && kept.size() > limit) {
+    auto larger = [&](std::uint32_t a, std::uint32_t b) {
+      const float x = std::abs(T[a]), y = std::abs(T[b]);
+      return x > y || (x == y && a < b);
+    };
+    std::nth_element(kept.begin(), kept.begin() + limit, kept.end(), larger);
+    kept.resize(limit);
+    std::sort(kept.begin(), kept.end());
+  }
+  double dropped = 0.0;
+  std::size_t next = 0;
+  for (int i = 0; i < m.count; ++i) {
+    if (next < kept.size() && kept[next] == static_cast<std::uint32_t>(i)) {
+      local.entries.push_back({static_cast<std::uint32_t>(v), kept[next++], T[i]});
+    } else {
+      dropped += static_cast<double>(T[i]) * T[i];
+    }
+  }
+  m.energy_all[v] = all;
+  m.energy_dropped[v] = dropped;
+}
+
+void SparseTransferBuilder::add_texel(int v, float* texel_transfer) {
+  haar_forward_cube(texel_transfer, impl_->size, 1);
+  add(v, texel_transfer);
+}
+
+void SparseTransfer::finish_layout() {
+  const std::size_t rows = scale_.size(), tiles = offset_.size() / (rows + 1);
+  tile_base_.assign(tiles + 1, 0);
+  for (std::size_t t = 0; t < tiles; ++t) tile_base_[t + 1] = tile_base_[t] + offset_[t * (rows + 1) + rows];
+  stats_.entries = tile_base_.back();
+  const std::size_t value_bytes = quantisation_ == TransferQuantisation::Float32 ? 4
+                                  : quantisation_ == TransferQuantisation::Int16 ? 2
+                                                                                 : 1;
+  stats_.bytes = scale_.size() * sizeof(float) + offset_.size() * sizeof(std::uint32_t) +
+                 tile_base_.size() * sizeof(std::uint64_t) + stats_.entries * (sizeof(std::uint16_t) + value_bytes);
+}
+
+namespace {
+
+// Per tile, rows + 1 entry offsets relative to the tile's first entry.
+std::vector<std::uint32_t> tile_row_offsets(const Locals& locals, std::size_t tile, std::size_t tiles,
+                                            std::size_t rows) {
+  std::vector<std::uint32_t> offset(tiles * (rows + 1), 0);
+  for (const auto& local : locals)
+    for (const Entry& e : local.entries) ++offset[e.vertex / tile * (rows + 1) + e.index + 1];
+  for (std::size_t t = 0; t < tiles; ++t) {
+    std::uint64_t run = 0;
+    for (std::size_t r = 1; r <= rows; ++r) {
+      run += offset[t * (rows + 1) + r];
+      if (run > std::numeric_limits<std::uint32_t>::max())
+        throw std::length_error("SparseTransferBuilder::build: a tile holds 2^32 entries or more");
+      offset[t * (rows + 1) + r] = static_cast<std::uint32_t>(run);
+    }
+  }
+  return offset;
+}
+
+// The entries in their final order: tile-major, then row, then vertex.
+std::vector<Slot> gather_sorted(const Locals& locals, std::size_t tile, std::size_t rows,
+                                const std::vector<std::uint32_t>& offset, const std::vector<std::uint64_t>& base) {
+  const std::size_t tiles = base.size() - 1;
+  std::vector<Slot> slots(base.back());
+  std::vector<std::uint64_t> cursor(tiles * rows);
+  for (std::size_t t = 0; t < tiles; ++t)
+    for (std::size_t r = 0; r < rows; ++r) cursor[t * rows + r] = base[t] + offset[t * (rows + 1) + r];
+  for (const auto& local : locals)
+    for (const Entry& e : local.entries)
+      slots[cursor[e.vertex / tile * rows + e.index]++] = {static_cast<std::uint16_t>(e.vertex % tile), e.value};
+  tbb::parallel_for(std::size_t(0), tiles, [&](std::size_t t) {
+    Slot* s = slots.data() + base[t];
+    const std::uint32_t* off = &offset[t * (rows + 1)];
+    for (std::size_t r = 0; r < rows; ++r)
+      std::sort(s + off[r], s + off[r + 1], [](const Slot& a, const Slot& b) { return a.local < b.local; });
+  });
+  return slots;
+}
+
+// scale_r = max |value| of row r / qmax (0 for an empty row).
+std::vector<float> row_scales(const std::vector<Slot>& slots, std::size_t rows,
+                              const std::vector<std::uint32_t>& offset, const std::vector<std::uint64_t>& base,
+                              int qmax) {
+  std::vector<float> scale(rows, 0.0f);
+  tbb::parallel_for(std::size_t(0), rows, [&](std::size_t r) {
+    double max_abs = 0.0;
+    for (std::size_t t = 0; t + 1 < base.size(); ++t) {
+      const std::uint32_t* off = &offset[t * (rows + 1)];
+      for (std::uint32_t p = off[r]; p < off[r + 1]; ++p)
+        max_abs = std::max(max_abs, std::abs(static_cast<double>(slots[base[t] + p].value)));
+    }
+    if (max_abs > 0.0) scale[r] = std::max(static_cast<float>(max_abs / qmax), std::numeric_limits<float>::min());
+  });
+  return scale;
+}
+
+// Quantises every entry with its row's scale (Float32: copies); returns the sums (error^2,
+// value^2), deterministic (per tile, then in tile order).
+template <class Q>
+std::pair<double, double> quantise_all(const std::vector<Slot>& slots, std::size_t rows,
+                                       const std::vector<std::uint32_t>& offset, const std::vector<std::uint64_t>& base,
+                                       const std::vector<float>& scale, int qmax, std::vector<Q>& values) {
+  values.resize(slots.size());
+  std::vector<std::pair<double, double>> sums(base.size() - 1, {0.0, 0.0});
+  tbb::parallel_for(std::size_t(0), sums.size(), [&](std::size_t t) {
+    const Slot* slot = slots.data() + base[t];
+    Q* out = values.data() + base[t];
+    for (std::size_t r = 0; r < rows; ++r)
+      for (std::uint32_t p = offset[t * (rows + 1) + r]; p < offset[t * (rows + 1) + r + 1]; ++p) {
+        const double v = slot[p].value, s = scale[r];
+        sums[t].second += v * v;
+        if constexpr (std::is_same_v<Q, float>) {
+          out[p] = slot[p].value;
+        } else {
+          const double q = std::clamp(std::nearbyint(v / s), -static_cast<double>(qmax), static_cast<double>(qmax));
+          out[p] = static_cast<Q>(q);
+          sums[t].first += (v - q * s) * (v - q * s);
+        }
+      }
+  });
+  std::pair<double, double> total{0.0, 0.0};
+  for (const auto& s : sums) total.first += s.first, total.second += s.second;
+  return total;
+}
+
+}  // namespace
+
+SparseTransfer SparseTransferBuilder::build() {
+  Impl& m = *impl_;
+  if (m.built) throw std::logic_error("SparseTransferBuilder::build called twice");
+  m.built = true;
+  SparseTransfer out;
+  out.size_ = m.size, out.vertex_count_ = m.vertex_count, out.tile_ = m.options.tile_vertices;
+  out.quantisation_ = m.options.quantisation;
+  const std::size_t rows = m.count, tile = out.tile_, tiles = (m.vertex_count + tile - 1) / tile;
+  out.scale_.assign(rows, 1.0f);
+  out.offset_ = tile_row_offsets(m.locals, tile, tiles, rows);
+  out.finish_layout();
+  const std::vector<Slot> slots = gather_sorted(m.locals, tile, rows, out.offset_, out.tile_base_);
+  m.locals.clear();
+  const int qmax = quantisation_max(out.quantisation_);
+  if (qmax > 0) out.scale_ = row_scales(slots, rows, out.offset_, out.tile_base_, qmax);
+  std::pair<double, double> sums;
+  if (out.quantisation_ == TransferQuantisation::Float32)
+    sums = quantise_all(slots, rows, out.offset_, out.tile_base_, out.scale_, qmax, out.value_f32_);
+  else if (out.quantisation_ == TransferQuantisation::Int16)
+    sums = quantise_all(slots, rows, out.offset_, out.tile_base_, out.scale_, qmax, out.value_i16_);
+  else
+    sums = quantise_all(slots, rows, out.offset_, out.tile_base_, out.scale_, qmax, out.value_i8_);
+  out.local_.resize(slots.size());
+  for (std::size_t p = 0; p < slots.size(); ++p) out.local_[p] = slots[p].local;
+  double all = 0.0, dropped = 0.0;
+  for (int v = 0; v < m.vertex_count; ++v) all += m.energy_all[v], dropped += m.energy_dropped[v];
+  const auto [err, kept] = sums;
+  out.stats_.truncation_error = all > 0.0 ? std::sqrt(dropped / all) : 0.0;
+  out.stats_.quantisation_error = kept > 0.0 ? std::sqrt(err / kept) : 0.0;
+  out.stats_.total_error = all > 0.0 ? std::sqrt((dropped + err) / all) : 0.0;
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Relighting and queries.
+
+template <class Q>
+void SparseTransfer::relight_tiles(const std::vector<LightingTerm>& terms, const Q* values, float* rgb_out) const {
+  const std::vector<Factor> factors = make_factors(terms, scale_);
+  const std::size_t rows = scale_.size(), tiles = tile_base_.size() - 1;
+  tbb::enumerable_thread_specific<std::vector<double>> scratch(3 * static_cast<std::size_t>(tile_), 0.0);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tiles, 1), [&](const tbb::blocked_range<std::size_t>& range) {
+    std::vector<double>& acc = scratch.local();
+    for (std::size_t t = range.begin(); t != range.end(); ++t) {
+      const std::size_t first = t * tile_, count = std::min<std::size_t>(tile_, vertex_count_ - first);
+      std::fill(acc.begin(), acc.begin() + 3 * count, 0.0);
+      const std::uint32_t* off = &offset_[t * (rows + 1)];
+      const std::uint16_t* local = local_.data() + tile_base_[t];
+      const Q* q = values + tile_base_[t];
+      double* const acc0 = acc.data();
+      for (const Factor& f : factors) {
+        const double r = f.f[0], g = f.f[1], b = f.f[2];  // not reloaded after each store
+        for (std::uint32_t p = off[f.row], end = off[f.row + 1]; p < end; ++p) {
+          const double x = q[p];
+          double* a = acc0 + 3 * static_cast<std::size_t>(local[p]);
+          a[0] += x * r, a[1] += x * g, a[2] += x * b;
+        }
+      }
+      for (std::size_t i = 0; i < 3 * count; ++i) rgb_out[3 * first + i] = static_cast<float>(acc[i]);
+    }
+  });
+}
+
+void SparseTransfer::relight(const std::vector<LightingTerm>& terms, float* rgb_out) const {
+  if (vertex_count_ == 0) return;
+  if (quantisation_ == TransferQuantisation::Float32) return relight_tiles(terms, value_f32_.data(), rgb_out);
+  if (quantisation_ == TransferQuantisation::Int16) return relight_tiles(terms, value_i16_.data(), rgb_out);
+  relight_tiles(terms, value_i8_.data(), rgb_out);
+}
+
+std::size_t SparseTransfer::row_entries(int index) const {
+  quantisation_step(index);  // range check
+  std::size_t count = 0;
+  for (std::size_t t = 0, rows = scale_.size(); t + 1 < tile_base_.size(); ++t)
+    count += offset_[t * (rows + 1) + index + 1] - offset_[t * (rows + 1) + index];
+  return count;
+}
+
+std::vector<double> SparseTransfer::vertex_transfer(int v) const {
+  if (v < 0 || v >= vertex_count_)
+    throw std::invalid_argument("SparseTransfer::vertex_transfer: vertex " + std::to_string(v) + " out of range");
+  const std::size_t rows = scale_.size(), t = v / tile_;
+  const std::uint16_t key = static_cast<std::uint16_t>(v % tile_);
+  const std::uint16_t* local = local_.data() + tile_base_[t];
+  const std::uint32_t* off = &offset_[t * (rows + 1)];
+  std::vector<double> T(rows, 0.0);
+  for (std::size_t r = 0; r < rows; ++r) {
+    const std::uint16_t* at = std::lower_bound(local + off[r], local + off[r + 1], key);
+    if (at == local + off[r + 1] || *at != key) continue;
+    const std::size_t p = tile_base_[t] + (at - local);
+    T[r] = quantisation_ == TransferQuantisation::Float32 ? value_f32_[p]
+           : quantisation_ == TransferQuantisation::Int16 ? double(scale_[r]) * value_i16_[p]
+                                                          : double(scale_[r]) * value_i8_[p];
+  }
+  return T;
+}
+
+double SparseTransfer::quantisation_step(int index) const {
+  if (index < 0 || static_cast<std::size_t>(index) >= scale_.size())
+    throw std::invalid_argument("SparseTransfer::quantisation_step: index " + std::to_string(index) + " out of range");
+  return quantisation_ == TransferQuantisation::Float32 ? 0.0 : scale_[index];
+}
+
+// ---------------------------------------------------------------------------------------------
+// Serialisation: little-endian; raw array copies on little-endian hosts, byte swaps otherwise.
+
+namespace {
+
+bool little_endian_host() {
+  const std::uint16_t one = 1;
+  unsigned char first = 0;
+  std::memcpy(&first, &one, 1);
+  return first == 1;
+}
+
+template <class T>
+void swap_bytes(T* p, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) {
+    unsigned char b[sizeof(T)];
+    std::memcpy(b, p + i, sizeof(T));
+    std::reverse(b, b + sizeof(T));
+    std::memcpy(p + i, b, sizeof(T));
+  }
+}
+
+template <class T>
+void write_array(std::ostream& out, const T* p, std::size_t n) {
+  static_assert(std::is_trivially_copyable_v<T>);
+  if (little_endian_host()) {
+    out.write(reinterpret_cast<const char*>(p), static_cast<std::streamsize>(n * sizeof(T)));
+  } else {
+    for (std::size_t i = 0; i < n; ++i) {
+      T x = p[i];
+      swap_bytes(&x, 1);
+      out.write(reinterpret_cast<const char*>(&x), sizeof(T));
+    }
+  }
+}
+
+[[noreturn]] void bad_stream(const std::string& why) { throw std::runtime_error("SparseTransfer::read: " + why); }
+
+// Reads n values in chunks, so that a corrupt count fails at the end of the data, not in malloc.
+template <class T>
+void read_array(std::istream& in, std::vector<T>& v, std::size_t n, const char* what) {
+  v.clear();
+  constexpr std::size_t kChunk = std::size_t(1) << 20;
+  for (std::size_t done = 0; done < n;) {
+    const std::size_t m = std::min(kChunk, n - done);
+    if (v.capacity() < done + m) v.reserve(std::max(2 * v.capacity(), done + m));
+    v.resize(done + m);
+    in.read(reinterpret_cast<char*>(v.data() + done), static_cast<std::streamsize>(m * sizeof(T)));
+    if (static_cast<std::size_t>(in.gcount()) != m * sizeof(T)) bad_stream(std::string("the stream ends in ") + what);
+    if (!little_endian_host()) swap_bytes(v.data() + done, m);
+    done += m;
+  }
+}
+
+}  // namespace
+
+void SparseTransfer::write(std::ostream& out) const {
+  const std::int32_t header[4] = {size_, vertex_count_, tile_, static_cast<std::int32_t>(quantisation_)};
+  const double errors[3] = {stats_.truncation_error, stats_.quantisation_error, stats_.total_error};
+  const std::uint64_t entries = stats_.entries;
+  write_array(out, header, 4);
+  write_array(out, errors, 3);
+  write_array(out, &entries, 1);
+  write_array(out, scale_.data(), scale_.size());
+  write_array(out, offset_.data(), offset_.size());
+  write_array(out, local_.data(), local_.size());
+  write_array(out, value_f32_.data(), value_f32_.size());
+  write_array(out, value_i16_.data(), value_i16_.size());
+  write_array(out, value_i8_.data(), value_i8_.size());
+  if (!out) throw std::runtime_error("SparseTransfer::write: the stream failed");
+}
+
+SparseTransfer SparseTransfer::read(std::istream& in) {
+  SparseTransfer t;
+  std::vector<std::int32_t> header;
+  std::vector<double> errors;
+  std::vector<std::uint64_t> entry_count;
+  read_array(in, header, 4, "the header");
+  read_array(in, errors, 3, "the header");
+  read_array(in, entry_count, 1, "the header");
+  const std::uint64_t entries = entry_count[0];
+  if (header[0] < kHaarMinSize || header[0] > kHaarMaxSize || (header[0] & (header[0] - 1)) || header[1] < 0 ||
+      header[2] < 1 || header[2] > 65536 || header[3] < 0 || header[3] > 2)
+    bad_stream("bad header");
+  t.size_ = header[0], t.vertex_count_ = header[1], t.tile_ = header[2];
+  t.quantisation_ = static_cast<TransferQuantisation>(header[3]);
+  t.stats_.truncation_error = errors[0], t.stats_.quantisation_error = errors[1], t.stats_.total_error = errors[2];
+  const std::size_t rows = haar_cube_coefficients(t.size_), tile = t.tile_;
+  const std::size_t tiles = (static_cast<std::size_t>(t.vertex_count_) + tile - 1) / tile;
+  read_array(in, t.scale_, rows, "the scales");
+  read_array(in, t.offset_, tiles * (rows + 1), "the offsets");
+  for (std::size_t i = 0; i < t.offset_.size(); ++i)
+    if (i % (rows + 1) == 0 ? t.offset_[i] != 0 : t.offset_[i] < t.offset_[i - 1]) bad_stream("bad offsets");
+  t.finish_layout();
+  if (t.stats_.entries != entries) bad_stream("the offsets do not add up to the entry count");
+  read_array(in, t.local_, entries, "the vertices");
+  if (t.quantisation_ == TransferQuantisation::Float32) read_array(in, t.value_f32_, entries, "the values");
+  if (t.quantisation_ == TransferQuantisation::Int16) read_array(in, t.value_i16_, entries, "the values");
+  if (t.quantisation_ == TransferQuantisation::Int8) read_array(in, t.value_i8_, entries, "the values");
+  for (float s : t.scale_)
+    if (!(s >= 0.0f && std::isfinite(s))) bad_stream("bad scale");
+  for (float x : t.value_f32_)
+    if (!std::isfinite(x)) bad_stream("non-finite value");
+  for (std::size_t k = 0; k < tiles; ++k) {  // vertices in range and strictly increasing per row
+    const std::size_t count = std::min(tile, t.vertex_count_ - k * tile);
+    const std::uint16_t* local = t.local_.data() + t.tile_base_[k];
+    const std::uint32_t* off = &t.offset_[k * (rows + 1)];
+    for (std::size_t r = 0; r < rows; ++r)
+      for (std::uint32_t p = off[r]; p < off[r + 1]; ++p)
+        if (local[p] >= count || (p > off[r] && local[p] <= local[p - 1])) bad_stream("bad vertex index");
+  }
+  return t;
+}
+
+}  // namespace subdiv::render
