@@ -100,15 +100,38 @@ int bench_rays(const std::string& model) {
     });
     raw_rate.push_back(rays.load() / (now() - t0));
   }
+  // The same rays through the stream API (rtcOccluded1M, coherent hint), for the record.
+  std::vector<double> stream_rate;
+  for (int rep = 0; rep < 3; ++rep) {
+    std::atomic<std::uint64_t> rays{0};
+    const double t0 = now();
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, m.positions.size(), 32), [&](const tbb::blocked_range<size_t>& r) {
+      std::vector<Ray> batch;
+      std::vector<unsigned char> hit;
+      for (size_t v = r.begin(); v != r.end(); ++v) {
+        const glm::vec3 n = glm::normalize(m.normals[v]), p = m.positions[v] + offset * n;
+        batch.clear();
+        for (const glm::vec3& d : dirs.directions)
+          if (glm::dot(n, d) > 0.0f) batch.push_back(Ray{p, d, 0.0f, 1e30f});
+        hit.resize(batch.size());
+        scene.occluded(batch.data(), batch.size(), hit.data(), true, RayScene::Batch::Stream);
+        rays += batch.size();
+      }
+    });
+    stream_rate.push_back(rays.load() / (now() - t0));
+  }
+  std::sort(stream_rate.begin(), stream_rate.end());
   std::sort(prt_rate.begin(), prt_rate.end());
   std::sort(raw_rate.begin(), raw_rate.end());
   std::printf("model %s: %zu vertices, %zu triangles, %d directions\n", model.c_str(), m.positions.size(),
               m.n_triangles(), s.samples);
-  std::printf("prt precompute (shadowed sh:5, rtcOccluded1M streams + SH sums): %.3g rays/s (median of 3)\n",
+  std::printf("prt precompute (shadowed sh:5, rays + SH sums, all cores):     %.3g rays/s (median of 3)\n",
               prt_rate[1]);
   std::printf("raw rtcOccluded1, same rays, no transfer work:                   %.3g rays/s (median of 3)\n",
               raw_rate[1]);
-  std::printf("ratio prt / raw: %.3f\n", prt_rate[1] / raw_rate[1]);
+  std::printf("stream API rtcOccluded1M, same rays, no transfer work:        %.3g rays/s (median of 3)\n",
+              stream_rate[1]);
+  std::printf("ratio prt / raw: %.3f (stream / raw %.3f)\n", prt_rate[1] / raw_rate[1], stream_rate[1] / raw_rate[1]);
   return 0;
 }
 
@@ -147,18 +170,9 @@ int bench_relight() {
   s.basis = PrtBasis::Haar;
   s.haar_size = 32;
   s.samples = 6 * 32 * 32;
+  s.haar_threshold = 0.0;  // the full float transfer: the storage options below cut it
+  s.haar_bits = 32;
   const PrtTransfer small = compute_transfer(m, s);
-  SparseTransferBuilder builder(32, static_cast<int>(nv));
-  tbb::parallel_for(size_t(0), nv, [&](size_t v) {
-    std::vector<double> row = small.haar.vertex_transfer(static_cast<int>(v % small.n_vertices));
-    std::vector<float> f(row.begin(), row.end());
-    builder.add(static_cast<int>(v), f.data());
-  });
-  PrtTransfer t;
-  t.settings = s;
-  t.n_vertices = nv;
-  t.n_coefficients = s.n_coefficients();
-  t.haar = builder.build();
   const std::string envp = shared("envmaps/studio_small_03_1k.hdr");
   EnvMap env;
   if (!envp.empty()) {
@@ -167,21 +181,44 @@ int bench_relight() {
     env.width = 64, env.height = 32;
     env.rgb.assign(64 * 32 * 3, 1.0f);
   }
-  PrtRelighter r(t);
-  r.set_environment(env);
-  r.set_terms(200);
-  std::vector<glm::vec3> E;
-  r.relight(E);
-  const double ms = median_ms(100, [&] { r.relight(E); });
-  std::printf(
-      "relight haar: %zu vertices, 200 terms of a 32x32 cube, %zu stored entries (%.1f a vertex): %.3f ms a "
-      "frame (median of 100)\n",
-      nv, t.haar.stats().entries, double(t.haar.stats().entries) / nv, ms);
-  const double rot = median_ms(10, [&] {
-    r.set_rotation(glm::mat3(std::cos(0.3f), 0, -std::sin(0.3f), 0, 1, 0, std::sin(0.3f), 0, std::cos(0.3f)));
+  // Storage options: the truncation threshold (relative to each vertex's largest term) and the
+  // quantisation set how many entries the 200 rows hold, so the time; their error is measured
+  // against the untruncated float transfer of the same vertices.
+  for (const auto& [threshold, quant] : std::vector<std::pair<double, TransferQuantisation>>{
+           {1e-3, TransferQuantisation::Int16}, {1e-3, TransferQuantisation::Int8}, {1e-2, TransferQuantisation::Int16},
+           {1e-2, TransferQuantisation::Int8}, {3e-2, TransferQuantisation::Int8}}) {
+    TransferOptions o;
+    o.relative_threshold = threshold;
+    o.quantisation = quant;
+    SparseTransferBuilder builder(32, static_cast<int>(nv), o);
+    tbb::parallel_for(size_t(0), nv, [&](size_t v) {
+      std::vector<double> row = small.haar.vertex_transfer(static_cast<int>(v % small.n_vertices));
+      std::vector<float> f(row.begin(), row.end());
+      builder.add(static_cast<int>(v), f.data());
+    });
+    PrtTransfer t;
+    t.settings = s;
+    t.n_vertices = nv;
+    t.n_coefficients = s.n_coefficients();
+    t.haar = builder.build();
+    PrtRelighter r(t);
+    r.set_environment(env);
+    r.set_terms(200);
+    std::vector<glm::vec3> E;
     r.relight(E);
-  });
-  std::printf("relight haar after a rotation (re-projection of the map + selection + relight): %.3f ms\n", rot);
+    const double ms = median_ms(100, [&] { r.relight(E); });
+    std::printf("relight haar: %zu vertices, 200 terms of a 32x32 cube, threshold %.0e, %s: %.1f entries a vertex, "
+                "%.0f MB, transfer error %.2e: %.3f ms a frame (median of 100)\n",
+                nv, threshold, quant == TransferQuantisation::Int8 ? "8-bit" : "16-bit",
+                double(t.haar.stats().entries) / nv, t.haar.stats().bytes / 1e6, t.haar.stats().total_error, ms);
+    if (threshold == 1e-3 && quant == TransferQuantisation::Int16) {
+      const double rot = median_ms(10, [&] {
+        r.set_rotation(glm::mat3(std::cos(0.3f), 0, -std::sin(0.3f), 0, 1, 0, std::sin(0.3f), 0, std::cos(0.3f)));
+        r.relight(E);
+      });
+      std::printf("relight haar after a rotation (re-projection of the map + selection + relight): %.3f ms\n", rot);
+    }
+  }
   return 0;
 }
 

@@ -71,7 +71,8 @@ constexpr size_t kChunk = 256;
 
 }  // namespace
 
-void RayScene::occluded(const Ray* rays, size_t n, unsigned char* out, bool coherent) const {
+void RayScene::occluded(const Ray* rays, size_t n, unsigned char* out, bool coherent, Batch batch) const {
+  if (batch == Batch::Single) return occluded_single(rays, n, out);
   flush_denormals();
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);

@@ -4,8 +4,9 @@
 // Efficient CPU Ray Tracing", SIGGRAPH 2014): the key-light shadow reference
 // (shadow_reference.h) and the PRT precompute (render/prt/) trace through it. Queries take
 // batches of rays and use Embree's stream API (rtcOccluded1M / rtcIntersect1M), which packs
-// the rays into SIMD packets itself; `occluded_single` traces one rtcOccluded1 call per ray and
-// is the raw reference the benchmarks compare the batch path against.
+// the rays into SIMD packets itself, or one rtcOccluded1 call a ray (the default for occlusion,
+// see Batch); `occluded_single` is the bare rtcOccluded1 loop, the raw reference the benchmarks
+// compare against.
 //
 // Threads: every query may run concurrently from any thread. Embree wants flush-to-zero and
 // denormals-are-zero in each thread that traces (Embree 3 manual, "Performance
@@ -51,9 +52,15 @@ class RayScene {
   RayScene(const RayScene&) = delete;
   RayScene& operator=(const RayScene&) = delete;
 
+  //! How a batch goes to Embree. Measured (bench/prt_bench.cpp rays, PRT's hemisphere rays from
+  //! one vertex at a time on Spot): one rtcOccluded1 call a ray is the fastest; the stream API
+  //! (rtcOccluded1M, coherent hint) and 8-wide packets reach about 0.62 of it: the directions
+  //! of a vertex's rays diverge, so packets gain nothing and pay for their set-up.
+  enum class Batch { Single, Stream };
   //! \brief out[i] = 1 when rays[i] hits any triangle in [t_near, t_far], else 0.
   //! \param coherent  the rays start near one point (Embree's coherent-stream hint).
-  void occluded(const Ray* rays, size_t n, unsigned char* out, bool coherent = true) const;
+  void occluded(const Ray* rays, size_t n, unsigned char* out, bool coherent = true,
+                Batch batch = Batch::Single) const;
   //! \brief The same with one rtcOccluded1 call per ray (the raw reference for benchmarks).
   void occluded_single(const Ray* rays, size_t n, unsigned char* out) const;
   //! \brief The closest hit of every ray (rtcIntersect1M).

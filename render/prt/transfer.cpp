@@ -4,6 +4,7 @@
 #include "render/prt/prt_directions.h"
 #include "render/prt/sh_basis.h"
 
+#include <Eigen/Core>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/enumerable_thread_specific.h>
@@ -60,11 +61,12 @@ float bounds_diagonal(const SurfaceMesh& m) {
 // Per-thread scratch of the direct pass.
 struct Scratch {
   std::vector<Ray> rays;
-  std::vector<int> sample;  // direction index of each ray
+  std::vector<int> sample;     // direction index of each ray
+  std::vector<float> cosine;   // n . direction of each ray
   std::vector<unsigned char> blocked;
   std::vector<RayHit> hits;
   std::vector<double> acc;
-  std::vector<float> texels;
+  std::vector<float> accf, texels;
 };
 
 // The direct (unshadowed or shadowed) transfer of vertex v into row[0..K), and, for the
@@ -75,12 +77,14 @@ std::uint64_t direct_transfer(const Setup& S, const RayScene* scene, size_t v, S
   const glm::vec3 p = S.mesh.positions[v] + S.offset * n;
   std::uint64_t traced = 0;
   w.acc.assign(S.K, 0.0);
+  w.accf.assign(S.K, 0.0f);
   if (S.trace_samples || S.s.basis != PrtBasis::Lights) {
-    w.rays.clear(), w.sample.clear();
+    w.rays.clear(), w.sample.clear(), w.cosine.clear();
     for (size_t i = 0; i < S.dirs.directions.size(); ++i)
-      if (glm::dot(n, S.dirs.directions[i]) > 0.0f) {
+      if (const float c = glm::dot(n, S.dirs.directions[i]); c > 0.0f) {
         w.rays.push_back(Ray{p, S.dirs.directions[i], 0.0f, 1e30f});
         w.sample.push_back(static_cast<int>(i));
+        w.cosine.push_back(c);
       }
     const size_t m = w.rays.size();
     w.blocked.assign(m, 0);
@@ -96,15 +100,15 @@ std::uint64_t direct_transfer(const Setup& S, const RayScene* scene, size_t v, S
     if (S.s.basis == PrtBasis::Haar) w.texels.assign(S.K, 0.0f);
     for (size_t r = 0; r < m; ++r) {
       const int i = w.sample[r];
-      const float weight = glm::dot(n, S.dirs.directions[i]) * S.dirs.weights[i];
+      const float weight = w.cosine[r] * S.dirs.weights[i];
       if (w.blocked[r]) {
         if (S.need_hits && w.hits[r].front)
           bounce.push_back(BounceHit{w.hits[r].triangle, w.hits[r].u, w.hits[r].v, weight});
         continue;
       }
-      if (S.s.basis == PrtBasis::SphericalHarmonics) {
-        const float* y = &S.table[static_cast<size_t>(i) * S.K];
-        for (int k = 0; k < S.K; ++k) w.acc[k] += weight * y[k];
+      if (S.s.basis == PrtBasis::SphericalHarmonics) {  // float: the loop vectorises (element-wise)
+        Eigen::Map<Eigen::VectorXf>(w.accf.data(), S.K) +=
+            weight * Eigen::Map<const Eigen::VectorXf>(&S.table[static_cast<size_t>(i) * S.K], S.K);
       } else if (S.s.basis == PrtBasis::Haar) {
         w.texels[S.dirs.texel[i]] += weight;
       }
@@ -128,6 +132,8 @@ std::uint64_t direct_transfer(const Setup& S, const RayScene* scene, size_t v, S
   if (S.s.basis == PrtBasis::Haar) {
     haar_forward_cube(w.texels.data(), S.s.haar_size);
     std::copy(w.texels.begin(), w.texels.end(), row);
+  } else if (S.s.basis == PrtBasis::SphericalHarmonics) {
+    std::copy(w.accf.begin(), w.accf.end(), row);
   } else {
     for (int k = 0; k < S.K; ++k) row[k] = static_cast<float>(w.acc[k]);
   }

@@ -128,7 +128,8 @@ TEST(CliOptimize, SigtermWritesTheBestIterateAndExitsNonZero) {
   // runs: its first iterate frame is the sign (the setup before it takes seconds in the
   // sanitizer build, well under one in the release build).
   const pid_t pid =
-      test::spawn_subdiv({"optimize", test::model("genus2.obj"), "--energy", "thinplate=1", "--order", "8",
+      test::spawn_subdiv({"optimize", test::model("genus2.obj"), "--energy", "thinplate=1", "--order",
+                          test::sanitized_build() ? "4" : "8",  // order 8's setup: most of a minute under ASan
                           "--max-iter", "100000", "--tol", "1e-300", "-q", "--frames", frames.string(), "-o", out},
                          d);
   ASSERT_GT(pid, 0);

@@ -159,7 +159,8 @@ TEST(FairingEnergy, GradientEqualsCentralDifferencesOnRandomCages) {
   // int H^2 dA diverges like log(1 / distance), and the truncated rings are no smooth function.
   Mesh creased = read_mesh(test::model("creased_cube.obj"));
   std::fill(creased.vertex_sharpness.begin(), creased.vertex_sharpness.end(), 0.0);
-  check_energy_gradient(creased, w, 3, "creased cube without corners (iterated faces)");
+  if (!test::sanitized_build())  // iterated faces: StabilityTowardsIrregularVertices runs them instrumented
+    check_energy_gradient(creased, w, 3, "creased cube without corners (iterated faces)");
   if (!test::sanitized_build()) check_energy_gradient(make_torus(6, 4, 2, 0.7), w, 4, "torus");  // regular: as above
 }
 

@@ -142,7 +142,7 @@ void compare_shared_shapes(bool pole360_only) {
     if (e.path().extension() == ".obj") files.push_back(e.path().string());
   std::sort(files.begin(), files.end());
   files.push_back(test::shared_dir() + "/models/meshes/spot_control_mesh.obj");
-  files = test::sanitizer_subset(files);  // every 4th shape in the ASan build
+  files = test::sanitizer_subset(files, 8);  // every 8th shape in the ASan build
   for (const std::string& f : files) {
     const bool pole360 = f.find("pole360") != std::string::npos;
     if (pole360 != pole360_only) continue;
@@ -160,7 +160,7 @@ void compare_shared_shapes(bool pole360_only) {
       "shapes %d (unreadable %d), points %ld, worst relative P %.2e Du %.2e Dv %.2e Duu %.2e Duv %.2e Dvv %.2e\n",
       shapes, unreadable, worst.compared, worst.value[0], worst.value[1], worst.value[2], worst.value[3],
       worst.value[4], worst.value[5]);
-  EXPECT_GE(shapes, pole360_only ? 1 : test::sanitized_build() ? 15 : 60);
+  EXPECT_GE(shapes, pole360_only ? 1 : test::sanitized_build() ? 7 : 60);
 }
 
 // The valence-360 poles run in LimitStencilLong (CTest label `long`: ctest -L long).

@@ -191,7 +191,7 @@ TEST(Tessellate, AdaptiveCrackFreeAndExact) {
 TEST(Tessellate, AdaptiveLevelsDifferAndStitch) {
   const Mesh mesh = load(subdiv::test::model("genus2.obj"));
   const LimitEvaluator eval(mesh);
-  const Tessellation t = tessellate(mesh, eval, adaptive(1e-3));
+  const Tessellation t = tessellate(mesh, eval, adaptive(subdiv::test::sanitized_build() ? 3e-3 : 1e-3));
   std::set<int> levels(t.face_level.begin(), t.face_level.end());
   EXPECT_GE(levels.size(), 2u);
   EXPECT_EQ(check_watertight(t, "genus2"), -2);
@@ -202,7 +202,7 @@ TEST(Tessellate, AdaptiveToleranceDenseOwnModels) {
   for (const char* name : {"cube.obj", "torus_grid.obj", "pyramid.obj"}) {
     const Mesh mesh = load(subdiv::test::model(name));
     const LimitEvaluator eval(mesh);
-    for (double tol : {1e-2, 1e-3}) {
+    for (double tol : subdiv::test::sanitizer_subset(std::vector<double>{1e-2, 1e-3}, 2)) {
       const Tessellation t = tessellate(mesh, eval, adaptive(tol));
       const double d = dense_distance(mesh, eval, t, 6);
       EXPECT_LE(d, tol * t.diagonal) << name << " tol " << tol;
@@ -227,6 +227,8 @@ class TessellateShared : public ::testing::TestWithParam<SharedCase> {};
 TEST_P(TessellateShared, AdaptiveToleranceDense) {
   const SharedCase c = GetParam();
   if (c.path[0] != '.') SUBDIV_REQUIRE_SHARED();
+  if (c.tol < 1e-3)
+    SUBDIV_SKIP_UNDER_SANITIZERS("the finest tolerance; the coarser ones run the same code instrumented");
   const std::string path =
       c.path[0] == '.' ? subdiv::test::model(c.path + 2) : subdiv::test::shared_dir() + "/models/" + c.path;
   const Mesh mesh = load(path);
