@@ -4,7 +4,7 @@
 //   prt_bench relight           relighting time a frame: 100k vertices x 25 SH terms x RGB, Haar
 //                               with 200 terms, 20 lights (medians of many frames)
 //   prt_bench accuracy OUT.csv  relative L2 error of per-vertex radiance against a brute-force
-//                               reference (16384 directions, the full-resolution map, shadows)
+//                               reference (every texel of the map box-filtered to 256 x 128, shadows)
 //                               against the number of terms, SH (orders 2..8) and Haar (32x32
 //                               cube, 4..6144 terms), on Spot under two shared maps, with the
 //                               relighting time of each
@@ -184,9 +184,12 @@ int bench_relight() {
   // Storage options: the truncation threshold (relative to each vertex's largest term) and the
   // quantisation set how many entries the 200 rows hold, so the time; their error is measured
   // against the untruncated float transfer of the same vertices.
-  for (const auto& [threshold, quant] : std::vector<std::pair<double, TransferQuantisation>>{
-           {1e-3, TransferQuantisation::Int16}, {1e-3, TransferQuantisation::Int8}, {1e-2, TransferQuantisation::Int16},
-           {1e-2, TransferQuantisation::Int8}, {3e-2, TransferQuantisation::Int8}}) {
+  for (const auto& [threshold, quant] :
+       std::vector<std::pair<double, TransferQuantisation>>{{1e-3, TransferQuantisation::Int16},
+                                                            {1e-3, TransferQuantisation::Int8},
+                                                            {1e-2, TransferQuantisation::Int16},
+                                                            {1e-2, TransferQuantisation::Int8},
+                                                            {3e-2, TransferQuantisation::Int8}}) {
     TransferOptions o;
     o.relative_threshold = threshold;
     o.quantisation = quant;
@@ -207,10 +210,11 @@ int bench_relight() {
     std::vector<glm::vec3> E;
     r.relight(E);
     const double ms = median_ms(100, [&] { r.relight(E); });
-    std::printf("relight haar: %zu vertices, 200 terms of a 32x32 cube, threshold %.0e, %s: %.1f entries a vertex, "
-                "%.0f MB, transfer error %.2e: %.3f ms a frame (median of 100)\n",
-                nv, threshold, quant == TransferQuantisation::Int8 ? "8-bit" : "16-bit",
-                double(t.haar.stats().entries) / nv, t.haar.stats().bytes / 1e6, t.haar.stats().total_error, ms);
+    std::printf(
+        "relight haar: %zu vertices, 200 terms of a 32x32 cube, threshold %.0e, %s: %.1f entries a vertex, "
+        "%.0f MB, transfer error %.2e: %.3f ms a frame (median of 100)\n",
+        nv, threshold, quant == TransferQuantisation::Int8 ? "8-bit" : "16-bit", double(t.haar.stats().entries) / nv,
+        t.haar.stats().bytes / 1e6, t.haar.stats().total_error, ms);
     if (threshold == 1e-3 && quant == TransferQuantisation::Int16) {
       const double rot = median_ms(10, [&] {
         r.set_rotation(glm::mat3(std::cos(0.3f), 0, -std::sin(0.3f), 0, 1, 0, std::sin(0.3f), 0, std::cos(0.3f)));
@@ -222,30 +226,37 @@ int bench_relight() {
   return 0;
 }
 
-// Brute force: E(v) = sum over 16384 directions of V cos L(w) dw, L looked up bilinearly.
-std::vector<glm::vec3> reference_irradiance(const SurfaceMesh& m, const EnvMap& env) {
-  const DirectionSet dirs = spherical_fibonacci(16384, 12345);
+// Brute force: E(v) = sum over the texels of the map, box-filtered to 256 x 128 (the filter keeps
+// the integral: a sun keeps its energy), of L V max(n.w, 0) dw, with visibility and cosine at the
+// texel centres (32768 directions, half of them traced a vertex).
+std::vector<glm::vec3> reference_irradiance(const SurfaceMesh& m, const EnvMap& full) {
+  const int factor = std::max(1, full.width / 256);
+  const EnvMap env = full.width % factor == 0 && full.height % factor == 0 ? downsample(full, factor) : full;
+  std::vector<glm::vec3> dirs;
+  std::vector<double> omega;
+  std::vector<Eigen::Vector3d> L;
+  for (int j = 0; j < env.height; ++j)
+    for (int i = 0; i < env.width; ++i) {
+      const Eigen::Vector3d d = equirect_texel_direction(env.width, env.height, i, j);
+      dirs.emplace_back(d.x(), d.y(), d.z());
+      omega.push_back(equirect_texel_solid_angle(env.width, env.height, j));
+      L.push_back(env.texel(i, j).cast<double>());
+    }
   RayScene scene(m);
   std::vector<glm::vec3> E(m.positions.size());
-  std::vector<Eigen::Vector3f> L(dirs.directions.size());
-  for (size_t i = 0; i < L.size(); ++i) {
-    const glm::vec3& d = dirs.directions[i];
-    L[i] = sample_equirect(env, Eigen::Vector3d(d.x, d.y, d.z));
-  }
   float diag = 0;
   for (const auto& p : m.positions) diag = std::max(diag, glm::length(p));
   tbb::parallel_for(size_t(0), m.positions.size(), [&](size_t v) {
     const glm::vec3 n = glm::normalize(m.normals[v]), p = m.positions[v] + 2e-5f * diag * n;
     std::vector<Ray> rays;
     std::vector<int> idx;
-    for (size_t i = 0; i < dirs.directions.size(); ++i)
-      if (glm::dot(n, dirs.directions[i]) > 0)
-        rays.push_back(Ray{p, dirs.directions[i], 0, 1e30f}), idx.push_back(int(i));
+    for (size_t i = 0; i < dirs.size(); ++i)
+      if (glm::dot(n, dirs[i]) > 0) rays.push_back(Ray{p, dirs[i], 0, 1e30f}), idx.push_back(int(i));
     std::vector<unsigned char> hit(rays.size());
     scene.occluded(rays.data(), rays.size(), hit.data());
     Eigen::Vector3d e = Eigen::Vector3d::Zero();
     for (size_t r = 0; r < rays.size(); ++r)
-      if (!hit[r]) e += double(glm::dot(n, rays[r].direction) * dirs.weights[idx[r]]) * L[idx[r]].cast<double>();
+      if (!hit[r]) e += double(glm::dot(n, rays[r].direction)) * omega[idx[r]] * L[idx[r]];
     E[v] = glm::vec3(e.x(), e.y(), e.z());
   });
   return E;

@@ -59,8 +59,7 @@ class RayScene {
   enum class Batch { Single, Stream };
   //! \brief out[i] = 1 when rays[i] hits any triangle in [t_near, t_far], else 0.
   //! \param coherent  the rays start near one point (Embree's coherent-stream hint).
-  void occluded(const Ray* rays, size_t n, unsigned char* out, bool coherent = true,
-                Batch batch = Batch::Single) const;
+  void occluded(const Ray* rays, size_t n, unsigned char* out, bool coherent = true, Batch batch = Batch::Single) const;
   //! \brief The same with one rtcOccluded1 call per ray (the raw reference for benchmarks).
   void occluded_single(const Ray* rays, size_t n, unsigned char* out) const;
   //! \brief The closest hit of every ray (rtcIntersect1M).

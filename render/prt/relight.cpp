@@ -7,6 +7,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -15,17 +16,25 @@ namespace subdiv::render {
 CubeMap rotated_cube_map(const EnvMap& map, const glm::mat3& rotation, int size) {
   CubeMap cube = make_cube_map(size);
   const glm::mat3 Rt = glm::transpose(rotation);
+  // About one lookup per map texel: a small bright source (a sun) is averaged into its cube
+  // texel instead of being missed between a few samples.
+  const int ss = std::clamp(map.width / (4 * size), 2, 16);
   tbb::parallel_for(0, 6 * size, [&](int fj) {
     const int f = fj / size, j = fj % size;
     for (int i = 0; i < size; ++i) {
-      Eigen::Vector3f sum = Eigen::Vector3f::Zero();
-      for (int sy = 0; sy < 2; ++sy)
-        for (int sx = 0; sx < 2; ++sx) {
-          const Eigen::Vector3d d = cube_direction(f, (i + 0.25 + 0.5 * sx) / size, (j + 0.25 + 0.5 * sy) / size);
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+      double wsum = 0.0;
+      for (int sy = 0; sy < ss; ++sy)
+        for (int sx = 0; sx < ss; ++sx) {
+          const double st = (i + (sx + 0.5) / ss) / size, tt = (j + (sy + 0.5) / ss) / size;
+          const Eigen::Vector3d d = cube_direction(f, st, tt);
+          const double sc = 2 * st - 1, tc = 2 * tt - 1, r2 = 1 + sc * sc + tc * tc;
+          const double w = 1.0 / (r2 * std::sqrt(r2));  // solid-angle density on the face
           const glm::vec3 r = Rt * glm::vec3(d.x(), d.y(), d.z());
-          sum += sample_equirect(map, Eigen::Vector3d(r.x, r.y, r.z));
+          sum += w * sample_equirect(map, Eigen::Vector3d(r.x, r.y, r.z)).cast<double>();
+          wsum += w;
         }
-      cube.set_texel(f, i, j, 0.25f * sum);
+      cube.set_texel(f, i, j, (sum / wsum).cast<float>());
     }
   });
   return cube;

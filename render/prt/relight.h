@@ -62,8 +62,9 @@ class PrtRelighter {
   bool dirty_ = true;
 };
 
-//! \brief The environment resampled onto a 6 x size x size cube after rotating it by R
-//! (each texel averages 2 x 2 bilinear lookups of the equirect map in direction R^T d).
+//! \brief The environment resampled onto a 6 x size x size cube after rotating it by R: each
+//! texel is the solid-angle weighted mean of k x k bilinear lookups of the equirect map in
+//! directions R^T d, k = clamp(map width / (4 size), 2, 16) (about one lookup a map texel).
 CubeMap rotated_cube_map(const EnvMap& map, const glm::mat3& rotation, int size);
 
 }  // namespace subdiv::render

@@ -61,8 +61,8 @@ float bounds_diagonal(const SurfaceMesh& m) {
 // Per-thread scratch of the direct pass.
 struct Scratch {
   std::vector<Ray> rays;
-  std::vector<int> sample;     // direction index of each ray
-  std::vector<float> cosine;   // n . direction of each ray
+  std::vector<int> sample;    // direction index of each ray
+  std::vector<float> cosine;  // n . direction of each ray
   std::vector<unsigned char> blocked;
   std::vector<RayHit> hits;
   std::vector<double> acc;
