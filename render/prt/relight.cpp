@@ -94,15 +94,18 @@ void PrtRelighter::update_lighting() {
     const int N = t_.settings.haar_size;
     const std::vector<Eigen::Vector3d> all = cube_to_haar(rotated_cube_map(env_, rotation_, N));
     const std::vector<LightingTerm> kept = select_lighting_terms(all, N, terms_);
-    double total = 0.0, dropped = 0.0;
-    for (const auto& c : all) total += c.squaredNorm();
-    dropped = total;
+    std::vector<char> is_kept(all.size(), 0);
     for (const LightingTerm& term : kept) {
       kept_.push_back(term.index);
       lighting_.emplace_back(term.rgb.x(), term.rgb.y(), term.rgb.z());
-      dropped -= term.rgb.squaredNorm();
+      is_kept[term.index] = 1;
     }
-    truncation_error_ = total > 0 ? std::sqrt(std::max(0.0, dropped) / total) : 0.0;
+    double total = 0.0, dropped = 0.0;  // the dropped energy summed itself, not total - kept
+    for (size_t i = 0; i < all.size(); ++i) {
+      total += all[i].squaredNorm();
+      if (!is_kept[i]) dropped += all[i].squaredNorm();
+    }
+    truncation_error_ = total > 0 ? std::sqrt(dropped / total) : 0.0;
   }
   dirty_ = false;
 }
