@@ -7,8 +7,9 @@ bash "$root/scripts/build.sh" -DSUBDIV_STRICT=ON -DSUBDIV_BUILD_BENCH=OFF
 cd "$root/build"
 # Labels (docs/ARCHITECTURE.md): unit and gl run here; `ctest -L long` runs the long suites.
 ctest --output-on-failure -j "${JOBS:-$(nproc)}" --timeout 600 -LE long
-# Hardening (docs/ROBUSTNESS.md): the suite again under ASan + UBSan (build-asan/), then every
-# fuzz target for FUZZ_SECONDS each (build-fuzz/). Set SUBDIV_SKIP_HARDENING=1 to leave them out.
+# Hardening (docs/ROBUSTNESS.md): the suite again under ASan + UBSan (clang, build-asan/), then
+# every fuzz target for FUZZ_SECONDS each, all at once, from the same build. Set
+# SUBDIV_SKIP_HARDENING=1 to leave them out.
 if [[ "${SUBDIV_SKIP_HARDENING:-0}" != 1 ]]; then
   bash "$root/scripts/sanitize.sh"
   bash "$root/scripts/fuzz.sh" "${FUZZ_SECONDS:-60}"
