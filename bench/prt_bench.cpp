@@ -75,14 +75,14 @@ int bench_rays(const std::string& model) {
   compute_transfer(m, s);  // warm up (pages, BVH code paths)
   std::vector<double> prt_rate;
   for (int rep = 0; rep < 3; ++rep) prt_rate.push_back(compute_transfer(m, s).stats.rays_per_second);
-  // The same rays, traced by rtcOccluded1 one at a time, the same blocks of vertices on all cores.
+  // The same rays without the transfer work, the same blocks of vertices on all cores: one
+  // rtcOccluded1 call a ray (raw) and through the stream API (rtcOccluded1M, coherent hint).
   const DirectionSet dirs = spherical_fibonacci(s.samples, s.seed);
   RayScene scene(m);
   float lo = 1e30f, hi = -1e30f;
   for (const auto& p : m.positions) lo = std::min({lo, p.x, p.y, p.z}), hi = std::max({hi, p.x, p.y, p.z});
   const float offset = 1e-5f * std::sqrt(3.0f) * (hi - lo);
-  std::vector<double> raw_rate;
-  for (int rep = 0; rep < 3; ++rep) {
+  auto rate = [&](bool stream) {
     std::atomic<std::uint64_t> rays{0};
     const double t0 = now();
     tbb::parallel_for(tbb::blocked_range<size_t>(0, m.positions.size(), 32), [&](const tbb::blocked_range<size_t>& r) {
@@ -94,35 +94,21 @@ int bench_rays(const std::string& model) {
         for (const glm::vec3& d : dirs.directions)
           if (glm::dot(n, d) > 0.0f) batch.push_back(Ray{p, d, 0.0f, 1e30f});
         hit.resize(batch.size());
-        scene.occluded_single(batch.data(), batch.size(), hit.data());
+        if (stream)
+          scene.occluded(batch.data(), batch.size(), hit.data(), true, RayScene::Batch::Stream);
+        else
+          scene.occluded_single(batch.data(), batch.size(), hit.data());
         rays += batch.size();
       }
     });
-    raw_rate.push_back(rays.load() / (now() - t0));
-  }
-  // The same rays through the stream API (rtcOccluded1M, coherent hint), for the record.
-  std::vector<double> stream_rate;
-  for (int rep = 0; rep < 3; ++rep) {
-    std::atomic<std::uint64_t> rays{0};
-    const double t0 = now();
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, m.positions.size(), 32), [&](const tbb::blocked_range<size_t>& r) {
-      std::vector<Ray> batch;
-      std::vector<unsigned char> hit;
-      for (size_t v = r.begin(); v != r.end(); ++v) {
-        const glm::vec3 n = glm::normalize(m.normals[v]), p = m.positions[v] + offset * n;
-        batch.clear();
-        for (const glm::vec3& d : dirs.directions)
-          if (glm::dot(n, d) > 0.0f) batch.push_back(Ray{p, d, 0.0f, 1e30f});
-        hit.resize(batch.size());
-        scene.occluded(batch.data(), batch.size(), hit.data(), true, RayScene::Batch::Stream);
-        rays += batch.size();
-      }
-    });
-    stream_rate.push_back(rays.load() / (now() - t0));
-  }
+    return rays.load() / (now() - t0);
+  };
+  std::vector<double> raw_rate, stream_rate;
+  for (int rep = 0; rep < 3; ++rep) raw_rate.push_back(rate(false));
+  for (int rep = 0; rep < 3; ++rep) stream_rate.push_back(rate(true));
+  std::sort(raw_rate.begin(), raw_rate.end());
   std::sort(stream_rate.begin(), stream_rate.end());
   std::sort(prt_rate.begin(), prt_rate.end());
-  std::sort(raw_rate.begin(), raw_rate.end());
   std::printf("model %s: %zu vertices, %zu triangles, %d directions\n", model.c_str(), m.positions.size(),
               m.n_triangles(), s.samples);
   std::printf("prt precompute (shadowed sh:5, rays + SH sums, all cores):     %.3g rays/s (median of 3)\n",

@@ -41,10 +41,7 @@ int run_prt(const PrtCommandArgs& a) {
   }
   const Mesh mesh = read_mesh(a.input);
   const render::SurfaceMesh surface = prt_surface(mesh, a.level, a.tolerance);
-  check_prt_memory(surface.positions.size(), s);
-  PrtArgs args = a.prt;
-  args.cache.clear();
-  const render::PrtTransfer t = obtain_transfer(surface, s, args, "prt");
+  const render::PrtTransfer t = obtain_transfer(surface, s, a.prt, "prt");  // checks the memory first
   if (t.stats.cancelled) throw CliError("prt: cancelled");
   ensure_parent_dir(a.output);
   render::write_transfer(t, a.output);
