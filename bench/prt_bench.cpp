@@ -196,11 +196,16 @@ int bench_relight() {
     std::vector<glm::vec3> E;
     r.relight(E);
     const double ms = median_ms(100, [&] { r.relight(E); });
+    std::vector<LightingTerm> kept(r.kept_terms().size());
+    for (std::size_t i = 0; i < kept.size(); ++i) kept[i].index = r.kept_terms()[i];
+    const SparseTransfer::RelightWork work = t.haar.relight_work(kept);
     std::printf(
         "relight haar: %zu vertices, 200 terms of a 32x32 cube, threshold %.0e, %s: %.1f entries a vertex, "
-        "%.0f MB, transfer error %.2e: %.3f ms a frame (median of 100)\n",
+        "%.0f MB, transfer error %.2e: %.3f ms a frame (median of 100); a frame reads %.1f MB (%.0f%% of the "
+        "values in dense rows): %.1f GB/s\n",
         nv, threshold, quant == TransferQuantisation::Int8 ? "8-bit" : "16-bit", double(t.haar.stats().entries) / nv,
-        t.haar.stats().bytes / 1e6, t.haar.stats().total_error, ms);
+        t.haar.stats().bytes / 1e6, t.haar.stats().total_error, ms, work.bytes / 1e6,
+        100.0 * work.dense_values / std::max<double>(1.0, work.dense_values + work.sparse_entries), work.bytes / ms / 1e6);
     if (threshold == 1e-3 && quant == TransferQuantisation::Int16) {
       const double rot = median_ms(10, [&] {
         r.set_rotation(glm::mat3(std::cos(0.3f), 0, -std::sin(0.3f), 0, 1, 0, std::sin(0.3f), 0, std::cos(0.3f)));

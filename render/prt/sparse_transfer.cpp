@@ -33,22 +33,63 @@ int quantisation_max(TransferQuantisation q) {
   return q == TransferQuantisation::Int16 ? 32767 : q == TransferQuantisation::Int8 ? 127 : 0;
 }
 
+}  // namespace
+
+// Storage slot of each wavelet index: coarse levels first (the face scaling coefficients of all
+// six faces, then level 0's details of all faces, then level 1's, ...), within a level by face,
+// then Mallat position. The lighting terms a frame keeps are mostly coarse, so their rows lie
+// near the start of each tile and are read forwards (measured: see docs/BENCHMARKS.md, PRT).
+std::vector<std::uint32_t> SparseTransfer::coarse_first_slots(int size) {
+  const int count = haar_cube_coefficients(size), per_face = size * size;
+  auto level = [](int row, int col) {
+    const int m = std::max(row, col);
+    int l = 0;
+    while ((1 << l) <= m) ++l;
+    return l;  // 0: the scaling coefficient; l >= 1: 2^(l-1) <= max(row, col) < 2^l
+  };
+  std::vector<std::uint32_t> order(count);
+  std::iota(order.begin(), order.end(), 0u);
+  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+    const int pa = a % per_face, pb = b % per_face;
+    const int la = level(pa / size, pa % size), lb = level(pb / size, pb % size);
+    return la != lb ? la < lb : a < b;
+  });
+  std::vector<std::uint32_t> slot(count);
+  for (int s = 0; s < count; ++s) slot[order[s]] = static_cast<std::uint32_t>(s);
+  return slot;
+}
+
+void SparseTransfer::set_order() {
+  slot_ = coarse_first_slots(size_);
+  index_.assign(slot_.size(), 0);
+  for (std::size_t i = 0; i < slot_.size(); ++i) index_[slot_[i]] = static_cast<std::uint32_t>(i);
+}
+
+namespace {
+
 // Per-row factors scale_i * L_i of a relighting call.
 struct Factor {
   std::size_t row;
-  double f[3];
+  float f[3];
 };
 
-std::vector<Factor> make_factors(const std::vector<LightingTerm>& terms, const std::vector<float>& scale) {
+// The factors of a relighting call, in storage order of their rows (so that a tile's rows are
+// read forwards; the sum's order is fixed by the terms, not by threads).
+std::vector<Factor> make_factors(const std::vector<LightingTerm>& terms, const std::vector<float>& scale,
+                                 const std::vector<std::uint32_t>& slot) {
   std::vector<Factor> factors;
   factors.reserve(terms.size());
   for (const LightingTerm& t : terms) {
     if (t.index < 0 || static_cast<std::size_t>(t.index) >= scale.size())
       throw std::invalid_argument("SparseTransfer::relight: term index " + std::to_string(t.index) + " outside [0, " +
                                   std::to_string(scale.size()) + ")");
-    const double s = scale[t.index];
-    factors.push_back({static_cast<std::size_t>(t.index), {s * t.rgb.x(), s * t.rgb.y(), s * t.rgb.z()}});
+    const std::size_t row = slot[t.index];
+    const double s = scale[row];
+    factors.push_back({row,
+                       {static_cast<float>(s * t.rgb.x()), static_cast<float>(s * t.rgb.y()),
+                        static_cast<float>(s * t.rgb.z())}});
   }
+  std::stable_sort(factors.begin(), factors.end(), [](const Factor& a, const Factor& b) { return a.row < b.row; });
   return factors;
 }
 
@@ -67,6 +108,7 @@ struct SparseTransferBuilder::Impl {
   Locals locals;
   std::vector<std::atomic<unsigned char>> added;   // value-initialised: 0
   std::vector<double> energy_all, energy_dropped;  // per vertex: sum T^2 of all / of dropped values
+  std::vector<std::uint32_t> slot;                 // storage row of each index
 };
 
 SparseTransferBuilder::SparseTransferBuilder(int size, int vertex_count, const TransferOptions& options)
@@ -85,6 +127,7 @@ SparseTransferBuilder::SparseTransferBuilder(int size, int vertex_count, const T
   impl_->added = std::vector<std::atomic<unsigned char>>(vertex_count);
   impl_->energy_all.assign(vertex_count, 0.0);
   impl_->energy_dropped.assign(vertex_count, 0.0);
+  impl_->slot = SparseTransfer::coarse_first_slots(size);
 }
 
 SparseTransferBuilder::~SparseTransferBuilder() = default;
@@ -124,7 +167,7 @@ void SparseTransferBuilder::add(int v, const float* T) {
   std::size_t next = 0;
   for (int i = 0; i < m.count; ++i) {
     if (next < kept.size() && kept[next] == static_cast<std::uint32_t>(i)) {
-      local.entries.push_back({static_cast<std::uint32_t>(v), kept[next++], T[i]});
+      local.entries.push_back({static_cast<std::uint32_t>(v), m.slot[kept[next++]], T[i]});
     } else {
       dropped += static_cast<double>(T[i]) * T[i];
     }
@@ -138,16 +181,24 @@ void SparseTransferBuilder::add_texel(int v, float* texel_transfer) {
   add(v, texel_transfer);
 }
 
+std::size_t SparseTransfer::tile_count(std::size_t t) const {
+  return std::min<std::size_t>(tile_, vertex_count_ - t * tile_);
+}
+
 void SparseTransfer::finish_layout() {
   const std::size_t rows = scale_.size(), tiles = offset_.size() / (rows + 1);
   tile_base_.assign(tiles + 1, 0);
-  for (std::size_t t = 0; t < tiles; ++t) tile_base_[t + 1] = tile_base_[t] + offset_[t * (rows + 1) + rows];
-  stats_.entries = tile_base_.back();
+  local_base_.assign(tiles + 1, 0);
+  for (std::size_t t = 0; t < tiles; ++t) {
+    tile_base_[t + 1] = tile_base_[t] + offset_[t * (rows + 1) + rows];
+    local_base_[t + 1] = local_base_[t] + local_offset_[t * (rows + 1) + rows];
+  }
   const std::size_t value_bytes = quantisation_ == TransferQuantisation::Float32 ? 4
                                   : quantisation_ == TransferQuantisation::Int16 ? 2
                                                                                  : 1;
-  stats_.bytes = scale_.size() * sizeof(float) + offset_.size() * sizeof(std::uint32_t) +
-                 tile_base_.size() * sizeof(std::uint64_t) + stats_.entries * (sizeof(std::uint16_t) + value_bytes);
+  stats_.bytes = scale_.size() * sizeof(float) + (offset_.size() + local_offset_.size()) * sizeof(std::uint32_t) +
+                 (tile_base_.size() + local_base_.size()) * sizeof(std::uint64_t) +
+                 local_base_.back() * sizeof(std::uint16_t) + tile_base_.back() * value_bytes;
 }
 
 namespace {
@@ -236,6 +287,97 @@ std::pair<double, double> quantise_all(const std::vector<Slot>& slots, std::size
   return total;
 }
 
+// The first entry of each tile, plus the total, from per-tile offsets.
+std::vector<std::uint64_t> tile_bases(const std::vector<std::uint32_t>& offset, std::size_t rows) {
+  const std::size_t tiles = offset.size() / (rows + 1);
+  std::vector<std::uint64_t> base(tiles + 1, 0);
+  for (std::size_t t = 0; t < tiles; ++t) base[t + 1] = base[t] + offset[t * (rows + 1) + rows];
+  return base;
+}
+
+// The arrays of the final layout.
+template <class Q>
+struct Packed {
+  std::vector<std::uint32_t> offset, local_offset;
+  std::vector<std::uint16_t> local;
+  std::vector<Q> values;
+};
+
+// Re-lays every row of every tile of the sparse layout (offset, base, local, values) sparse or
+// dense (rule below), leaving out values quantised to zero.
+template <class Q>
+Packed<Q> pack_rows(std::size_t rows, std::size_t tile, std::size_t vertices, const std::vector<std::uint32_t>& offset,
+                    const std::vector<std::uint64_t>& base, const std::vector<std::uint16_t>& local,
+                    const std::vector<Q>& values) {
+  const std::size_t tiles = base.size() - 1;
+  Packed<Q> out;
+  out.offset.assign(offset.size(), 0);
+  out.local_offset.assign(offset.size(), 0);
+  // Dense from a third of the tile on: for 8-bit values that is where dense takes fewer bytes;
+  // for 16-bit ones dense costs up to 1.5x the bytes of those rows, and it pays, as a sparse
+  // entry costs about 3x a dense value to relight (scalar scatter against a vectorised stream;
+  // measured, docs/BENCHMARKS.md).
+  auto dense = [](std::size_t nonzero, std::size_t count) { return 3 * nonzero > count; };
+  tbb::parallel_for(std::size_t(0), tiles, [&](std::size_t t) {  // sizes: at most 65536 x rows a tile, fits
+    const std::size_t count = std::min(tile, vertices - t * tile);
+    const std::uint32_t* off = &offset[t * (rows + 1)];
+    const Q* q = values.data() + base[t];
+    std::uint32_t* vo = &out.offset[t * (rows + 1)];
+    std::uint32_t* lo = &out.local_offset[t * (rows + 1)];
+    for (std::size_t r = 0; r < rows; ++r) {
+      std::size_t nonzero = 0;
+      for (std::uint32_t p = off[r]; p < off[r + 1]; ++p) nonzero += q[p] != Q(0);
+      const bool d = nonzero > 0 && dense(nonzero, count);
+      vo[r + 1] = vo[r] + static_cast<std::uint32_t>(d ? count : nonzero);
+      lo[r + 1] = lo[r] + static_cast<std::uint32_t>(d ? 0 : nonzero);
+    }
+  });
+  const std::vector<std::uint64_t> vbase = tile_bases(out.offset, rows), lbase = tile_bases(out.local_offset, rows);
+  out.values.assign(vbase.back(), Q(0));
+  out.local.resize(lbase.back());
+  tbb::parallel_for(std::size_t(0), tiles, [&](std::size_t t) {
+    const std::uint32_t* off = &offset[t * (rows + 1)];
+    const std::uint32_t* vo = &out.offset[t * (rows + 1)];
+    const std::uint32_t* lo = &out.local_offset[t * (rows + 1)];
+    const Q* q = values.data() + base[t];
+    const std::uint16_t* l = local.data() + base[t];
+    Q* qv = out.values.data() + vbase[t];
+    std::uint16_t* lv = out.local.data() + lbase[t];
+    for (std::size_t r = 0; r < rows; ++r) {
+      if (lo[r + 1] == lo[r]) {  // dense (or empty): the values at their vertices
+        if (vo[r + 1] > vo[r])
+          for (std::uint32_t p = off[r]; p < off[r + 1]; ++p) qv[vo[r] + l[p]] = q[p];
+        continue;
+      }
+      std::uint32_t k = 0;
+      for (std::uint32_t p = off[r]; p < off[r + 1]; ++p)
+        if (q[p] != Q(0)) qv[vo[r] + k] = q[p], lv[lo[r] + k] = l[p], ++k;
+    }
+  });
+  return out;
+}
+
+template <class Q>
+std::size_t count_nonzero(const std::vector<Q>& values) {
+  return static_cast<std::size_t>(std::count_if(values.begin(), values.end(), [](Q x) { return x != Q(0); }));
+}
+
+// Quantises the sorted slots (sparse layout; released on the way) and lays them out for
+// relighting; returns the quantisation sums (error^2, value^2).
+template <class Q>
+std::pair<double, double> quantise_and_pack(std::vector<Slot>& slots, std::size_t rows, std::size_t tile,
+                                            std::size_t vertices, const std::vector<std::uint32_t>& offset,
+                                            const std::vector<std::uint64_t>& base, const std::vector<float>& scale,
+                                            int qmax, Packed<Q>& out) {
+  std::vector<Q> values;
+  const std::pair<double, double> sums = quantise_all(slots, rows, offset, base, scale, qmax, values);
+  std::vector<std::uint16_t> local(slots.size());
+  for (std::size_t p = 0; p < slots.size(); ++p) local[p] = slots[p].local;
+  std::vector<Slot>().swap(slots);  // before the packed copy: the peak memory
+  out = pack_rows(rows, tile, vertices, offset, base, local, values);
+  return sums;
+}
+
 }  // namespace
 
 SparseTransfer SparseTransferBuilder::build() {
@@ -245,23 +387,36 @@ SparseTransfer SparseTransferBuilder::build() {
   SparseTransfer out;
   out.size_ = m.size, out.vertex_count_ = m.vertex_count, out.tile_ = m.options.tile_vertices;
   out.quantisation_ = m.options.quantisation;
+  out.set_order();
   const std::size_t rows = m.count, tile = out.tile_, tiles = (m.vertex_count + tile - 1) / tile;
   out.scale_.assign(rows, 1.0f);
-  out.offset_ = tile_row_offsets(m.locals, tile, tiles, rows);
-  out.finish_layout();
-  const std::vector<Slot> slots = gather_sorted(m.locals, tile, rows, out.offset_, out.tile_base_);
+  const std::vector<std::uint32_t> offset = tile_row_offsets(m.locals, tile, tiles, rows);
+  const std::vector<std::uint64_t> base = tile_bases(offset, rows);
+  std::vector<Slot> slots = gather_sorted(m.locals, tile, rows, offset, base);
   m.locals.clear();
   const int qmax = quantisation_max(out.quantisation_);
-  if (qmax > 0) out.scale_ = row_scales(slots, rows, out.offset_, out.tile_base_, qmax);
+  if (qmax > 0) out.scale_ = row_scales(slots, rows, offset, base, qmax);
   std::pair<double, double> sums;
-  if (out.quantisation_ == TransferQuantisation::Float32)
-    sums = quantise_all(slots, rows, out.offset_, out.tile_base_, out.scale_, qmax, out.value_f32_);
-  else if (out.quantisation_ == TransferQuantisation::Int16)
-    sums = quantise_all(slots, rows, out.offset_, out.tile_base_, out.scale_, qmax, out.value_i16_);
-  else
-    sums = quantise_all(slots, rows, out.offset_, out.tile_base_, out.scale_, qmax, out.value_i8_);
-  out.local_.resize(slots.size());
-  for (std::size_t p = 0; p < slots.size(); ++p) out.local_[p] = slots[p].local;
+  auto finish = [&](auto& packed, auto& values) {
+    out.offset_ = std::move(packed.offset), out.local_offset_ = std::move(packed.local_offset);
+    out.local_ = std::move(packed.local), values = std::move(packed.values);
+    out.stats_.entries = count_nonzero(values);
+  };
+  const std::size_t n = m.vertex_count;
+  if (out.quantisation_ == TransferQuantisation::Float32) {
+    Packed<float> p;
+    sums = quantise_and_pack(slots, rows, tile, n, offset, base, out.scale_, qmax, p);
+    finish(p, out.value_f32_);
+  } else if (out.quantisation_ == TransferQuantisation::Int16) {
+    Packed<std::int16_t> p;
+    sums = quantise_and_pack(slots, rows, tile, n, offset, base, out.scale_, qmax, p);
+    finish(p, out.value_i16_);
+  } else {
+    Packed<std::int8_t> p;
+    sums = quantise_and_pack(slots, rows, tile, n, offset, base, out.scale_, qmax, p);
+    finish(p, out.value_i8_);
+  }
+  out.finish_layout();
   double all = 0.0, dropped = 0.0;
   for (int v = 0; v < m.vertex_count; ++v) all += m.energy_all[v], dropped += m.energy_dropped[v];
   const auto [err, kept] = sums;
@@ -274,29 +429,87 @@ SparseTransfer SparseTransferBuilder::build() {
 // ---------------------------------------------------------------------------------------------
 // Relighting and queries.
 
+namespace {
+
+// One row of a tile into the accumulators (R, G, B: the tile's vertices). Dense rows are a
+// contiguous stream the compiler vectorises; sparse ones scatter through the vertex offsets.
+template <class Q>
+void accumulate_dense(const Q* __restrict q, std::size_t count, const float* f, float* __restrict R,
+                      float* __restrict G, float* __restrict B) {
+  const float r = f[0], g = f[1], b = f[2];
+  for (std::size_t i = 0; i < count; ++i) {
+    const float x = static_cast<float>(q[i]);
+    R[i] += x * r, G[i] += x * g, B[i] += x * b;
+  }
+}
+
+// The same loop compiled for AVX2 + FMA (8 values a step), chosen at run time where the CPU has
+// them; the build itself targets plain x86-64.
+#if (defined(__GNUC__) || defined(__clang__)) && defined(__x86_64__)
+#define SUBDIV_PRT_AVX2 1
+template <class Q>
+__attribute__((target("avx2,fma"))) void accumulate_dense_avx2(const Q* __restrict q, std::size_t count,
+                                                               const float* f, float* __restrict R,
+                                                               float* __restrict G, float* __restrict B) {
+  const float r = f[0], g = f[1], b = f[2];
+  for (std::size_t i = 0; i < count; ++i) {
+    const float x = static_cast<float>(q[i]);
+    R[i] += x * r, G[i] += x * g, B[i] += x * b;
+  }
+}
+#endif
+
+template <class Q>
+using DenseKernel = void (*)(const Q*, std::size_t, const float*, float*, float*, float*);
+
+template <class Q>
+DenseKernel<Q> dense_kernel() {
+#ifdef SUBDIV_PRT_AVX2
+  static const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  if (avx2) return &accumulate_dense_avx2<Q>;
+#endif
+  return &accumulate_dense<Q>;
+}
+
+template <class Q>
+void accumulate_sparse(const Q* __restrict q, const std::uint16_t* __restrict local, std::size_t n, const float* f,
+                       float* __restrict R, float* __restrict G, float* __restrict B) {
+  const float r = f[0], g = f[1], b = f[2];
+  for (std::size_t p = 0; p < n; ++p) {
+    const float x = static_cast<float>(q[p]);
+    const std::size_t i = local[p];
+    R[i] += x * r, G[i] += x * g, B[i] += x * b;
+  }
+}
+
+}  // namespace
+
 template <class Q>
 void SparseTransfer::relight_tiles(const std::vector<LightingTerm>& terms, const Q* values, float* rgb_out) const {
-  const std::vector<Factor> factors = make_factors(terms, scale_);
-  const std::size_t rows = scale_.size(), tiles = tile_base_.size() - 1;
-  tbb::enumerable_thread_specific<std::vector<double>> scratch(3 * static_cast<std::size_t>(tile_), 0.0);
+  const std::vector<Factor> factors = make_factors(terms, scale_, slot_);
+  const std::size_t rows = scale_.size(), tiles = tile_base_.size() - 1, tile = tile_;
+  tbb::enumerable_thread_specific<std::vector<float>> scratch(3 * tile, 0.0f);
+  const DenseKernel<Q> dense = dense_kernel<Q>();
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tiles, 1), [&](const tbb::blocked_range<std::size_t>& range) {
-    std::vector<double>& acc = scratch.local();
+    std::vector<float>& acc = scratch.local();
+    float *const R = acc.data(), *const G = R + tile, *const B = G + tile;
     for (std::size_t t = range.begin(); t != range.end(); ++t) {
-      const std::size_t first = t * tile_, count = std::min<std::size_t>(tile_, vertex_count_ - first);
-      std::fill(acc.begin(), acc.begin() + 3 * count, 0.0);
+      const std::size_t first = t * tile, count = tile_count(t);
+      std::fill(R, R + count, 0.0f), std::fill(G, G + count, 0.0f), std::fill(B, B + count, 0.0f);
       const std::uint32_t* off = &offset_[t * (rows + 1)];
-      const std::uint16_t* local = local_.data() + tile_base_[t];
+      const std::uint32_t* loff = &local_offset_[t * (rows + 1)];
+      const std::uint16_t* local = local_.data() + local_base_[t];
       const Q* q = values + tile_base_[t];
-      double* const acc0 = acc.data();
       for (const Factor& f : factors) {
-        const double r = f.f[0], g = f.f[1], b = f.f[2];  // not reloaded after each store
-        for (std::uint32_t p = off[f.row], end = off[f.row + 1]; p < end; ++p) {
-          const double x = q[p];
-          double* a = acc0 + 3 * static_cast<std::size_t>(local[p]);
-          a[0] += x * r, a[1] += x * g, a[2] += x * b;
-        }
+        const std::uint32_t v0 = off[f.row], v1 = off[f.row + 1], l0 = loff[f.row], l1 = loff[f.row + 1];
+        if (v0 == v1) continue;
+        if (l0 == l1)
+          dense(q + v0, count, f.f, R, G, B);
+        else
+          accumulate_sparse(q + v0, local + l0, l1 - l0, f.f, R, G, B);
       }
-      for (std::size_t i = 0; i < 3 * count; ++i) rgb_out[3 * first + i] = static_cast<float>(acc[i]);
+      float* out = rgb_out + 3 * first;
+      for (std::size_t i = 0; i < count; ++i) out[3 * i] = R[i], out[3 * i + 1] = G[i], out[3 * i + 2] = B[i];
     }
   });
 }
@@ -308,11 +521,41 @@ void SparseTransfer::relight(const std::vector<LightingTerm>& terms, float* rgb_
   relight_tiles(terms, value_i8_.data(), rgb_out);
 }
 
+SparseTransfer::RelightWork SparseTransfer::relight_work(const std::vector<LightingTerm>& terms) const {
+  RelightWork w;
+  const std::size_t rows = scale_.size(), value_bytes = quantisation_ == TransferQuantisation::Float32 ? 4
+                                                        : quantisation_ == TransferQuantisation::Int16 ? 2
+                                                                                                       : 1;
+  for (const Factor& f : make_factors(terms, scale_, slot_))
+    for (std::size_t t = 0; t + 1 < tile_base_.size(); ++t) {
+      const std::size_t k = t * (rows + 1) + f.row, values = offset_[k + 1] - offset_[k];
+      if (local_offset_[k + 1] > local_offset_[k])
+        w.sparse_entries += values;
+      else
+        w.dense_values += values;
+    }
+  w.bytes = (w.dense_values + w.sparse_entries) * value_bytes + w.sparse_entries * sizeof(std::uint16_t);
+  return w;
+}
+
+double SparseTransfer::stored_value(std::size_t p, int row) const {
+  return quantisation_ == TransferQuantisation::Float32 ? value_f32_[p]
+         : quantisation_ == TransferQuantisation::Int16 ? double(scale_[row]) * value_i16_[p]
+                                                        : double(scale_[row]) * value_i8_[p];
+}
+
 std::size_t SparseTransfer::row_entries(int index) const {
   quantisation_step(index);  // range check
   std::size_t count = 0;
-  for (std::size_t t = 0, rows = scale_.size(); t + 1 < tile_base_.size(); ++t)
-    count += offset_[t * (rows + 1) + index + 1] - offset_[t * (rows + 1) + index];
+  for (std::size_t t = 0, rows = scale_.size(); t + 1 < tile_base_.size(); ++t) {
+    const std::size_t row = slot_[index], k = t * (rows + 1) + row;
+    const std::size_t v0 = tile_base_[t] + offset_[k], v1 = tile_base_[t] + offset_[k + 1];
+    if (local_offset_[k + 1] > local_offset_[k]) {
+      count += v1 - v0;
+    } else {
+      for (std::size_t p = v0; p < v1; ++p) count += stored_value(p, static_cast<int>(row)) != 0.0;
+    }
+  }
   return count;
 }
 
@@ -321,16 +564,21 @@ std::vector<double> SparseTransfer::vertex_transfer(int v) const {
     throw std::invalid_argument("SparseTransfer::vertex_transfer: vertex " + std::to_string(v) + " out of range");
   const std::size_t rows = scale_.size(), t = v / tile_;
   const std::uint16_t key = static_cast<std::uint16_t>(v % tile_);
-  const std::uint16_t* local = local_.data() + tile_base_[t];
+  const std::uint16_t* local = local_.data() + local_base_[t];
   const std::uint32_t* off = &offset_[t * (rows + 1)];
+  const std::uint32_t* loff = &local_offset_[t * (rows + 1)];
   std::vector<double> T(rows, 0.0);
   for (std::size_t r = 0; r < rows; ++r) {
-    const std::uint16_t* at = std::lower_bound(local + off[r], local + off[r + 1], key);
-    if (at == local + off[r + 1] || *at != key) continue;
-    const std::size_t p = tile_base_[t] + (at - local);
-    T[r] = quantisation_ == TransferQuantisation::Float32 ? value_f32_[p]
-           : quantisation_ == TransferQuantisation::Int16 ? double(scale_[r]) * value_i16_[p]
-                                                          : double(scale_[r]) * value_i8_[p];
+    if (off[r] == off[r + 1]) continue;
+    std::size_t p = tile_base_[t] + off[r];
+    if (loff[r] == loff[r + 1]) {  // dense
+      p += key;
+    } else {
+      const std::uint16_t* at = std::lower_bound(local + loff[r], local + loff[r + 1], key);
+      if (at == local + loff[r + 1] || *at != key) continue;
+      p += at - (local + loff[r]);
+    }
+    T[index_[r]] = stored_value(p, static_cast<int>(r));
   }
   return T;
 }
@@ -338,7 +586,7 @@ std::vector<double> SparseTransfer::vertex_transfer(int v) const {
 double SparseTransfer::quantisation_step(int index) const {
   if (index < 0 || static_cast<std::size_t>(index) >= scale_.size())
     throw std::invalid_argument("SparseTransfer::quantisation_step: index " + std::to_string(index) + " out of range");
-  return quantisation_ == TransferQuantisation::Float32 ? 0.0 : scale_[index];
+  return quantisation_ == TransferQuantisation::Float32 ? 0.0 : scale_[slot_[index]];
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -406,6 +654,7 @@ void SparseTransfer::write(std::ostream& out) const {
   write_array(out, &entries, 1);
   write_array(out, scale_.data(), scale_.size());
   write_array(out, offset_.data(), offset_.size());
+  write_array(out, local_offset_.data(), local_offset_.size());
   write_array(out, local_.data(), local_.size());
   write_array(out, value_f32_.data(), value_f32_.size());
   write_array(out, value_i16_.data(), value_i16_.size());
@@ -427,30 +676,46 @@ SparseTransfer SparseTransfer::read(std::istream& in) {
     bad_stream("bad header");
   t.size_ = header[0], t.vertex_count_ = header[1], t.tile_ = header[2];
   t.quantisation_ = static_cast<TransferQuantisation>(header[3]);
+  t.set_order();
   t.stats_.truncation_error = errors[0], t.stats_.quantisation_error = errors[1], t.stats_.total_error = errors[2];
   const std::size_t rows = haar_cube_coefficients(t.size_), tile = t.tile_;
   const std::size_t tiles = (static_cast<std::size_t>(t.vertex_count_) + tile - 1) / tile;
   read_array(in, t.scale_, rows, "the scales");
   read_array(in, t.offset_, tiles * (rows + 1), "the offsets");
-  for (std::size_t i = 0; i < t.offset_.size(); ++i)
-    if (i % (rows + 1) == 0 ? t.offset_[i] != 0 : t.offset_[i] < t.offset_[i - 1]) bad_stream("bad offsets");
+  read_array(in, t.local_offset_, tiles * (rows + 1), "the offsets");
+  for (std::size_t i = 0; i < t.offset_.size(); ++i) {
+    if (i % (rows + 1) == 0 ? t.offset_[i] != 0 || t.local_offset_[i] != 0
+                            : t.offset_[i] < t.offset_[i - 1] || t.local_offset_[i] < t.local_offset_[i - 1])
+      bad_stream("bad offsets");
+  }
+  for (std::size_t k = 0; k < tiles; ++k) {  // each row sparse (as many vertices as values) or dense
+    const std::size_t count = t.tile_count(k);
+    const std::uint32_t* off = &t.offset_[k * (rows + 1)];
+    const std::uint32_t* loff = &t.local_offset_[k * (rows + 1)];
+    for (std::size_t r = 0; r < rows; ++r) {
+      const std::size_t values = off[r + 1] - off[r], vertices = loff[r + 1] - loff[r];
+      if (values != vertices && !(vertices == 0 && values == count)) bad_stream("bad offsets");
+    }
+  }
   t.finish_layout();
-  if (t.stats_.entries != entries) bad_stream("the offsets do not add up to the entry count");
-  read_array(in, t.local_, entries, "the vertices");
-  if (t.quantisation_ == TransferQuantisation::Float32) read_array(in, t.value_f32_, entries, "the values");
-  if (t.quantisation_ == TransferQuantisation::Int16) read_array(in, t.value_i16_, entries, "the values");
-  if (t.quantisation_ == TransferQuantisation::Int8) read_array(in, t.value_i8_, entries, "the values");
+  read_array(in, t.local_, t.local_base_.back(), "the vertices");
+  const std::size_t stored = t.tile_base_.back();
+  if (t.quantisation_ == TransferQuantisation::Float32) read_array(in, t.value_f32_, stored, "the values");
+  if (t.quantisation_ == TransferQuantisation::Int16) read_array(in, t.value_i16_, stored, "the values");
+  if (t.quantisation_ == TransferQuantisation::Int8) read_array(in, t.value_i8_, stored, "the values");
   for (float s : t.scale_)
     if (!(s >= 0.0f && std::isfinite(s))) bad_stream("bad scale");
   for (float x : t.value_f32_)
     if (!std::isfinite(x)) bad_stream("non-finite value");
-  for (std::size_t k = 0; k < tiles; ++k) {  // vertices in range and strictly increasing per row
-    const std::size_t count = std::min(tile, t.vertex_count_ - k * tile);
-    const std::uint16_t* local = t.local_.data() + t.tile_base_[k];
-    const std::uint32_t* off = &t.offset_[k * (rows + 1)];
+  t.stats_.entries = count_nonzero(t.value_f32_) + count_nonzero(t.value_i16_) + count_nonzero(t.value_i8_);
+  if (t.stats_.entries != entries) bad_stream("the values do not add up to the entry count");
+  for (std::size_t k = 0; k < tiles; ++k) {  // sparse rows: vertices in range and strictly increasing
+    const std::size_t count = t.tile_count(k);
+    const std::uint16_t* local = t.local_.data() + t.local_base_[k];
+    const std::uint32_t* loff = &t.local_offset_[k * (rows + 1)];
     for (std::size_t r = 0; r < rows; ++r)
-      for (std::uint32_t p = off[r]; p < off[r + 1]; ++p)
-        if (local[p] >= count || (p > off[r] && local[p] <= local[p - 1])) bad_stream("bad vertex index");
+      for (std::uint32_t p = loff[r]; p < loff[r + 1]; ++p)
+        if (local[p] >= count || (p > loff[r] && local[p] <= local[p - 1])) bad_stream("bad vertex index");
   }
   return t;
 }

@@ -34,16 +34,21 @@ struct TransferOptions {
 //!   total        = ||T - Q(T_kept)|| / ||T||
 //! with T the float vectors given to the builder.
 struct TransferStats {
-  std::size_t entries = 0;  // kept (vertex, value) entries
+  std::size_t entries = 0;  // stored nonzero values (kept entries whose quantised value is not 0)
   std::size_t bytes = 0;    // memory of the stored matrix (arrays only)
   double truncation_error = 0.0, quantisation_error = 0.0, total_error = 0.0;
 };
 
-//! The transfer matrix stored by wavelet index: row i holds the (vertex, quantised value) pairs
-//! of coefficient i, sorted by vertex, with one float scale per row (value = scale_i * q). Rows
-//! are cut into tiles of tile_vertices consecutive vertices (tile-major; within a tile, CSR by
-//! index with 16-bit vertex offsets), so that relighting can run over tiles in parallel without
-//! searching the rows. Built by SparseTransferBuilder; immutable and thread-safe to read.
+//! The transfer matrix stored by wavelet index, cut into tiles of tile_vertices consecutive
+//! vertices (tile-major), so that relighting runs over tiles in parallel, each tile's
+//! accumulators in L1. Within a tile each row (coefficient i) is stored one of two ways: sparse,
+//! as (16-bit vertex offset, quantised value) pairs sorted by vertex, or, when more than a third
+//! of the tile's vertices have a value, dense: one quantised value for every vertex of the tile
+//! (zeros included) and no offsets. The coarse wavelets the lighting keeps are nonzero at nearly
+//! every vertex, so their rows are dense and relight as a contiguous, vectorised stream; fine
+//! ones stay sparse. Rows are stored coarse levels first (see coarse_first_slots). One float scale
+//! per row (value = scale_i * q). Entries quantised to zero are not stored. Built by
+//! SparseTransferBuilder; immutable and thread-safe to read.
 class SparseTransfer {
  public:
   SparseTransfer() = default;
@@ -54,15 +59,22 @@ class SparseTransfer {
   TransferQuantisation quantisation() const { return quantisation_; }
   const TransferStats& stats() const { return stats_; }
 
-  //! \brief Outgoing radiance of every vertex: out[v] = sum over terms of L_i * scale_i * q_vi
-  //! (zero-initialised, accumulated in double). TBB-parallel over vertex tiles, each task owning
-  //! its vertices: no races, and the result does not depend on the thread count. (Measured
-  //! faster than per-thread full-size buffers summed at the end: 14 vs 24 ms for 100k vertices,
-  //! 200 terms, 16M entries, int16, one thread.)
+  //! \brief Outgoing radiance of every vertex: out[v] = sum over terms of L_i * scale_i * q_vi,
+  //! accumulated in float in the order of `terms` (so within terms.size() * 2^-24 * sum |L_i T_vi|
+  //! of the exact sum). TBB-parallel over vertex tiles, each task owning its vertices: no races,
+  //! and the result does not depend on the thread count.
   //! \param terms lighting terms (any order; an index twice counts twice)
   //! \param rgb_out 3 * vertex_count() floats
   //! \throw std::invalid_argument for a term index outside [0, 6 N^2)
   void relight(const std::vector<LightingTerm>& terms, float* rgb_out) const;
+
+  //! What one relight() call reads: values of dense rows, (vertex, value) pairs of sparse ones.
+  struct RelightWork {
+    std::size_t dense_values = 0, sparse_entries = 0, bytes = 0;
+  };
+  //! \brief The work of relight(terms), for benchmarks (bytes of the matrix it streams).
+  //! \throw std::invalid_argument for a term index outside [0, 6 N^2)
+  RelightWork relight_work(const std::vector<LightingTerm>& terms) const;
 
   //! \brief Entries stored in row `index` (the vertices with a non-zero T_index): the work of
   //! relighting with that term.
@@ -89,16 +101,23 @@ class SparseTransfer {
   friend class SparseTransferBuilder;
   template <class Q>
   void relight_tiles(const std::vector<LightingTerm>& terms, const Q* values, float* rgb_out) const;
-  void finish_layout();  // tile_base_ and stats_.bytes from counts
+  void finish_layout();  // tile_base_, local_base_, stats_.entries and stats_.bytes from the arrays
 
   int size_ = 0, vertex_count_ = 0, tile_ = 1024;
   TransferQuantisation quantisation_ = TransferQuantisation::Float32;
   TransferStats stats_;
-  std::vector<float> scale_;              // per row (1 for Float32)
-  std::vector<std::uint32_t> offset_;     // per tile: rows + 1 offsets from tile_base_[tile]
-  std::vector<std::uint64_t> tile_base_;  // first entry of each tile, plus the total
-  std::vector<std::uint16_t> local_;      // vertex - tile * tile_vertices, per entry
-  std::vector<float> value_f32_;          // per entry, one of the three by quantisation_
+  std::vector<std::uint32_t> slot_, index_;  // storage row of each wavelet index, and back
+  std::vector<float> scale_;              // per storage row (1 for Float32)
+  static std::vector<std::uint32_t> coarse_first_slots(int size);  // storage row of each index
+  void set_order();                                // slot_ and index_ from size_
+  std::size_t tile_count(std::size_t t) const;     // vertices of tile t
+  double stored_value(std::size_t p, int row) const;  // dequantised value p (of row `row`)
+  std::vector<std::uint32_t> offset_;        // per tile: rows + 1 value offsets from tile_base_[tile]
+  std::vector<std::uint32_t> local_offset_;  // per tile: rows + 1 offsets into local_ from local_base_[tile]
+  std::vector<std::uint64_t> tile_base_;     // first value of each tile, plus the total
+  std::vector<std::uint64_t> local_base_;    // first vertex offset of each tile, plus the total
+  std::vector<std::uint16_t> local_;         // vertex - tile * tile_vertices, per sparse entry
+  std::vector<float> value_f32_;          // per stored value, one of the three by quantisation_
   std::vector<std::int16_t> value_i16_;
   std::vector<std::int8_t> value_i8_;
 };

@@ -15,7 +15,7 @@
 
 namespace subdiv::render {
 
-inline constexpr std::uint32_t kTransferFileVersion = 1;
+inline constexpr std::uint32_t kTransferFileVersion = 2;  // 2: rows dense or sparse per tile
 
 //! \brief Writes `t` to `path` atomically. \throw subdiv::MeshError naming the file.
 void write_transfer(const PrtTransfer& t, const std::string& path);

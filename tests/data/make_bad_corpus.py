@@ -3,6 +3,7 @@
 each file the line its error must name (0: none) and a part of the message.
 Run with /usr/bin/python3 tests/data/make_bad_corpus.py; the outputs are committed."""
 import os
+import re
 
 HERE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "bad")
 CUBE_V = "v -1 -1 -1\nv 1 -1 -1\nv -1 1 -1\nv 1 1 -1\nv -1 -1 1\nv 1 -1 1\nv -1 1 1\nv 1 1 1\n"
@@ -95,11 +96,15 @@ add_other("fix_bad_line.txt", "0, 1\n# corners\n2 x7\n", "--fix-file", "fix_bad_
 add_other("fix_out_of_range.txt", "0\n99\n", "--fix-file", "fix_out_of_range.txt:2:")
 add_other("fix_empty.txt", "# no index\n\n", "--fix-file", "no vertex index in the file")
 
-# PRT: transfer files read by `render --transfer` and lights files read by --lights-file.
+# PRT: transfer files read by `render --transfer` and lights files read by --lights-file. The
+# format version is the one render/prt/transfer_file.h declares.
+_header = open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "render", "prt",
+                            "transfer_file.h")).read()
+PRT_VERSION = int(re.search(r"kTransferFileVersion = (\d+);", _header).group(1))
 add_other("prt_text.bin", "this is not a transfer\n", "--transfer", "not a PRT transfer file")
 add_other("prt_version.bin", b"SUBDIVPRT" + (99).to_bytes(4, "little") + bytes(16), "--transfer",
-          "format version 99, this build reads version 1")
-add_other("prt_truncated.bin", b"SUBDIVPRT" + (1).to_bytes(4, "little") + bytes(40), "--transfer",
+          "format version 99, this build reads version %d" % PRT_VERSION)
+add_other("prt_truncated.bin", b"SUBDIVPRT" + PRT_VERSION.to_bytes(4, "little") + bytes(40), "--transfer",
           "corrupted or truncated PRT transfer file")
 add_other("lights_bad_line.txt", "# two lights\n0 1 0\n1 0 zero\n", "--lights-file", "lights_bad_line.txt:3:")
 add_other("lights_zero.txt", "0 0 0\n", "--lights-file", "lights_zero.txt:1: the direction is zero")

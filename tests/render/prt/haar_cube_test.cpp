@@ -303,7 +303,7 @@ std::string serialise(const SparseTransfer& t) {
 }  // namespace
 
 TEST(SparseTransfer, ExactWithAllTermsAndNoTruncation) {
-  double worst = 0;
+  double worst = 0, worst_sum = 0;
   for (int n : {8, 16}) {
     const int vertices = 37, count = 6 * n * n;
     const std::vector<std::vector<float>> texel = random_texel_transfer(n, vertices, 5);
@@ -333,15 +333,27 @@ TEST(SparseTransfer, ExactWithAllTermsAndNoTruncation) {
       std::vector<float> out(3 * vertices, -1.0f);
       transfer.relight(terms, out.data());
       EXPECT_EQ(out, serial);  // independent of the thread count
+      // Float accumulation of k terms: within gamma_{k+1} = (k+1) u / (1 - (k+1) u) (u = 2^-24,
+      // one more rounding for the factor scale * L) of the sum of |terms| (Higham, Accuracy and
+      // Stability of Numerical Algorithms, sec. 4.2), against the double sum of the stored values.
+      const double k1 = double(terms.size() + 1) * std::ldexp(1.0, -24), gamma = k1 / (1.0 - k1);
       for (int v = 0; v < vertices; ++v) {
-        Eigen::Vector3d ref = Eigen::Vector3d::Zero();
+        const std::vector<double> stored = transfer.vertex_transfer(v);
+        Eigen::Vector3d ref = Eigen::Vector3d::Zero(), wavelet = Eigen::Vector3d::Zero(), mag = Eigen::Vector3d::Zero();
         for (int p = 0; p < count; ++p) ref += double(texel[v][p]) * L[p];
-        for (int ch = 0; ch < 3; ++ch) worst = std::max(worst, std::abs(out[3 * v + ch] - ref[ch]) / ref.norm());
+        for (const LightingTerm& t : terms) wavelet += stored[t.index] * t.rgb, mag += (stored[t.index] * t.rgb).cwiseAbs();
+        for (int ch = 0; ch < 3; ++ch) {
+          worst = std::max(worst, std::abs(out[3 * v + ch] - ref[ch]) / ref.norm());
+          const double err = std::abs(out[3 * v + ch] - wavelet[ch]);
+          worst_sum = std::max(worst_sum, err / (gamma * mag[ch]));
+          EXPECT_LE(err, gamma * mag[ch]) << "vertex " << v << " channel " << ch;
+        }
       }
     }
   }
-  std::printf("worst relative error, all terms vs the texel-domain dot product: %.3g\n", worst);
-  EXPECT_LT(worst, 1e-6);
+  std::printf("worst relative error, all terms vs the texel-domain dot product: %.3g; float sum error / its bound %.3g\n",
+              worst, worst_sum);
+  EXPECT_LT(worst, 1e-5);  // the float wavelet transform and the float sum of 6 N^2 terms
 }
 
 TEST(SparseTransfer, QuantisationWithinHalfAStep) {
@@ -415,8 +427,22 @@ TEST(SparseTransfer, TruncationKeepsTheLargestAndReportsItsError) {
   EXPECT_EQ(s.entries, kept_total);
   EXPECT_NEAR(s.truncation_error, std::sqrt(dropped / all), 1e-12);
   EXPECT_EQ(s.total_error, s.truncation_error);
+  // The layout's bytes: per tile and row, (vertex, value) pairs or one value for every vertex of
+  // the tile, whichever is smaller; two offset arrays and two base arrays.
   const std::size_t tiles = (vertices + 6) / 7;
-  EXPECT_EQ(s.bytes, 4 * count + 4 * tiles * (count + 1) + 8 * (tiles + 1) + kept_total * (2 + 4));
+  std::size_t row_bytes = 0, dense_rows = 0;
+  for (std::size_t t = 0; t < tiles; ++t) {
+    const int first = int(7 * t), last = std::min(vertices, first + 7);
+    for (int i = 0; i < count; ++i) {
+      std::size_t nonzero = 0;
+      for (int v = first; v < last; ++v) nonzero += transfer.vertex_transfer(v)[i] != 0.0;
+      const bool dense = 3 * nonzero > std::size_t(last - first);
+      dense_rows += dense;
+      row_bytes += dense ? (last - first) * 4 : nonzero * (2 + 4);
+    }
+  }
+  EXPECT_EQ(s.bytes, 4 * count + 2 * 4 * tiles * (count + 1) + 2 * 8 * (tiles + 1) + row_bytes);
+  EXPECT_GT(dense_rows, 0u);  // both kinds of row occur
   std::printf("truncation: %zu entries, relative L2 error %.4f, %zu bytes\n", s.entries, s.truncation_error, s.bytes);
 }
 
