@@ -15,6 +15,7 @@
 #include "render/core/scene_geometry.h"
 #include "render/prt/sparse_transfer.h"
 #include "render/prt/prt_directions.h"
+#include "render/prt/internal/cpu_features.h"
 #include "render/prt/relight.h"
 #include "render/prt/transfer.h"
 
@@ -73,8 +74,6 @@ int bench_rays(const std::string& model) {
   s.samples = 1024;
   s.transport = PrtTransport::Shadowed;
   compute_transfer(m, s);  // warm up (pages, BVH code paths)
-  std::vector<double> prt_rate;
-  for (int rep = 0; rep < 3; ++rep) prt_rate.push_back(compute_transfer(m, s).stats.rays_per_second);
   // The same rays without the transfer work, the same blocks of vertices on all cores: one
   // rtcOccluded1 call a ray (raw) and through the stream API (rtcOccluded1M, coherent hint).
   const DirectionSet dirs = spherical_fibonacci(s.samples, s.seed);
@@ -103,21 +102,37 @@ int bench_rays(const std::string& model) {
     });
     return rays.load() / (now() - t0);
   };
-  std::vector<double> raw_rate, stream_rate;
-  for (int rep = 0; rep < 3; ++rep) raw_rate.push_back(rate(false));
-  for (int rep = 0; rep < 3; ++rep) stream_rate.push_back(rate(true));
-  std::sort(raw_rate.begin(), raw_rate.end());
-  std::sort(stream_rate.begin(), stream_rate.end());
-  std::sort(prt_rate.begin(), prt_rate.end());
+  // Interleaved repetitions (precompute, raw, stream, ...), so that the machine's drift falls on
+  // all three alike; ratios per repetition, medians quoted.
+  const int reps = 7;
+  std::vector<double> prt_rate, pass_rate, raw_rate, stream_rate, ratio, pass_ratio, stream_ratio;
+  for (int rep = 0; rep < reps; ++rep) {
+    const PrtStats st = compute_transfer(m, s).stats;
+    prt_rate.push_back(st.rays_per_second);
+    pass_rate.push_back(st.rays / st.direct_seconds);
+    raw_rate.push_back(rate(false));
+    stream_rate.push_back(rate(true));
+    ratio.push_back(prt_rate.back() / raw_rate.back());
+    pass_ratio.push_back(pass_rate.back() / raw_rate.back());
+    stream_ratio.push_back(stream_rate.back() / raw_rate.back());
+  }
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
   std::printf("model %s: %zu vertices, %zu triangles, %d directions\n", model.c_str(), m.positions.size(),
               m.n_triangles(), s.samples);
-  std::printf("prt precompute (shadowed sh:5, rays + SH sums, all cores):     %.3g rays/s (median of 3)\n",
-              prt_rate[1]);
-  std::printf("raw rtcOccluded1, same rays, no transfer work:                   %.3g rays/s (median of 3)\n",
-              raw_rate[1]);
-  std::printf("stream API rtcOccluded1M, same rays, no transfer work:        %.3g rays/s (median of 3)\n",
-              stream_rate[1]);
-  std::printf("ratio prt / raw: %.3f (stream / raw %.3f)\n", prt_rate[1] / raw_rate[1], stream_rate[1] / raw_rate[1]);
+  std::printf("prt precompute (shadowed sh:5, whole call: BVH, tables, rays + SH sums, all cores): %.3g rays/s\n",
+              median(prt_rate));
+  std::printf("prt precompute, its direct pass alone (rays + SH sums):                         %.3g rays/s\n",
+              median(pass_rate));
+  std::printf("raw rtcOccluded1, same rays, no transfer work:                                    %.3g rays/s\n",
+              median(raw_rate));
+  std::printf("stream API rtcOccluded1M, same rays, no transfer work:                            %.3g rays/s\n",
+              median(stream_rate));
+  std::printf("ratio prt / raw (median of %d interleaved repetitions): whole call %.3f, direct pass %.3f (stream / "
+              "raw %.3f)\n",
+              reps, median(ratio), median(pass_ratio), median(stream_ratio));
   return 0;
 }
 
@@ -147,8 +162,11 @@ int bench_relight() {
     }
     r.relight(E);
     const double ms = median_ms(200, [&] { r.relight(E); });
-    std::printf("relight %s: %zu vertices x %d terms x RGB: %.3f ms a frame (median of 200)\n",
-                basis == PrtBasis::Lights ? "lights" : "sh", nv, K, ms);
+    internal::set_portable_kernels(true);
+    const double portable = median_ms(200, [&] { r.relight(E); });
+    internal::set_portable_kernels(false);
+    std::printf("relight %s: %zu vertices x %d terms x RGB: %.3f ms a frame (median of 200; portable loop %.3f ms)\n",
+                basis == PrtBasis::Lights ? "lights" : "sh", nv, K, ms, portable);
   }
   // Haar: a real transfer (Spot or genus2, shadowed, 32x32 cube) tiled to 100k vertices.
   const SurfaceMesh m = model_surface(default_model(), 1);
@@ -207,6 +225,10 @@ int bench_relight() {
         t.haar.stats().bytes / 1e6, t.haar.stats().total_error, ms, work.bytes / 1e6,
         100.0 * work.dense_values / std::max<double>(1.0, work.dense_values + work.sparse_entries), work.bytes / ms / 1e6);
     if (threshold == 1e-3 && quant == TransferQuantisation::Int16) {
+      internal::set_portable_kernels(true);
+      const double portable = median_ms(100, [&] { r.relight(E); });
+      internal::set_portable_kernels(false);
+      std::printf("relight haar, the same with the portable (SSE2) loop: %.3f ms a frame (median of 100)\n", portable);
       const double rot = median_ms(10, [&] {
         r.set_rotation(glm::mat3(std::cos(0.3f), 0, -std::sin(0.3f), 0, 1, 0, std::sin(0.3f), 0, std::cos(0.3f)));
         r.relight(E);

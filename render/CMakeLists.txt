@@ -40,10 +40,11 @@ target_compile_definitions(render_core PUBLIC GLM_FORCE_RADIANS)
 set(RENDER_PRT_HEADERS
   prt/haar_cube.h prt/prt_directions.h prt/prt_settings.h prt/relight.h prt/sh_basis.h prt/sparse_transfer.h
   prt/transfer.h prt/transfer_file.h)
+set(RENDER_PRT_PRIVATE_HEADERS prt/internal/cpu_features.h)
 set(RENDER_PRT_SOURCES
   prt/haar_cube.cpp prt/prt_directions.cpp prt/prt_settings.cpp prt/relight.cpp prt/sh_basis.cpp
-  prt/sparse_transfer.cpp prt/transfer.cpp prt/transfer_file.cpp)
-add_library(render_prt STATIC ${RENDER_PRT_SOURCES} ${RENDER_PRT_HEADERS})
+  prt/sparse_transfer.cpp prt/transfer.cpp prt/transfer_file.cpp prt/internal/cpu_features.cpp)
+add_library(render_prt STATIC ${RENDER_PRT_SOURCES} ${RENDER_PRT_HEADERS} ${RENDER_PRT_PRIVATE_HEADERS})
 target_link_libraries(render_prt PUBLIC render_core)
 
 if(SUBDIV_BUILD_RENDER)

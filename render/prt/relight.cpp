@@ -1,6 +1,7 @@
 #include "render/prt/relight.h"
 
 #include "render/prt/haar_cube.h"
+#include "render/prt/internal/cpu_features.h"
 #include "render/prt/sh_basis.h"
 
 #include <Eigen/Dense>
@@ -9,9 +10,74 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
 namespace subdiv::render {
+
+namespace {
+
+// out[3v + c] = sum_k T[v K + k] L[c Kp + k] for v in [first, last): one row of T against the
+// three channels of the lighting (L channel-major, zero-padded to Kp). Measured 3x faster than
+// Eigen's product of the same blocks at K = 25 (docs/BENCHMARKS.md, PRT).
+using DenseRelight = void (*)(const float*, size_t, size_t, int, const float*, int, float*);
+
+void dense_relight(const float* T, size_t first, size_t last, int K, const float* L, int Kp, float* out) {
+  for (size_t v = first; v < last; ++v) {
+    const float* t = T + v * K;
+    float r = 0.0f, g = 0.0f, b = 0.0f;
+    for (int k = 0; k < K; ++k) r += t[k] * L[k], g += t[k] * L[Kp + k], b += t[k] * L[2 * Kp + k];
+    out[3 * v] = r, out[3 * v + 1] = g, out[3 * v + 2] = b;
+  }
+}
+
+#if (defined(__GNUC__) || defined(__clang__)) && defined(__x86_64__)
+#define SUBDIV_PRT_AVX2 1
+// The same with AVX2 + FMA, 8 coefficients a step, chosen at run time where the CPU has them
+// (internal/cpu_features.h).
+__attribute__((target("avx2,fma"))) void dense_relight_avx2(const float* T, size_t first, size_t last, int K,
+                                                            const float* L, int Kp, float* out) {
+  const int full = K / 8 * 8, rest = K - full;
+  alignas(32) std::int32_t lanes[8];
+  for (int i = 0; i < 8; ++i) lanes[i] = i < rest ? -1 : 0;
+  const __m256i mask = _mm256_load_si256(reinterpret_cast<const __m256i*>(lanes));
+  for (size_t v = first; v < last; ++v) {
+    const float* t = T + v * K;
+    __m256 r = _mm256_setzero_ps(), g = _mm256_setzero_ps(), b = _mm256_setzero_ps();
+    for (int k = 0; k < full; k += 8) {
+      const __m256 x = _mm256_loadu_ps(t + k);
+      r = _mm256_fmadd_ps(x, _mm256_loadu_ps(L + k), r);
+      g = _mm256_fmadd_ps(x, _mm256_loadu_ps(L + Kp + k), g);
+      b = _mm256_fmadd_ps(x, _mm256_loadu_ps(L + 2 * Kp + k), b);
+    }
+    if (rest) {  // masked: never reads past the row (nor past the array at the last vertex)
+      const __m256 x = _mm256_maskload_ps(t + full, mask);
+      r = _mm256_fmadd_ps(x, _mm256_loadu_ps(L + full), r);
+      g = _mm256_fmadd_ps(x, _mm256_loadu_ps(L + Kp + full), g);
+      b = _mm256_fmadd_ps(x, _mm256_loadu_ps(L + 2 * Kp + full), b);
+    }
+    // [r g b b] from the three 8-lane sums.
+    const __m256 s = _mm256_hadd_ps(_mm256_hadd_ps(r, g), _mm256_hadd_ps(b, b));
+    const __m128 sum = _mm_add_ps(_mm256_castps256_ps128(s), _mm256_extractf128_ps(s, 1));
+    alignas(16) float rgb[4];
+    _mm_store_ps(rgb, sum);
+    out[3 * v] = rgb[0], out[3 * v + 1] = rgb[1], out[3 * v + 2] = rgb[2];
+  }
+}
+#endif
+
+DenseRelight dense_relight_kernel() {
+#ifdef SUBDIV_PRT_AVX2
+  if (internal::relight_avx2()) return &dense_relight_avx2;
+#endif
+  return &dense_relight;
+}
+
+}  // namespace
 
 CubeMap rotated_cube_map(const EnvMap& map, const glm::mat3& rotation, int size) {
   CubeMap cube = make_cube_map(size);
@@ -125,18 +191,13 @@ void PrtRelighter::relight(std::vector<glm::vec3>& out) {
     return;
   }
   // Dense: out (V x 3) = T (V x K) * L (K x 3), in blocks of vertices on all cores.
-  const int K = t_.n_coefficients;
-  using RowMajor = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  Eigen::Matrix<float, Eigen::Dynamic, 3> L(K, 3);
-  for (int k = 0; k < K; ++k) L.row(k) << lighting_[k].x, lighting_[k].y, lighting_[k].z;
-  const Eigen::Map<const RowMajor> T(t_.dense.data(), static_cast<Eigen::Index>(t_.n_vertices), K);
-  Eigen::Map<Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>> E(&out[0].x,
-                                                                         static_cast<Eigen::Index>(t_.n_vertices), 3);
-  tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, T.rows(), 4096),
-                    [&](const tbb::blocked_range<Eigen::Index>& r) {
-                      const Eigen::Index n = r.end() - r.begin();
-                      E.middleRows(r.begin(), n).noalias() = T.middleRows(r.begin(), n) * L;
-                    });
+  const int K = t_.n_coefficients, Kp = (K + 7) / 8 * 8;
+  std::vector<float> L(3 * static_cast<size_t>(Kp), 0.0f);  // channel-major, zero-padded to 8
+  for (int k = 0; k < K; ++k) L[k] = lighting_[k].x, L[Kp + k] = lighting_[k].y, L[2 * Kp + k] = lighting_[k].z;
+  const DenseRelight kernel = dense_relight_kernel();
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, t_.n_vertices, 4096), [&](const tbb::blocked_range<size_t>& r) {
+    kernel(t_.dense.data(), r.begin(), r.end(), K, L.data(), Kp, &out[0].x);
+  });
 }
 
 }  // namespace subdiv::render

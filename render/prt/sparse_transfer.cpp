@@ -1,5 +1,7 @@
 #include "render/prt/sparse_transfer.h"
 
+#include "render/prt/internal/cpu_features.h"
+
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
@@ -444,7 +446,7 @@ void accumulate_dense(const Q* __restrict q, std::size_t count, const float* f, 
 }
 
 // The same loop compiled for AVX2 + FMA (8 values a step), chosen at run time where the CPU has
-// them; the build itself targets plain x86-64.
+// them (internal/cpu_features.h); the build itself targets plain x86-64.
 #if (defined(__GNUC__) || defined(__clang__)) && defined(__x86_64__)
 #define SUBDIV_PRT_AVX2 1
 template <class Q>
@@ -465,8 +467,7 @@ using DenseKernel = void (*)(const Q*, std::size_t, const float*, float*, float*
 template <class Q>
 DenseKernel<Q> dense_kernel() {
 #ifdef SUBDIV_PRT_AVX2
-  static const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-  if (avx2) return &accumulate_dense_avx2<Q>;
+  if (internal::relight_avx2()) return &accumulate_dense_avx2<Q>;
 #endif
   return &accumulate_dense<Q>;
 }

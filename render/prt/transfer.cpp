@@ -303,6 +303,7 @@ PrtTransfer compute_transfer(const SurfaceMesh& mesh, const PrtSettings& setting
   tbb::enumerable_thread_specific<Scratch> scratch;
   std::atomic<std::uint64_t> rays{0};
   const size_t passes = S.need_hits ? settings.bounces + 1 : 1;
+  const auto t_direct = std::chrono::steady_clock::now();
   const bool ok = for_vertex_blocks(nv, run, 0, nv * passes, [&](size_t blk, size_t first, size_t last) {
     Scratch& w = scratch.local();
     std::vector<float> row(dense ? 0 : K);
@@ -317,6 +318,7 @@ PrtTransfer compute_transfer(const SurfaceMesh& mesh, const PrtSettings& setting
     if (S.need_hits) hits[blk] = std::move(block_hits);
     rays += traced;
   });
+  out.stats.direct_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_direct).count();
   out.stats.rays = rays.load();
   out.stats.cancelled = !ok;
   if (ok && S.need_hits) {

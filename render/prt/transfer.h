@@ -32,7 +32,8 @@ namespace subdiv::render {
 struct PrtStats {
   std::uint64_t rays = 0;  // rays traced (occlusion and closest-hit)
   double seconds = 0.0;    // wall time of the precompute
-  double rays_per_second = 0.0;
+  double rays_per_second = 0.0;  // rays / seconds
+  double direct_seconds = 0.0;   // wall time of the direct pass (tracing and the transfer sums)
   std::uint64_t hits_stored = 0;     // interreflected: front hits kept for the bounces
   std::vector<double> bounce_norms;  // interreflected: ||T^b|| / ||T^0||, b = 1..B
   bool cancelled = false;            // `stop` was raised: the transfer is incomplete

@@ -1,6 +1,7 @@
 // Haar wavelets on cube maps and the sparse transfer matrix of all-frequency PRT (Ng,
 // Ramamoorthi & Hanrahan 2003) against brute-force texel-domain references.
 #include "render/prt/haar_cube.h"
+#include "render/prt/internal/cpu_features.h"
 #include "render/prt/sparse_transfer.h"
 
 #include <gtest/gtest.h>
@@ -329,10 +330,13 @@ TEST(SparseTransfer, ExactWithAllTermsAndNoTruncation) {
       tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
       transfer.relight(terms, serial.data());
     }
-    {
+    for (bool portable : {false, true}) {  // the CPU's loop (AVX2 where it has it), then the portable one
+      internal::set_portable_kernels(portable);
       std::vector<float> out(3 * vertices, -1.0f);
       transfer.relight(terms, out.data());
-      EXPECT_EQ(out, serial);  // independent of the thread count
+      if (!portable) {
+        EXPECT_EQ(out, serial);  // independent of the thread count
+      }
       // Float accumulation of k terms: within gamma_{k+1} = (k+1) u / (1 - (k+1) u) (u = 2^-24,
       // one more rounding for the factor scale * L) of the sum of |terms| (Higham, Accuracy and
       // Stability of Numerical Algorithms, sec. 4.2), against the double sum of the stored values.
@@ -346,10 +350,11 @@ TEST(SparseTransfer, ExactWithAllTermsAndNoTruncation) {
           worst = std::max(worst, std::abs(out[3 * v + ch] - ref[ch]) / ref.norm());
           const double err = std::abs(out[3 * v + ch] - wavelet[ch]);
           worst_sum = std::max(worst_sum, err / (gamma * mag[ch]));
-          EXPECT_LE(err, gamma * mag[ch]) << "vertex " << v << " channel " << ch;
+          EXPECT_LE(err, gamma * mag[ch]) << "vertex " << v << " channel " << ch << " portable " << portable;
         }
       }
     }
+    internal::set_portable_kernels(false);
   }
   std::printf("worst relative error, all terms vs the texel-domain dot product: %.3g; float sum error / its bound %.3g\n",
               worst, worst_sum);

@@ -2,6 +2,7 @@
 // irradiance, brute-force quadrature, closed geometry and the geometric-series bound.
 #include "render/core/primitive_shapes.h"
 #include "render/core/sh_irradiance.h"
+#include "render/prt/internal/cpu_features.h"
 #include "render/prt/prt_directions.h"
 #include "render/prt/relight.h"
 #include "render/prt/sh_basis.h"
@@ -15,6 +16,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <random>
 
 namespace {
 
@@ -341,3 +343,45 @@ TEST(PrtSettings, ParsesBasesAndRefusesBadOnes) {
 }
 
 }  // namespace
+
+// The dense relighting (SH, lights) has a portable loop and an AVX2 + FMA one (chosen by the
+// CPU): both equal the double product of the stored transfer and the lighting within the float
+// rounding bound gamma_K sum |T_k L_k| (Higham sec. 3.1), at K that are and are not multiples of 8.
+TEST(PrtRelighter, PortableAndAvx2DenseKernelsWithinTheRoundingBound) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  for (int K : {9, 20, 25, 64}) {
+    PrtTransfer t;
+    t.settings.basis = PrtBasis::Lights;
+    t.settings.n_lights = K;
+    t.n_vertices = 5003;
+    t.n_coefficients = K;
+    t.dense.resize(t.n_vertices * K);
+    for (float& x : t.dense) x = u(rng);
+    std::vector<glm::vec3> light(K);
+    for (glm::vec3& l : light) l = glm::vec3(u(rng), u(rng), u(rng));
+    PrtRelighter r(t);
+    r.set_light_intensities(light);
+    const double uK = (K + 1) * std::ldexp(1.0, -24), gamma = uK / (1.0 - uK);
+    for (bool portable : {false, true}) {
+      internal::set_portable_kernels(portable);
+      std::vector<glm::vec3> E;
+      r.relight(E);
+      ASSERT_EQ(E.size(), t.n_vertices);
+      double worst = 0.0;
+      for (size_t v = 0; v < t.n_vertices; ++v)
+        for (int c = 0; c < 3; ++c) {
+          double exact = 0.0, mag = 0.0;
+          for (int k = 0; k < K; ++k) {
+            const double term = double(t.dense[v * K + k]) * light[k][c];
+            exact += term, mag += std::abs(term);
+          }
+          const double err = std::abs(E[v][c] - exact);
+          worst = std::max(worst, err / (gamma * mag));
+          ASSERT_LE(err, gamma * mag) << "K " << K << " vertex " << v << " channel " << c << " portable " << portable;
+        }
+      std::printf("K %d, %s loop: worst error / bound %.3f\n", K, portable ? "portable" : "CPU's", worst);
+    }
+    internal::set_portable_kernels(false);
+  }
+}
