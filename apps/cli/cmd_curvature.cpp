@@ -1,5 +1,5 @@
-// `subdiv curvature IN --field mean|gauss|k1|k2|maxabs|willmore [--tolerance T | --grid N]
-//  [--range LO:HI | --percentile P] [--map coolwarm|viridis|magma] [--log] -o OUT.ply`:
+// `subdiv curvature IN --field mean|gauss|k1|k2|maxabs|willmore|conformal [--tolerance T | --grid N]
+//  [--range MIN,MAX | --percentile P] [--map coolwarm|viridis|magma] [--log] -o OUT.ply`:
 // a limit tessellation coloured by a curvature field (PLY vertex colours, any mesh viewer),
 // its legend OUT-legend.png, and a summary of the field (where its extremes are).
 #include "apps/cli/commands.h"
@@ -61,18 +61,12 @@ int run_curvature(const CurvArgs& a) {
   double lo = 0, hi = 0;
   const bool explicit_range = !a.range.empty();
   if (explicit_range) {
-    const auto colon = a.range.find(':');
     try {
-      if (colon == std::string::npos) throw std::invalid_argument("no colon");
-      size_t n1 = 0, n2 = 0;
-      lo = std::stod(a.range.substr(0, colon), &n1);
-      hi = std::stod(a.range.substr(colon + 1), &n2);
-      if (n1 != colon || n2 != a.range.size() - colon - 1) throw std::invalid_argument("trailing characters");
-    } catch (const std::exception&) {
-      throw CliError("--range: expected LO:HI, got '" + a.range + "'");
+      std::tie(lo, hi) = render::parse_color_range(a.range);
+    } catch (const std::invalid_argument& e) {
+      throw CliError(std::string("--range: ") + e.what());
     }
-    if (!(std::isfinite(lo) && std::isfinite(hi) && hi > lo)) throw CliError("--range: need finite LO < HI");
-    if (a.log && !is_signed && !(lo > 0)) throw CliError("--range: --log on a magnitude needs LO > 0");
+    if (a.log && !is_signed && !(lo > 0)) throw CliError("--range: --log on a magnitude needs MIN > 0");
   }
   if (!(a.percentile >= 0 && a.percentile < 50)) throw CliError("--percentile must be in [0, 50)");
 
@@ -154,14 +148,15 @@ SUBDIV_REGISTER_COMMAND(
     curvature, "curvature", "Colour the limit surface by a curvature field (PLY + legend PNG)", [](CLI::App& sub) {
       auto a = std::make_shared<CurvArgs>();
       sub.add_option("input", a->input, "Input mesh (.obj, .off)")->required();
-      sub.add_option("--field", a->field, "mean, gauss, k1, k2, maxabs or willmore")->required();
+      sub.add_option("--field", a->field, curvature_field_names() + " (docs/ARCHITECTURE.md, curvature vocabulary)")
+          ->required();
       auto* tol =
           sub.add_option("--tolerance", a->tolerance, "Tessellation tolerance, relative, in (0, 1) (default 1e-3)")
               ->check(CLI::Range(1e-12, 0.999));
       auto* grid = sub.add_option("--grid", a->grid, "Uniform N x N grid per face instead, 1..100000")
                        ->check(CLI::Range(1, 100000));
       tol->excludes(grid);
-      auto* range = sub.add_option("--range", a->range, "Colour range LO:HI");
+      auto* range = sub.add_option("--range", a->range, "Colour range MIN,MAX (MIN:MAX accepted too)");
       auto* pct = sub.add_option("--percentile", a->percentile,
                                  "Colour range from the [P, 100-P] percentiles, 0 <= P < 50 (default 1)");
       range->excludes(pct);

@@ -1,6 +1,7 @@
 // `subdiv render IN -o OUT.png [...]`: headless render (EGL, no X or GPU needed) of a
 // control mesh at a subdivision level, with the shading, shadows, environment, overlays
 // and camera chosen on the command line; `--turntable N` writes N frames around the model.
+#include "subdiv/tessellate/curvature_field.h"
 #include "apps/cli/commands.h"
 #include "apps/cli/prt_options.h"
 #include "apps/cli/render_options.h"
@@ -101,10 +102,12 @@ int run_render(const RenderArgs& a) {
   std::vector<float> light = a.light.empty() ? std::vector<float>{-35, 55} : parse_numbers(a.light, 2, "--light");
   RenderSettings s;
   if (!a.range.empty()) {
-    auto r = parse_numbers(a.range, 2, "--range");
-    if (!(r[1] > r[0])) throw CliError("--range: expected MIN,MAX with MIN < MAX");
     ScaleOptions scale;
-    scale.range = std::make_pair(double(r[0]), double(r[1]));
+    try {
+      scale.range = parse_color_range(a.range);
+    } catch (const std::invalid_argument& e) {
+      throw CliError(std::string("--range: ") + e.what());
+    }
     scale.log = a.log;
     scale.symmetric = curvature_field_signed(choice.field);
     try {
@@ -161,9 +164,15 @@ int run_render(const RenderArgs& a) {
   Camera camera = Camera::framed(renderer.bounds(), cam[0], cam[1], cam[2]);
 
   ensure_parent_dir(a.output);
+  if (s.shading == Shading::Curvature && !a.prt.quiet) {  // the range the colours span, as `curvature` says it
+    const ColorScale used = s.field_scale ? *s.field_scale : renderer.auto_field_scale(a.log);
+    std::printf("colour range [%.6g, %.6g] of %s (%s)%s\n", used.lo, used.hi, scene.field_label.c_str(),
+                s.field_scale ? "--range" : "1st-99th percentiles of the drawn vertices", used.log ? ", log scale" : "");
+  }
   if (a.turntable == 0) {
     renderer.render(camera, s);
     write_png(renderer.read_image(), a.output);
+    if (!a.prt.quiet) std::printf("wrote %s (%d x %d)\n", a.output.c_str(), width, height);
     return 0;
   }
   for (int i = 0; i < a.turntable; ++i) {
@@ -172,6 +181,9 @@ int run_render(const RenderArgs& a) {
     renderer.render(c, s);
     write_png(renderer.read_image(), frame_path(a.output, i));
   }
+  if (!a.prt.quiet)
+    std::printf("wrote %d frames %s .. %s (%d x %d)\n", a.turntable, frame_path(a.output, 0).c_str(),
+                frame_path(a.output, a.turntable - 1).c_str(), width, height);
   // A video too when ffmpeg is installed (frames stay either way).
   if (std::system("command -v ffmpeg > /dev/null 2>&1") == 0) {
     std::filesystem::path p(a.output);
@@ -199,8 +211,8 @@ SUBDIV_REGISTER_COMMAND(render, "render", "Render a mesh to PNG headlessly (Open
       ->excludes(level);
   sub.add_flag("--limit", args->limit, "Move the level's vertices to the limit surface");
   sub.add_option("--shading", args->shading,
-                 "phong | curvature[:mean|gauss|k1|k2|maxabs|willmore] | env | mirror | prt (precomputed "
-                 "radiance transfer: see --basis, --transport)");
+                 "phong | curvature[:FIELD] (FIELD: " + curvature_field_names() +
+                     ") | env | mirror | prt (precomputed radiance transfer: see --basis, --transport)");
   sub.add_option("--shadows", args->shadows, "none | hard | pcf | pcss (default pcf)");
   sub.add_option("--shadow-map", args->shadow_map, "Shadow map size in texels, 16..16384 (default 2048)")
       ->check(CLI::Range(16, 16384));
@@ -219,7 +231,7 @@ SUBDIV_REGISTER_COMMAND(render, "render", "Render a mesh to PNG headlessly (Open
   sub.add_option("--range", args->range, "Curvature colour range MIN,MAX (default: robust auto range)");
   sub.add_option("--map", args->map,
                  "Curvature colour map coolwarm | viridis | magma (default: coolwarm for signed fields, viridis for "
-                 "maxabs/willmore)");
+                 "magnitudes)");
   sub.add_flag("--log", args->log, "Curvature on a log scale (symmetric log for signed fields)");
   sub.add_option("--grid", args->grid, "Curvature: limit samples per face edge, 1..1024 (default max(8, 2^level))")
       ->check(CLI::Range(1, 1024));
@@ -230,7 +242,7 @@ SUBDIV_REGISTER_COMMAND(render, "render", "Render a mesh to PNG headlessly (Open
   sub.add_option("--samples", args->samples, "MSAA samples, 1..32 (default 4)")->check(CLI::Range(1, 32));
   sub.add_option("--turntable", args->turntable, "Write N frames around the model (and an MP4 with ffmpeg), 1..3600")
       ->check(CLI::Range(1, 3600));
-  sub.add_flag("-q,--quiet", args->prt.quiet, "No progress line");
+  sub.add_flag("-q,--quiet", args->prt.quiet, "No progress line, colour range or 'wrote' line");
   add_prt_options(sub, args->prt, true);
   return [args]() { return run_render(*args); };
 });

@@ -3,6 +3,7 @@
 // by a curvature field (--field, default mean; with its colour bar) and a lit presentation render. With --after
 // FAIRED.obj (the same cage after `subdiv optimize` or `subdiv smooth`) a third row shows the
 // before/after pair in that field on one colour range, and the faired surface lit.
+#include "subdiv/tessellate/curvature_field.h"
 #include "apps/cli/commands.h"
 #include "apps/cli/render_options.h"
 #include "mesh/mesh_io.h"
@@ -10,14 +11,17 @@
 #include "render/core/scene_geometry.h"
 
 #include <iostream>
+#include <cstdio>
 #include <memory>
+#include <optional>
 
 namespace subdiv::cli {
 namespace {
 
 struct SheetArgs {
-  std::string input, output, env, camera, after, field = "mean";
+  std::string input, output, env, camera, after, field = "mean", range;
   int tile = 320;
+  bool log = false, quiet = false;
 };
 
 int run_sheet(const SheetArgs& a) {
@@ -32,6 +36,18 @@ int run_sheet(const SheetArgs& a) {
     field = parse_curvature_field(a.field);
   } catch (const std::invalid_argument& e) {
     throw CliError(std::string("--field: ") + e.what());
+  }
+  std::optional<ColorScale> explicit_scale;
+  if (!a.range.empty()) {
+    ScaleOptions so;
+    so.symmetric = curvature_field_signed(field);
+    so.log = a.log;
+    try {
+      so.range = parse_color_range(a.range);
+      explicit_scale = make_color_scale({}, so);
+    } catch (const std::invalid_argument& e) {
+      throw CliError(std::string("--range: ") + e.what());
+    }
   }
   const RenderInputs in = load_render_inputs(a.input, a.env);
   const Mesh& mesh = in.mesh;
@@ -81,6 +97,8 @@ int run_sheet(const SheetArgs& a) {
     s.shading = Shading::Curvature;
     s.tone_map.curve = ToneMapCurve::Linear;
     s.field_label = g.field_label;
+    s.field_log = a.log;
+    s.field_scale = explicit_scale;
     s.caption = "limit surface, " + curvature_field_label(field);
     panel(4, g, s, false);
   } catch (const std::runtime_error& e) {
@@ -104,7 +122,8 @@ int run_sheet(const SheetArgs& a) {
     s.shading = Shading::Curvature;
     s.tone_map.curve = ToneMapCurve::Linear;
     s.field_label = before.field_label;
-    s.field_scale = r.auto_field_scale();
+    s.field_log = a.log;
+    s.field_scale = explicit_scale ? *explicit_scale : r.auto_field_scale(a.log);
     s.caption = "before: " + curvature_field_label(field);
     panel(6, before, s, false);
     s.caption = "after: " + curvature_field_label(field) + " (same range)";
@@ -117,6 +136,7 @@ int run_sheet(const SheetArgs& a) {
   }
   ensure_parent_dir(a.output);
   write_png(sheet, a.output);
+  if (!a.quiet) std::printf("wrote %s (%d x %d, %d panels)\n", a.output.c_str(), sheet.width, sheet.height, rows * cols);
   return 0;
 }
 
@@ -132,7 +152,12 @@ SUBDIV_REGISTER_COMMAND(
       sub.add_option("--camera", args->camera, "Camera azimuth,elevation in degrees (default 35,20)");
       sub.add_option(
           "--field", args->field,
-          "Curvature field of the curvature panels: mean | gauss | k1 | k2 | maxabs | willmore (default mean)");
+          "Curvature field of the curvature panels: " + curvature_field_names() + " (default mean)");
+      sub.add_option("--range", args->range,
+                     "Colour range MIN,MAX of the curvature panels (default: the robust range of each; with "
+                     "--after, the input's)");
+      sub.add_flag("--log", args->log, "Curvature panels on a log scale (symmetric log for signed fields)");
+      sub.add_flag("-q,--quiet", args->quiet, "No 'wrote' line");
       sub.add_option("--after", args->after, "The same cage faired (subdiv optimize/smooth): adds a before/after row");
       return [args]() { return run_sheet(*args); };
     });

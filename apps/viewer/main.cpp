@@ -26,6 +26,7 @@
 #include "render/core/scene_geometry.h"
 #include "render/gl/shading_choice.h"
 
+#include <optional>
 #include <CLI/CLI.hpp>
 #include <epoxy/gl.h>
 #include <GLFW/glfw3.h>
@@ -48,9 +49,18 @@ using namespace subdiv;
 using namespace subdiv::render;
 
 const char* kShadingNames[] = {"phong", "curvature", "env", "mirror", "prt"};
-const char* kFieldNames[] = {"mean", "gauss", "k1", "k2", "maxabs", "willmore"};  // CurvatureField order
-constexpr int kFieldCount = int(sizeof(kFieldNames) / sizeof(kFieldNames[0]));
-static_assert(kFieldCount == int(sizeof(kCurvatureFields) / sizeof(kCurvatureFields[0])));
+constexpr int kFieldCount = int(sizeof(kCurvatureFields) / sizeof(kCurvatureFields[0]));
+// ImGui's combo of the fields: their names in CurvatureField order.
+bool field_name_getter(void*, int i, const char** out) {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (CurvatureField k : kCurvatureFields) n.push_back(curvature_field_name(k));
+    return n;
+  }();
+  if (i < 0 || i >= kFieldCount) return false;
+  *out = names[i].c_str();
+  return true;
+}
 const char* kShadowNames[] = {"none", "hard", "pcf", "pcss"};
 
 // Input events seen (any GLFW callback): the idle loop wakes on them and redraws the panel.
@@ -292,7 +302,7 @@ struct Viewer {
     if (settings.shading == Shading::Prt && prt) prt->panel();
     if (settings.shading == Shading::Curvature) {
       int f = int(field);
-      if (ImGui::Combo("field", &f, kFieldNames, kFieldCount)) field = CurvatureField(f), dirty_geometry = true;
+      if (ImGui::Combo("field", &f, field_name_getter, nullptr, kFieldCount)) field = CurvatureField(f), dirty_geometry = true;
       ImGui::Checkbox("auto range", &auto_range);
       ImGui::SameLine();
       ImGui::Checkbox("log", &settings.field_log);
@@ -385,7 +395,7 @@ int key_for_char(char c, bool& shift) {
 
 int main(int argc, char** argv) {
   CLI::App app{"subdiv-view: interactive viewer of a subdivision mesh"};
-  std::string input, env_path, keys, screenshot, size = "1024x768", frames_arg;
+  std::string input, env_path, keys, screenshot, size = "1024x768", frames_arg, range_arg;
   int frames = 0, level = 2, samples = RenderSettings{}.samples;
   bool stats = false;
   std::string shading;
@@ -400,6 +410,7 @@ int main(int argc, char** argv) {
   app.add_option("--transport", prt_transport, "PRT transport unshadowed | shadowed | interreflected");
   app.add_option("--prt-samples", prt_samples, "PRT directions a vertex integrates, 16..16777216 (default 1024)")
       ->check(CLI::Range(16, 1 << 24));
+  app.add_option("--range", range_arg, "Curvature colour range MIN,MAX (default: robust auto range, as in render)");
   app.add_option("--size", size, "Window size WxH (default 1024x768)");
   app.add_option("--keys", keys, "Scripted keys, one a frame (e.g. \"+wcq\")");
   app.add_option("--frames", frames_arg,
@@ -455,6 +466,18 @@ int main(int argc, char** argv) {
     std::cerr << "subdiv-view: --shading: " << e.what() << "\n";
     return 1;
   }
+  std::optional<ColorScale> explicit_scale;
+  if (!range_arg.empty()) {
+    try {
+      ScaleOptions so;
+      so.range = parse_color_range(range_arg);
+      so.symmetric = curvature_field_signed(choice.field);
+      explicit_scale = make_color_scale({}, so);
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "subdiv-view: --range: " << e.what() << "\n";
+      return 1;
+    }
+  }
   try {
     GlWindow window(width, height, "subdiv-view");
     Renderer renderer;
@@ -465,6 +488,7 @@ int main(int argc, char** argv) {
     v.level = level;
     v.field = choice.field;
     v.screenshot_path = screenshot;
+    if (explicit_scale) v.settings.field_scale = explicit_scale, v.auto_range = false;
     v.settings.samples = samples;
     EnvMap env;  // kept: PRT relights from it
     if (!env_path.empty()) env = load_env_map(env_path), renderer.set_environment(env);

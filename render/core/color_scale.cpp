@@ -8,6 +8,25 @@
 
 namespace subdiv::render {
 
+std::pair<double, double> parse_color_range(const std::string& text) {
+  const size_t sep = text.find_first_of(",:");
+  double v[2] = {0, 0};
+  bool ok = sep != std::string::npos && text.find_first_of(",:", sep + 1) == std::string::npos;
+  const std::string parts[2] = {ok ? text.substr(0, sep) : "", ok ? text.substr(sep + 1) : ""};
+  for (int i = 0; i < 2 && ok; ++i) {
+    try {
+      size_t used = 0;
+      v[i] = std::stod(parts[i], &used);
+      ok = used == parts[i].size() && std::isfinite(v[i]);
+    } catch (const std::exception&) {
+      ok = false;
+    }
+  }
+  if (!ok) throw std::invalid_argument("expected MIN,MAX (two finite numbers), got '" + text + "'");
+  if (!(v[0] < v[1])) throw std::invalid_argument("expected MIN < MAX, got '" + text + "'");
+  return {v[0], v[1]};
+}
+
 ColorScale make_color_scale(const std::vector<double>& values, const ScaleOptions& o) {
   ColorScale s;
   s.log = o.log;

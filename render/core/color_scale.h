@@ -34,6 +34,11 @@ struct ScaleOptions {
 //! does not lie above 0 (magnitudes)
 ColorScale make_color_scale(const std::vector<double>& values, const ScaleOptions& o);
 
+//! \brief An explicit range as the commands spell it: "MIN,MAX" (the old `curvature` spelling
+//! "MIN:MAX" is accepted too), two finite numbers with MIN < MAX.
+//! \throw std::invalid_argument saying what was expected and what was given
+std::pair<double, double> parse_color_range(const std::string& text);
+
 //! \brief [0, 1] for a value (clamped, +-inf to the ends); NaN stays NaN (the neutral colour).
 double scale_to_unit(const ColorScale& s, double value);
 //! \brief Inverse of scale_to_unit on [0, 1] (legend ticks).

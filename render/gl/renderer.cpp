@@ -126,8 +126,7 @@ ColorScale Renderer::auto_field_scale(bool log) const {
   if (!cached) {
     ScaleOptions o;
     o.symmetric = surface_.field_signed;
-    o.log = log;
-    o.percentile = 5;
+    o.log = log;  // the robust percentile: ScaleOptions' default, as in `curvature`
     cached = make_color_scale(std::vector<double>(surface_.field.begin(), surface_.field.end()), o);
   }
   return *cached;

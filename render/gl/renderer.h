@@ -111,8 +111,9 @@ class Renderer {
   const Bounds& bounds() const { return frame_bounds_; }
   const Bounds& surface_bounds() const { return bounds_; }
   const SurfaceMesh& surface() const { return surface_; }
-  // The surface field's robust scale: the 5th..95th percentiles, symmetric for a signed field
-  // (color_scale.h), logarithmic when asked. Computed once per surface and option.
+  // The surface field's robust scale: the rule of color_scale.h (1st..99th percentiles of the
+  // drawn vertices, symmetric for a signed field, the same as `curvature`'s default),
+  // logarithmic when asked. Computed once per surface and option.
   ColorScale auto_field_scale(bool log = false) const;
   ColorScale field_scale(const RenderSettings& s) const {
     return s.field_scale ? *s.field_scale : auto_field_scale(s.field_log);

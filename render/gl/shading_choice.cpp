@@ -1,3 +1,4 @@
+#include "subdiv/tessellate/curvature_field.h"
 #include "render/gl/shading_choice.h"
 
 #include <stdexcept>
@@ -23,8 +24,8 @@ ShadingChoice parse_shading(const std::string& text) {
   else if (head == "prt")
     c.shading = Shading::Prt;
   else
-    throw std::invalid_argument("unknown shading '" + text +
-                                "' (phong, curvature[:mean|gauss|k1|k2|maxabs|willmore], env, mirror, prt)");
+    throw std::invalid_argument("unknown shading '" + text + "' (phong, curvature[:FIELD] with FIELD one of " +
+                                curvature_field_names() + ", env, mirror, prt)");
   return c;
 }
 

@@ -1,5 +1,5 @@
 // shading_choice: the names the CLI and the viewer use for shading and shadow modes.
-//   shading: phong | curvature[:mean|gauss|k1|k2|maxabs|willmore] | env | mirror | prt
+//   shading: phong | curvature[:FIELD] (FIELD: curvature_field.h) | env | mirror | prt
 //   shadows: none | hard | pcf | pcss
 #pragma once
 

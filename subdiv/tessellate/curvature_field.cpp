@@ -16,8 +16,15 @@ CurvatureField parse_curvature_field(const std::string& name) {
   if (n == "k1" || n == "max") return CurvatureField::K1;
   if (n == "k2" || n == "min") return CurvatureField::K2;
   if (n == "maxabs") return CurvatureField::MaxAbs;
-  if (n == "willmore") return CurvatureField::Willmore;
-  throw std::invalid_argument("unknown field '" + name + "' (mean, gauss, k1, k2, maxabs, willmore)");
+  if (n == "willmore" || n == "h2") return CurvatureField::Willmore;
+  if (n == "conformal" || n == "conformal_willmore" || n == "h2-k") return CurvatureField::Conformal;
+  throw std::invalid_argument("unknown field '" + name + "' (" + curvature_field_names() + ")");
+}
+
+std::string curvature_field_names() {
+  std::string out;
+  for (CurvatureField k : kCurvatureFields) out += (out.empty() ? "" : ", ") + curvature_field_name(k);
+  return out;
 }
 
 std::string curvature_field_name(CurvatureField k) {
@@ -34,6 +41,8 @@ std::string curvature_field_name(CurvatureField k) {
       return "maxabs";
     case CurvatureField::Willmore:
       return "willmore";
+    case CurvatureField::Conformal:
+      return "conformal";
   }
   return "?";
 }
@@ -51,12 +60,16 @@ std::string curvature_field_label(CurvatureField k) {
     case CurvatureField::MaxAbs:
       return "max |k|";
     case CurvatureField::Willmore:
-      return "Willmore density (k1-k2)^2/4";
+      return "Willmore density H^2";
+    case CurvatureField::Conformal:
+      return "conformal Willmore H^2-K = (k1-k2)^2/4";
   }
   return "?";
 }
 
-bool curvature_field_signed(CurvatureField k) { return k != CurvatureField::MaxAbs && k != CurvatureField::Willmore; }
+bool curvature_field_signed(CurvatureField k) {
+  return k != CurvatureField::MaxAbs && k != CurvatureField::Willmore && k != CurvatureField::Conformal;
+}
 
 std::vector<double> curvature_values(const Tessellation& t, CurvatureField k) {
   if (t.H.size() != t.n_vertices()) throw std::invalid_argument("tessellation has no curvature fields");
@@ -80,6 +93,9 @@ std::vector<double> curvature_values(const Tessellation& t, CurvatureField k) {
         out[i] = std::max(std::abs(a), std::abs(b));
         break;
       case CurvatureField::Willmore:
+        out[i] = t.H[i] * t.H[i];
+        break;
+      case CurvatureField::Conformal:
         out[i] = 0.25 * (a - b) * (a - b);
         break;  // NaN propagates
     }

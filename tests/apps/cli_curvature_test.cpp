@@ -30,6 +30,13 @@ std::filesystem::path temp_dir(const std::string& name) {
   return d;
 }
 
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
 // ASCII PLY: vertex properties by name (colours included).
 struct Ply {
   std::vector<std::string> names;
@@ -207,13 +214,54 @@ TEST(CliCurvature, UndefinedAtEVsIsNeutralAndExcluded) {
   std::filesystem::remove_all(dir);
 }
 
+// The vocabulary's magnitudes against the PLY's own H and K columns: willmore is H^2 (the
+// integrand of integrate's Willmore energy), conformal is H^2 - K; both spellings of --range
+// give the same file.
+TEST(CliCurvature, WillmoreIsHSquaredAndConformalIsHSquaredMinusK) {
+  ASSERT_FALSE(subdiv_binary().empty());
+  const auto dir = temp_dir("willmore");
+  const std::string model = subdiv::test::model("torus_grid.obj");
+  double worst = 0;
+  for (const std::string field : {"willmore", "conformal"}) {
+    const std::string out = (dir / (field + ".ply")).string();
+    CliRun r = subdiv("curvature '" + model + "' --field " + field + " --grid 4 -o '" + out + "'");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const Ply ply = read_ply(out);
+    const int cv = ply.col("value"), ch = ply.col("H"), ck = ply.col("K");
+    ASSERT_GE(cv, 0);
+    ASSERT_GE(ch, 0);
+    ASSERT_GE(ck, 0);
+    size_t n = 0;
+    for (const auto& row : ply.rows) {
+      if (!std::isfinite(row[cv])) continue;
+      const double H = row[ch], K = row[ck];
+      const double expect = field == "willmore" ? H * H : H * H - K;
+      // The PLY stores floats: H, K and the value each within 2^-24 relative.
+      const double tol = 4e-7 * (H * H + std::abs(K)) + 1e-30;
+      worst = std::max(worst, std::abs(row[cv] - expect) / tol);
+      ASSERT_NEAR(row[cv], expect, tol) << field;
+      ++n;
+    }
+    EXPECT_GT(n, 100u);
+    CliRun comma = subdiv("curvature '" + model + "' --field " + field + " --grid 4 --range 0.1,2 -o '" + out + "'");
+    ASSERT_EQ(comma.status, 0) << comma.err;
+    const std::string a = slurp(out);
+    CliRun colon = subdiv("curvature '" + model + "' --field " + field + " --grid 4 --range 0.1:2 -o '" + out + "'");
+    ASSERT_EQ(colon.status, 0) << colon.err;
+    EXPECT_EQ(slurp(out), a);
+  }
+  std::printf("worst |value - definition| / float bound: %.3f\n", worst);
+  std::filesystem::remove_all(dir);
+}
+
 TEST(CliCurvature, BadOptionsFailWithoutOutput) {
   ASSERT_FALSE(subdiv_binary().empty());
   const auto dir = temp_dir("bad");
   const std::string m = "'" + subdiv::test::model("cube.obj") + "'", out = (dir / "x.ply").string();
   for (const std::string args :
        {"--field nope", "--field mean --range 3:1", "--field mean --range 1", "--field mean --map rainbow",
-        "--field willmore --log --range 0:1", "--field mean --percentile 60"}) {
+        "--field willmore --log --range 0:1", "--field mean --percentile 60", "--field mean --range 1,2,3",
+        "--field mean --range nan,1", "--field conformal --range 2,1"}) {
     CliRun r = subdiv("curvature " + m + " " + args + " -o '" + out + "'");
     EXPECT_EQ(r.status, 1) << args;
     EXPECT_FALSE(std::filesystem::exists(out)) << args;

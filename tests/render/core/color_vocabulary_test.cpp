@@ -24,13 +24,26 @@ TEST(ColorVocabulary, FieldNamesRoundTripAndAliasesParse) {
   EXPECT_EQ(parse_curvature_field("max"), CurvatureField::K1);
   EXPECT_EQ(parse_curvature_field("min"), CurvatureField::K2);
   EXPECT_THROW(parse_curvature_field("nope"), std::invalid_argument);
+  EXPECT_EQ(parse_curvature_field("h2"), CurvatureField::Willmore);
+  EXPECT_EQ(parse_curvature_field("conformal_willmore"), CurvatureField::Conformal);
+  EXPECT_EQ(parse_curvature_field("H2-K"), CurvatureField::Conformal);
+  EXPECT_EQ(curvature_field_names(), "mean, gauss, k1, k2, maxabs, willmore, conformal");
   EXPECT_FALSE(curvature_field_signed(CurvatureField::Willmore));
+  EXPECT_FALSE(curvature_field_signed(CurvatureField::Conformal));
   EXPECT_FALSE(curvature_field_signed(CurvatureField::MaxAbs));
   EXPECT_TRUE(curvature_field_signed(CurvatureField::K2));
   for (ColorMap m : {ColorMap::CoolWarm, ColorMap::Viridis, ColorMap::Magma})
     EXPECT_EQ(parse_color_map(color_map_name(m)), m);
   EXPECT_EQ(parse_color_map("diverging"), ColorMap::CoolWarm);
   EXPECT_THROW(parse_color_map("rainbow"), std::invalid_argument);
+}
+
+TEST(ColorVocabulary, RangesParseInBothSpellings) {
+  EXPECT_EQ(parse_color_range("-1.5,2"), std::make_pair(-1.5, 2.0));
+  EXPECT_EQ(parse_color_range("-1.5:2"), std::make_pair(-1.5, 2.0));
+  EXPECT_EQ(parse_color_range("1e-3,4e3"), std::make_pair(1e-3, 4e3));
+  for (const char* bad : {"", "1", "2,1", "1,1", "a,b", "1,2,3", "1:2,3", "nan,1", "1,inf", "1 ,2x", ",2"})
+    EXPECT_THROW(parse_color_range(bad), std::invalid_argument) << bad;
 }
 
 // Nearest rank of the p-th percentile, by sorting (the reference).

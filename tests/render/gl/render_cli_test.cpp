@@ -115,7 +115,7 @@ TEST(RenderCli, SheetHasSixPanels) {
 TEST(RenderCli, EveryCurvatureFieldRenders) {
   SUBDIV_REQUIRE_GL();
   std::string dir = test::temp_dir("cli_fields"), cube = test::write_test_cube(dir);
-  for (const std::string field : {"mean", "gauss", "k1", "k2", "maxabs", "willmore"}) {
+  for (const std::string field : {"mean", "gauss", "k1", "k2", "maxabs", "willmore", "conformal"}) {
     for (const std::string extra : {"", " --log --map magma"}) {
       const std::string out = dir + "/" + field + ".png";
       auto r = test::run_shell(
@@ -124,14 +124,34 @@ TEST(RenderCli, EveryCurvatureFieldRenders) {
       ASSERT_EQ(r.status, 0) << field << extra << ": " << r.out;
       render::Image img = render::read_png(out);
       EXPECT_GT(luminance_stddev(img), 5.0) << field << extra;
+      EXPECT_NE(r.out.find("colour range ["), std::string::npos) << r.out;  // says the range it used
+      EXPECT_NE(r.out.find("wrote " + out + " (96 x 96)"), std::string::npos) << r.out;
     }
+  }
+  // An explicit range in either spelling is the range used, and is said so.
+  for (const std::string range : {"0.5,2", "0.5:2"}) {
+    auto r = test::run_shell(cli() + " render " + cube + " -o " + dir + "/r.png --size 64x64 --level 1 " +
+                                 "--shading curvature:maxabs --range " + range,
+                             test::Stderr::Merge);
+    ASSERT_EQ(r.status, 0) << r.out;
+    EXPECT_NE(r.out.find("colour range [0.5, 2]"), std::string::npos) << r.out;
   }
   auto bad = test::run_shell(cli() + " render " + cube + " -o " + dir + "/x.png --shading curvature:nope",
                              test::Stderr::Merge);
   EXPECT_EQ(bad.status, 1);
-  EXPECT_NE(bad.out.find("mean, gauss, k1, k2, maxabs, willmore"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("mean, gauss, k1, k2, maxabs, willmore, conformal"), std::string::npos) << bad.out;
   auto sheet = test::run_shell(cli() + " sheet " + cube + " -o " + dir + "/sheet.png --tile 48 --field willmore",
                                test::Stderr::Merge);
   EXPECT_EQ(sheet.status, 0) << sheet.out;
+  EXPECT_NE(sheet.out.find("wrote " + dir + "/sheet.png (144 x 96, 6 panels)"), std::string::npos) << sheet.out;
+  auto ranged = test::run_shell(cli() + " sheet " + cube + " -o " + dir + "/sheet2.png --tile 48 --range 0,1 -q",
+                                test::Stderr::Merge);
+  EXPECT_EQ(ranged.status, 0) << ranged.out;
+  EXPECT_EQ(ranged.out, "");
+  auto bad_range = test::run_shell(cli() + " sheet " + cube + " -o " + dir + "/sheet3.png --tile 48 --range 1,0",
+                                   test::Stderr::Merge);
+  EXPECT_EQ(bad_range.status, 1);
+  EXPECT_NE(bad_range.out.find("--range: expected MIN < MAX"), std::string::npos) << bad_range.out;
+  EXPECT_FALSE(fs::exists(dir + "/sheet3.png"));
   fs::remove_all(dir);
 }
