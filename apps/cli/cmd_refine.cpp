@@ -28,6 +28,7 @@ int run_refine(const RefineArgs& a) {
   if (ext != ".obj" && ext != ".off" && ext != ".ply")
     throw CliError(a.output + ": unsupported output format '" + ext + "' (use .obj, .off or .ply)");
   if (a.level < 0) throw CliError("-l/--level must be >= 0, got " + std::to_string(a.level));
+  check_binary_applies(a.binary, a.output);
   std::vector<std::string> repairs;
   ReadOptions ro;
   ro.split_nonmanifold = a.split;

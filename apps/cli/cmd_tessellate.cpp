@@ -53,6 +53,7 @@ std::string unconverged_reason(const TessellateOptions& o, const Tessellation& t
 int run_tessellate(const TessArgs& a) {
   const std::string ext = lower_extension(a.output);
   if (ext != ".ply" && ext != ".obj" && ext != ".off") throw CliError(a.output + ": output must be .ply, .obj or .off");
+  check_binary_applies(a.binary, a.output);
   const Mesh mesh = read_mesh(a.input);
   const TessellateOptions o = tessellate_options(a.tolerance, a.grid, a.quads, a.max_level, a.order);
   if (o.mode == TessMode::Uniform) check_tessellate_grid(mesh, o.grid, a.output, ext == ".ply");

@@ -50,5 +50,7 @@ std::string parse_error_message(const CLI::ParseError& e, int argc, char** argv)
 // Helpers shared by commands.
 std::string lower_extension(const std::string& path);  // ".obj", ".ply", ... lower case
 void ensure_parent_dir(const std::string& path);       // create missing parent directories
+// --binary with an output that has no binary form (.obj, .off): CliError naming both.
+void check_binary_applies(bool binary, const std::string& output);
 
 }  // namespace subdiv::cli

@@ -23,6 +23,13 @@ std::string lower_extension(const std::string& path) {
   return ext;
 }
 
+void check_binary_applies(bool binary, const std::string& output) {
+  const std::string ext = lower_extension(output);
+  if (binary && ext != ".ply")
+    throw CliError("--binary: only .ply has a binary form; " + output + " is " + (ext.empty() ? "without extension" : ext) +
+                   " (drop --binary, or write .ply)");
+}
+
 void ensure_parent_dir(const std::string& path) {
   auto parent = std::filesystem::path(path).parent_path();
   if (!parent.empty()) {

@@ -115,3 +115,34 @@ TEST_F(CliErrors, BadOptionsAndUnwritableOutput) {
   EXPECT_EQ(ok.status, 0) << ok.err;
   EXPECT_TRUE(fs::exists(work / "good.ply"));
 }
+
+// Formats say what they cannot do: --binary with an output that has no binary form is refused
+// before any work (refine, tessellate, convert), and converting a tagged mesh to .off or .ply
+// names the tags it drops while .obj keeps them without a word.
+TEST_F(CliErrors, BinaryWhereItDoesNotApplyAndTagsAFormatDrops) {
+  const std::string cube = subdiv::test::model("cube.obj");
+  for (const std::string cmd : {"convert", "refine -l 1", "tessellate --grid 2"}) {
+    for (const std::string ext : {".obj", ".off"}) {
+      const fs::path out = work / ("b" + ext);
+      CliRun r = run(cmd + " '" + cube + "' -o '" + out.string() + "' --binary");
+      EXPECT_EQ(r.status, 1) << cmd << ext;
+      EXPECT_NE(r.err.find("--binary: only .ply has a binary form; " + out.string() + " is " + ext), std::string::npos)
+          << r.err;
+      EXPECT_FALSE(fs::exists(out)) << cmd << ext;
+    }
+  }
+  EXPECT_TRUE(leftovers().empty());
+  const std::string tagged = subdiv::test::model("creased_cube.obj");
+  for (const std::string ext : {".off", ".ply"}) {
+    CliRun r = run("convert '" + tagged + "' -o '" + (work / ("t" + ext)).string() + "'");
+    EXPECT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.err.find(ext + " cannot hold OpenSubdiv's tags: "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("crease edge"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("write .obj to keep them"), std::string::npos) << r.err;
+  }
+  CliRun obj = run("convert '" + tagged + "' -o '" + (work / "t.obj").string() + "'");
+  EXPECT_EQ(obj.status, 0) << obj.err;
+  EXPECT_EQ(obj.err, "");
+  CliRun plain = run("convert '" + cube + "' -o '" + (work / "c.off").string() + "'");
+  EXPECT_EQ(plain.err, "");  // nothing to drop
+}
