@@ -28,6 +28,8 @@ subdiv_add_fuzzer(fuzz_off fuzz_off.cpp)
 target_link_libraries(fuzz_off PRIVATE mesh)
 subdiv_add_fuzzer(fuzz_ply fuzz_ply.cpp)
 target_link_libraries(fuzz_ply PRIVATE mesh)
+subdiv_add_fuzzer(fuzz_ply_read fuzz_ply_read.cpp)
+target_link_libraries(fuzz_ply_read PRIVATE mesh)
 
 # The loader's own file, not the whole renderer (no OpenGL needed).
 subdiv_add_fuzzer(fuzz_hdr fuzz_hdr.cpp ${CMAKE_SOURCE_DIR}/render/core/env_map.cpp)

@@ -16,7 +16,9 @@ MeshError mesh_error(const std::string& name, int line, const std::string& messa
 
 class LineReader {
  public:
-  LineReader(std::istream& in, std::string name) : in_(in), name_(std::move(name)) {}
+  //! first_line: lines already read from the stream (a header read apart), so numbers stay the file's.
+  LineReader(std::istream& in, std::string name, int first_line = 0)
+      : in_(in), name_(std::move(name)), line_(first_line) {}
 
   // Next line split into whitespace-separated tokens, text after '#' dropped. Returns
   // false at end of file. Throws on bytes that cannot be in a text file (NUL, control

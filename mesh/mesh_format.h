@@ -17,6 +17,9 @@ void check_writable(const Polygons& p, const std::string& name);
 // Shortest text that reads back to the same double.
 void write_number(std::ostream& out, double x);
 
+// PLY (ASCII and binary): positions and faces; every other property and element read past.
+Polygons read_ply_polygons(std::istream& in, const std::string& name, const ReadOptions& opts);
+
 void write_obj(const Polygons& p, std::ostream& out);
 void write_off(const Polygons& p, std::ostream& out, const WriteOptions& opts);
 void write_ply(const Polygons& p, std::ostream& out, const WriteOptions& opts, const std::string& name);

@@ -78,10 +78,11 @@ Polygons read_polygons(const std::string& path, const ReadOptions& opts) {
   std::string ext = lower_ext(path);
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw MeshError(path + ": is a directory, not a mesh file");
-  if (ext != ".obj" && ext != ".off")
-    throw MeshError(path + ": unknown mesh format '" + ext + "' (expected .obj or .off)");
+  if (ext != ".obj" && ext != ".off" && ext != ".ply")
+    throw MeshError(path + ": unknown mesh format '" + ext + "' (expected .obj, .off or .ply)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw MeshError(path + ": cannot open: " + std::strerror(errno));
+  if (ext == ".ply") return read_ply_polygons(in, path, opts);
   return ext == ".obj" ? read_obj_polygons(in, path, opts) : read_off_polygons(in, path, opts);
 }
 

@@ -49,7 +49,7 @@ Polygons read_off_polygons(std::istream& in, const std::string& name, const Read
 // copies follow the input vertices, and tags apply to every copy of their vertex, edge or face.
 Mesh build_mesh(const Polygons& polys, const std::string& name, const ReadOptions& opts = {});
 
-// read_polygons + build_mesh; format by extension (.obj, .off), case-insensitive.
+// read_polygons + build_mesh; format by extension (.obj, .off, .ply), case-insensitive.
 Mesh read_mesh(const std::string& path, const ReadOptions& opts = {});
 
 struct PlyScalar {

@@ -16,7 +16,7 @@ root="$(cd "$(dirname "$0")/.." && pwd)"
 seconds="${1:-30}"
 shift || true
 targets=("$@")
-((${#targets[@]})) || targets=(fuzz_obj fuzz_off fuzz_ply fuzz_hdr fuzz_samples fuzz_cli)
+((${#targets[@]})) || targets=(fuzz_obj fuzz_off fuzz_ply fuzz_ply_read fuzz_hdr fuzz_samples fuzz_cli)
 # The hardening build (scripts/asan_build.sh: clang, ASan + UBSan, the tests too); FUZZ_BUILD=DIR
 # fuzzes in another folder (e.g. a long local run's own), FUZZ_CORPUS=DIR keeps the corpus there.
 build="${FUZZ_BUILD:-$root/build-asan}"
@@ -27,6 +27,7 @@ seed_dirs() {  # the seed folders of target $1
   case "$1" in
     fuzz_obj) echo "$root/models" "$root/tests/data/bad" ;;
     fuzz_off) echo "$root/models" "$root/tests/data/bad" ;;
+    fuzz_ply_read) echo "$root/tests/data/bad" ;;
     *) ;;
   esac
 }
@@ -34,6 +35,7 @@ seed_filter() {  # file name pattern of target $1's seeds from the shared folder
   case "$1" in
     fuzz_obj) echo "*.obj" ;;
     fuzz_off) echo "*.off" ;;
+    fuzz_ply_read) echo "*.ply" ;;
     *) echo "*" ;;
   esac
 }

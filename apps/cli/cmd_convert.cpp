@@ -42,7 +42,7 @@ struct ConvertArgs {
 
 SUBDIV_REGISTER_COMMAND(convert, "convert", "Validate a mesh and write it as .obj, .off or .ply", [](CLI::App& sub) {
   auto a = std::make_shared<ConvertArgs>();
-  sub.add_option("input", a->input, "Input mesh (.obj, .off)")->required();
+  sub.add_option("input", a->input, "Input mesh (.obj, .off, .ply)")->required();
   sub.add_option("-o,--output", a->output, "Output mesh (.obj, .off, .ply)")->required();
   sub.add_flag("--binary", a->binary, "Binary PLY");
   sub.add_flag("--split-nonmanifold", a->split, "Make non-manifold input manifold by duplicating vertices");

@@ -147,7 +147,7 @@ int run_curvature(const CurvArgs& a) {
 SUBDIV_REGISTER_COMMAND(
     curvature, "curvature", "Colour the limit surface by a curvature field (PLY + legend PNG)", [](CLI::App& sub) {
       auto a = std::make_shared<CurvArgs>();
-      sub.add_option("input", a->input, "Input mesh (.obj, .off)")->required();
+      sub.add_option("input", a->input, "Input mesh (.obj, .off, .ply)")->required();
       sub.add_option("--field", a->field, curvature_field_names() + " (docs/ARCHITECTURE.md, curvature vocabulary)")
           ->required();
       auto* tol =

@@ -101,7 +101,7 @@ int run_eval(const EvalArgs& a) {
 SUBDIV_REGISTER_COMMAND(eval, "eval", "Exact limit-surface evaluation at (face, u, v) samples or on a grid",
                         [](CLI::App& sub) {
                           auto a = std::make_shared<EvalArgs>();
-                          sub.add_option("input", a->input, "Input mesh (.obj, .off)")->required();
+                          sub.add_option("input", a->input, "Input mesh (.obj, .off, .ply)")->required();
                           sub.add_option("--at", a->samples, "CSV of samples with header face,u,v");
                           sub.add_option("--grid", a->grid,
                                          "N x N grid per face (per sub-face for n-gons), 1..100000 (refused when the "

@@ -102,7 +102,7 @@ int run_info(const InfoArgs& a) {
 
 SUBDIV_REGISTER_COMMAND(info, "info", "Print mesh statistics: counts, histograms, genus, tags", [](CLI::App& sub) {
   auto args = std::make_shared<InfoArgs>();
-  sub.add_option("input", args->input, "Input mesh (.obj, .off)")->required();
+  sub.add_option("input", args->input, "Input mesh (.obj, .off, .ply)")->required();
   sub.add_flag("--json", args->json, "Print JSON instead of text");
   sub.add_flag("--split-nonmanifold", args->split, "Make non-manifold input manifold by duplicating vertices");
   return [args]() { return run_info(*args); };

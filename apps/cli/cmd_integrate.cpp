@@ -218,7 +218,7 @@ SUBDIV_REGISTER_COMMAND(integrate, "integrate",
                         "Integrals over the exact limit surface (area, volume, curvature energies, Gauss-Bonnet)",
                         [](CLI::App& sub) {
                           auto a = std::make_shared<IntegrateArgs>();
-                          sub.add_option("input", a->input, "control mesh (.obj, .off)")->required();
+                          sub.add_option("input", a->input, "control mesh (.obj, .off, .ply)")->required();
                           sub.add_option(
                                  "--tol", a->tol,
                                  "target error of each integral, relative to max(1, int |f| dA); any number > 0")

@@ -61,7 +61,7 @@ int run_refine(const RefineArgs& a) {
 SUBDIV_REGISTER_COMMAND(
     refine, "refine", "Uniform Catmull-Clark refinement (optionally to limit positions)", [](CLI::App& sub) {
       auto a = std::make_shared<RefineArgs>();
-      sub.add_option("input", a->input, "Input mesh (.obj, .off)")->required();
+      sub.add_option("input", a->input, "Input mesh (.obj, .off, .ply)")->required();
       sub.add_option("-l,--level", a->level,
                      "Refinement level K, 0..64 (default 1; refused when it cannot fit in memory)")
           ->check(CLI::Range(0, 64));

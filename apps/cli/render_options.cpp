@@ -5,7 +5,7 @@
 namespace subdiv::cli {
 
 void add_render_io_options(CLI::App& sub, std::string& input, std::string& output, const std::string& output_help) {
-  sub.add_option("input", input, "Input mesh (.obj, .off)")->required();
+  sub.add_option("input", input, "Input mesh (.obj, .off, .ply)")->required();
   sub.add_option("-o,--output", output, output_help)->required();
 }
 

@@ -399,7 +399,7 @@ int main(int argc, char** argv) {
   int frames = 0, level = 2, samples = RenderSettings{}.samples;
   bool stats = false;
   std::string shading;
-  app.add_option("input", input, "Mesh to open (.obj, .off)");
+  app.add_option("input", input, "Mesh to open (.obj, .off, .ply)");
   app.add_option("--env", env_path, "Environment map (.hdr)");
   app.add_option("--level", level, "Initial subdivision level, 0..6 as in the panel (default 2)")
       ->check(CLI::Range(0, 6));

@@ -48,6 +48,22 @@ add("not_a_number.obj", "v 0 0 0\nv 1 0 0\nv 0 1.0.0 0\nf 1 2 3\n", 3, "is not a
 add("header_too_large.off", "OFF\n# asks for far more than memory (or this file) holds\n2000000000 2000000000 0\n0 0 0\n", 3,
     "more than the file")
 add("header_too_many.off", "OFF\n10 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", 2, "more than the file")
+# PLY: header, ASCII and binary body errors.
+PLY_HEAD = ("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+            "element face 1\nproperty list uchar int vertex_indices\nend_header\n")
+add("empty.ply", "", 0, "empty file")
+add("not_ply.ply", "plx\nformat ascii 1.0\n", 1, "not a PLY file")
+add("no_end_header.ply", PLY_HEAD[:-len("end_header\n")], 8, "the file ends inside the PLY header")
+add("bad_property_type.ply", PLY_HEAD.replace("property float y", "property complex y"), 5,
+    "unknown property type 'complex'")
+add("ply_index_out_of_range.ply", PLY_HEAD + "0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n", 13,
+    "face vertex index 3 is out of range")
+add("ply_short_vertex.ply", PLY_HEAD + "0 0 0\n1 0\n0 1 0\n3 0 1 2\n", 11, "fewer values than the header's properties")
+add("ply_nan_coordinate.ply", PLY_HEAD + "0 0 0\n1 0 0\nnan 1 0\n3 0 1 2\n", 12, "vertex coordinate")
+add("ply_binary_truncated.ply", PLY_HEAD.replace("ascii", "binary_little_endian") + "\0" * 20, 0,
+    "the file ends inside")
+add("ply_too_many.ply", PLY_HEAD.replace("vertex 3", "vertex 2000000000").replace("ascii", "binary_little_endian"),
+    9, "more elements than the file")
 add("repeated_vertex.obj", QUAD_V + "f 1 2 3\nf 2 4 3 2\n", 6, "face repeats vertex 1 (0-based)")
 add("repeated_vertex.off", QUAD_OFF + "4 1 3 3 2\n", 8, "face repeats vertex 3 (0-based)")
 add("nonmanifold_edge.obj", QUAD_V + "v 0 0 1\nf 1 2 3\nf 2 1 4\nf 1 2 5\n", 8,
