@@ -140,7 +140,7 @@ int run_curvature(const CurvArgs& a) {
   out << "mean " << st.mean << "\npercentiles:";
   for (auto& [p, v] : st.percentiles) out << " p" << p << "=" << v;
   out << "\ncolour range [" << scale.lo << ", " << scale.hi << "]" << (scale.log ? " log" : "") << ", map "
-      << render::color_map_name(map) << "\nlegend: " << lpath << "\n";
+      << render::color_map_name(map) << "\nwrote " << a.output << " and its legend " << lpath << "\n";
   return 0;
 }
 

@@ -27,7 +27,7 @@ struct RenderArgs {
   bool log = false;
   int level = 2, turntable = 0, samples = 4, shadow_map = 2048, grid = 0;
   double tolerance = 0.0, exposure = 1.0, light_size = 0.04, light_intensity = 2.5, env_rotation = 0.0;
-  bool limit = false, cage = false, wire = false, no_ground = false, linear = false;
+  bool limit = false, cage = false, wire = false, no_ground = false, linear = false, fixed_exposure = false;
   PrtArgs prt;
 };
 
@@ -159,6 +159,7 @@ int run_render(const RenderArgs& a) {
   s.light_intensity = float(a.light_intensity);
   s.env_rotation_deg = float(a.env_rotation);
   s.tone_map.exposure = float(a.exposure);
+  s.auto_exposure = !a.fixed_exposure;
   s.tone_map.curve = a.linear || s.shading == Shading::Curvature ? ToneMapCurve::Linear : ToneMapCurve::Filmic;
   s.field_label = scene.field_label;
   Camera camera = Camera::framed(renderer.bounds(), cam[0], cam[1], cam[2]);
@@ -169,6 +170,9 @@ int run_render(const RenderArgs& a) {
     std::printf("colour range [%.6g, %.6g] of %s (%s)%s\n", used.lo, used.hi, scene.field_label.c_str(),
                 s.field_scale ? "--range" : "1st-99th percentiles of the drawn vertices", used.log ? ", log scale" : "");
   }
+  if (!a.prt.quiet && s.shading != Shading::Curvature)
+    std::printf("exposure %.4g (automatic %.4g x --exposure %.4g)\n", renderer.exposure_factor(s) * s.tone_map.exposure,
+                renderer.exposure_factor(s), s.tone_map.exposure);
   if (a.turntable == 0) {
     renderer.render(camera, s);
     write_png(renderer.read_image(), a.output);
@@ -225,9 +229,13 @@ SUBDIV_REGISTER_COMMAND(render, "render", "Render a mesh to PNG headlessly (Open
   sub.add_option("--env", args->env, "Environment map (.hdr, equirectangular)");
   sub.add_option("--env-rotation", args->env_rotation, "Rotate the environment about +y, -3600..3600 degrees")
       ->check(CLI::Range(-3600.0, 3600.0));
-  sub.add_option("--exposure", args->exposure, "Exposure factor before tone mapping, 1e-6..1e6 (default 1)")
+  sub.add_option("--exposure", args->exposure,
+                 "Exposure factor before tone mapping, 1e-6..1e6 (default 1), times the automatic one")
       ->check(CLI::Range(1e-6, 1e6));
   sub.add_flag("--linear", args->linear, "Linear tone curve instead of filmic");
+  sub.add_flag("--fixed-exposure", args->fixed_exposure,
+               "No automatic exposure: --exposure alone (the automatic one exposes for the light a horizontal "
+               "surface receives from the map and the key light, docs/RENDERING.md)");
   sub.add_option("--range", args->range, "Curvature colour range MIN,MAX (default: robust auto range)");
   sub.add_option("--map", args->map,
                  "Curvature colour map coolwarm | viridis | magma (default: coolwarm for signed fields, viridis for "

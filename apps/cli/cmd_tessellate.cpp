@@ -124,6 +124,7 @@ int run_tessellate(const TessArgs& a) {
   std::cout << "approximate vertices: " << t.approximate_vertices << "\n";
   if (!flagged.summary().empty()) std::cout << "flagged vertices: " << flagged.summary() << " (PLY flags field)\n";
   std::cout << "time: " << secs << " s\n";
+  std::cout << "wrote " << a.output << "\n";
   std::cout.flush();
   return tell();
 }

@@ -3,6 +3,7 @@
 #include <epoxy/gl.h>
 
 #include <cmath>
+#include <string>
 
 namespace subdiv::render {
 
@@ -67,6 +68,19 @@ void EnvLighting::bind(ShaderProgram& p, int unit, float rotation, float intensi
   p.set_array("u_sh", sh_poly_.data(), 9);
 }
 
+namespace {
+// The sky drawn and lit when no map is loaded: kSkyLow below, kSkyHigh above (default_sky()).
+constexpr float kSkyLow[3] = {0.25f, 0.23f, 0.21f}, kSkyHigh[3] = {0.55f, 0.65f, 0.85f};
+std::string vec3_glsl(const float* c) {
+  return "vec3(" + std::to_string(c[0]) + ", " + std::to_string(c[1]) + ", " + std::to_string(c[2]) + ")";
+}
+}  // namespace
+
+glm::vec3 EnvLighting::irradiance_up() const {
+  if (!loaded()) return float(M_PI) * glm::vec3(kSkyHigh[0], kSkyHigh[1], kSkyHigh[2]);  // smoothstep(..., 1) = 1
+  return glm::max(sh_poly_[0] + sh_poly_[1] - sh_poly_[6] - sh_poly_[8], glm::vec3(0.0f));
+}
+
 std::string EnvLighting::glsl() {
   return R"(
 uniform int u_env_loaded;
@@ -78,7 +92,7 @@ uniform vec3 u_sh[9];  // irradiance polynomial coefficients (EnvLighting::load)
 
 // Without a map: a soft sky over a darker floor, about 1 near the horizon.
 vec3 default_sky(vec3 d) {
-  return mix(vec3(0.25, 0.23, 0.21), vec3(0.55, 0.65, 0.85), smoothstep(-0.3, 0.6, d.y));
+  return mix()" + vec3_glsl(kSkyLow) + ", " + vec3_glsl(kSkyHigh) + R"(, smoothstep(-0.3, 0.6, d.y));
 }
 
 vec3 env_radiance(vec3 d) {

@@ -42,6 +42,9 @@ class EnvLighting {
 
   const PrefilteredEnvMap& prefiltered() const { return prefiltered_; }
   const ShCoefficients& sh() const { return sh_; }
+  //! Irradiance on a surface facing +y (intensity 1), as the shader's env_irradiance_up():
+  //! the map's 9-term SH irradiance, or the default sky's when no map is loaded.
+  glm::vec3 irradiance_up() const;
   int load_count() const { return loads_; }
 
  private:

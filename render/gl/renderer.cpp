@@ -121,6 +121,19 @@ Bounds Renderer::ground_bounds() const {
   return b;
 }
 
+float Renderer::exposure_factor(const RenderSettings& s) const {
+  if (!s.auto_exposure || s.shading == Shading::Curvature) return 1.0f;
+  auto luminance = [](const glm::vec3& c) { return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b; };
+  const RenderSettings defaults;
+  const EnvLighting none;  // the default sky
+  const float e_default =
+      luminance(none.irradiance_up()) + defaults.light_intensity * std::max(defaults.to_light().y, 0.0f);
+  const float key = s.shading == Shading::Prt ? 0.0f : s.light_intensity;  // PRT: no key light
+  const float e = luminance(env_.irradiance_up()) * s.env_intensity + key * std::max(s.to_light().y, 0.0f);
+  if (!(e > 0.0f) || !std::isfinite(e)) return 1.0f;
+  return std::clamp(e_default / e, 1e-3f, 1e3f);
+}
+
 ColorScale Renderer::auto_field_scale(bool log) const {
   std::optional<ColorScale>& cached = auto_scale_[log];
   if (!cached) {
@@ -448,6 +461,7 @@ void Renderer::render(const Camera& camera, const RenderSettings& s) {
                          GL_COLOR_BUFFER_BIT, GL_NEAREST);
   glBindFramebuffer(GL_FRAMEBUFFER, t.ldr_fbo);
   ToneMapSettings tm = s.tone_map;
+  tm.exposure *= exposure_factor(s);
   tone_map_.draw(t.resolve_tex, tm);
   if (s.shading == Shading::Curvature && s.show_color_bar) {
     overlay_->draw(color_bar_on_image(s.width, s.height, color_map(s), field_scale(s), s.field_label));

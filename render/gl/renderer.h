@@ -60,7 +60,10 @@ struct RenderSettings {
   glm::vec3 albedo{0.60f, 0.50f, 0.40f};  // linear
   float roughness = 0.45f;
   glm::vec3 ground_albedo{0.35f, 0.35f, 0.35f};
-  ToneMapSettings tone_map;
+  ToneMapSettings tone_map;  // tone_map.exposure multiplies the automatic exposure
+  // Automatic exposure (Renderer::exposure_factor): the image is exposed for the light a
+  // horizontal surface receives, so that bright and dim maps give like images.
+  bool auto_exposure = true;
   // Curvature shading: the colour map (unset: CoolWarm for a signed field, Viridis for a
   // magnitude) and the scale (unset: auto_field_scale(field_log), the robust range of the field).
   std::optional<ColorMap> color_map;
@@ -115,6 +118,13 @@ class Renderer {
   // drawn vertices, symmetric for a signed field, the same as `curvature`'s default),
   // logarithmic when asked. Computed once per surface and option.
   ColorScale auto_field_scale(bool log = false) const;
+  // The automatic exposure factor of s (1 for curvature shading, whose colours are exact, and
+  // without auto_exposure): E_default / E, E the luminance of the irradiance on a surface facing
+  // +y (the environment's, times env_intensity, plus the key light's light_intensity * sin of its
+  // elevation) and E_default that of the default lighting (default sky, default key light), so
+  // that the default scene keeps exposure 1 (PRT: the environment alone, it has no key light).
+  // Clamped to [1e-3, 1e3]; 1 when E is 0.
+  float exposure_factor(const RenderSettings& s) const;
   ColorScale field_scale(const RenderSettings& s) const {
     return s.field_scale ? *s.field_scale : auto_field_scale(s.field_log);
   }
