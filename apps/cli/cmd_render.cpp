@@ -170,9 +170,13 @@ int run_render(const RenderArgs& a) {
     std::printf("colour range [%.6g, %.6g] of %s (%s)%s\n", used.lo, used.hi, scene.field_label.c_str(),
                 s.field_scale ? "--range" : "1st-99th percentiles of the drawn vertices", used.log ? ", log scale" : "");
   }
-  if (!a.prt.quiet && s.shading != Shading::Curvature)
-    std::printf("exposure %.4g (automatic %.4g x --exposure %.4g)\n", renderer.exposure_factor(s) * s.tone_map.exposure,
-                renderer.exposure_factor(s), s.tone_map.exposure);
+  if (!a.prt.quiet && s.shading != Shading::Curvature) {
+    if (s.auto_exposure)
+      std::printf("exposure %.4g (automatic %.4g x --exposure %.4g)\n", renderer.exposure_factor(s) * s.tone_map.exposure,
+                  renderer.exposure_factor(s), s.tone_map.exposure);
+    else
+      std::printf("exposure %.4g (fixed)\n", s.tone_map.exposure);
+  }
   if (a.turntable == 0) {
     renderer.render(camera, s);
     write_png(renderer.read_image(), a.output);
