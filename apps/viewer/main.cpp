@@ -35,6 +35,8 @@
 #include <backends/imgui_impl_opengl3.h>
 
 #include <algorithm>
+#include <cctype>
+#include <filesystem>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -338,6 +340,9 @@ struct Viewer {
     ImGui::End();
     if (open_popup) ImGui::OpenPopup("open mesh"), open_popup = false;
     if (ImGui::BeginPopup("open mesh")) {
+      // The field takes the keyboard as the popup opens: typed keys go to the path, not to the
+      // viewer's shortcuts (on_key ignores keys while ImGui wants the keyboard).
+      if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
       bool enter = ImGui::InputText("path", open_path, sizeof open_path, ImGuiInputTextFlags_EnterReturnsTrue);
       if (enter || ImGui::Button("open")) open(open_path), ImGui::CloseCurrentPopup();
       ImGui::EndPopup();
@@ -395,6 +400,14 @@ int key_for_char(char c, bool& shift) {
 
 int main(int argc, char** argv) {
   CLI::App app{"subdiv-view: interactive viewer of a subdivision mesh"};
+  app.footer(
+      "Keys: + / - level up / down (0..6), c cage, w wireframe, g ground, s shadows (none, hard, pcf, pcss),\n"
+      "  m shading (phong, curvature; env, mirror, prt with --env), f curvature field, l / L key light +-15 deg,\n"
+      "  e / E environment +-15 deg, o open a mesh, a play / pause frames, j / k previous / next frame,\n"
+      "  p screenshot, q or Esc quit.\n"
+      "Mouse: left drag orbits, right or middle drag pans, wheel zooms; drop a file to open it.\n"
+      "Headless: --keys \"+wq\" plays keys one a frame (a script without q ends 3 frames after its last key);\n"
+      "  --quit-after N ends after N frames.");
   std::string input, env_path, keys, screenshot, size = "1024x768", frames_arg, range_arg;
   int frames = 0, level = 2, samples = RenderSettings{}.samples;
   bool stats = false;
@@ -438,6 +451,17 @@ int main(int argc, char** argv) {
     }
   }
   if (shading.empty()) shading = frames_dir.empty() ? "phong" : "curvature";
+  // A key script without a quit key ends by itself: its keys, two frames to settle, the last.
+  if (!keys.empty() && frames == 0 && keys.find_first_of("qQ") == std::string::npos)
+    frames = static_cast<int>(std::min<size_t>(keys.size(), 10000000 - 3)) + 3;
+  if (!screenshot.empty()) {
+    std::string ext = std::filesystem::path(screenshot).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    if (ext != ".png") {
+      std::cerr << "subdiv-view: --screenshot: screenshots are PNG; '" << screenshot << "' does not end in .png\n";
+      return 1;
+    }
+  }
 
   int width = 0, height = 0;
   char x = 0;

@@ -48,6 +48,31 @@ TEST(Viewer, FrameLimitStops) {
   fs::remove_all(dir);
 }
 
+// A key script without a quit key ends by itself (keys, then 3 frames: --stats counts them) and
+// leaves its screenshot; a screenshot name that is not .png is refused before a window opens;
+// --help lists the keys and mouse actions.
+TEST(Viewer, KeyScriptEndsByItselfAndScreenshotsArePng) {
+  if (!have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed: the GLFW viewer needs an X server";
+  std::string dir = test::temp_dir("viewer_script"), cube = test::write_test_cube(dir);
+  auto r = run_viewer(cube + " --size 96x96 --keys +w --stats --screenshot " + dir + "/s.png");
+  if (r.out.find("no window") != std::string::npos) GTEST_SKIP() << r.out;
+  ASSERT_EQ(r.status, 0) << r.out;  // not the 124 of `timeout`
+  EXPECT_TRUE(fs::exists(dir + "/s.png"));
+  int frames = -1;
+  const auto at = r.out.find("subdiv-view stats: frames ");
+  if (at != std::string::npos) std::sscanf(r.out.c_str() + at, "subdiv-view stats: frames %d", &frames);
+  EXPECT_EQ(frames, 5) << r.out;
+  auto jpg = run_viewer(cube + " --size 96x96 --keys q --screenshot " + dir + "/s.jpg");
+  EXPECT_EQ(jpg.status, 1);
+  EXPECT_NE(jpg.out.find("screenshots are PNG"), std::string::npos) << jpg.out;
+  EXPECT_FALSE(fs::exists(dir + "/s.jpg"));
+  auto help = test::run_shell(test::bin_dir() + "/subdiv-view --help", test::Stderr::Merge);
+  EXPECT_EQ(help.status, 0);
+  for (const char* part : {"Keys:", "c cage", "q or Esc quit", "Mouse: left drag orbits", "wheel zooms"})
+    EXPECT_NE(help.out.find(part), std::string::npos) << part;
+  fs::remove_all(dir);
+}
+
 namespace {
 struct ViewerStats {
   int frames = -1, interactive = -1, refined = -1, samples = -1, idle = -1;
