@@ -2,6 +2,7 @@
 // must survive a write/read round trip (points bit for bit, faces); build_mesh either builds a
 // mesh or refuses with one line naming the file.
 #include "fuzz/fuzz_check.h"
+#include "fuzz/fuzz_mesh.h"
 #include "mesh/mesh_format.h"
 #include "mesh/mesh_io.h"
 
@@ -27,20 +28,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   wo.skip_holes = false;
   write_off(p, text, wo);
   try {
-    const Polygons q = read_off_polygons(text, "again.off", opts);
-    fuzz::check(p.points == q.points, "points changed in the OFF round trip");
-    fuzz::check(p.face_offsets == q.face_offsets && p.face_vertices == q.face_vertices,
-                "faces changed in the round trip");
+    fuzz::check_same_geometry(p, read_off_polygons(text, "again.off", opts), "OFF");
   } catch (const MeshError& e) {
     fuzz::fail(std::string("the reader refuses what the writer wrote: ") + e.what());
   }
-  for (bool split : {false, true}) {
-    opts.split_nonmanifold = split;
-    try {
-      build_mesh(p, name, opts);
-    } catch (const MeshError& e) {
-      fuzz::check_message(e.what(), name);
-    }
-  }
+  fuzz::check_builds_or_refuses(p, name, opts);
   return 0;
 }

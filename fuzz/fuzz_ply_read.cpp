@@ -3,6 +3,7 @@
 // (points bit for bit, faces); build_mesh either builds a mesh or refuses with one line naming
 // the file. (fuzz_ply fuzzes the writer against an independent reader.)
 #include "fuzz/fuzz_check.h"
+#include "fuzz/fuzz_mesh.h"
 #include "mesh/mesh_format.h"
 #include "mesh/mesh_io.h"
 
@@ -29,21 +30,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     wo.binary = binary;
     write_ply(p, out, wo, "again.ply");
     try {
-      const Polygons q = read_ply_polygons(out, "again.ply", opts);
-      fuzz::check(p.points == q.points, "points changed in the PLY round trip");
-      fuzz::check(p.face_offsets == q.face_offsets && p.face_vertices == q.face_vertices,
-                  "faces changed in the PLY round trip");
+      fuzz::check_same_geometry(p, read_ply_polygons(out, "again.ply", opts), "PLY");
     } catch (const MeshError& e) {
       fuzz::fail(std::string("the reader refuses what the writer wrote: ") + e.what());
     }
   }
-  for (bool split : {false, true}) {
-    opts.split_nonmanifold = split;
-    try {
-      build_mesh(p, name, opts);
-    } catch (const MeshError& e) {
-      fuzz::check_message(e.what(), name);
-    }
-  }
+  fuzz::check_builds_or_refuses(p, name, opts);
   return 0;
 }

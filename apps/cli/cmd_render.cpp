@@ -102,16 +102,8 @@ int run_render(const RenderArgs& a) {
   std::vector<float> light = a.light.empty() ? std::vector<float>{-35, 55} : parse_numbers(a.light, 2, "--light");
   RenderSettings s;
   if (!a.range.empty()) {
-    ScaleOptions scale;
     try {
-      scale.range = parse_color_range(a.range);
-    } catch (const std::invalid_argument& e) {
-      throw CliError(std::string("--range: ") + e.what());
-    }
-    scale.log = a.log;
-    scale.symmetric = curvature_field_signed(choice.field);
-    try {
-      s.field_scale = make_color_scale({}, scale);
+      s.field_scale = explicit_color_scale(a.range, curvature_field_signed(choice.field), a.log);
     } catch (const std::invalid_argument& e) {
       throw CliError(std::string("--range: ") + e.what());
     }

@@ -39,12 +39,8 @@ int run_sheet(const SheetArgs& a) {
   }
   std::optional<ColorScale> explicit_scale;
   if (!a.range.empty()) {
-    ScaleOptions so;
-    so.symmetric = curvature_field_signed(field);
-    so.log = a.log;
     try {
-      so.range = parse_color_range(a.range);
-      explicit_scale = make_color_scale({}, so);
+      explicit_scale = explicit_color_scale(a.range, curvature_field_signed(field), a.log);
     } catch (const std::invalid_argument& e) {
       throw CliError(std::string("--range: ") + e.what());
     }

@@ -493,10 +493,7 @@ int main(int argc, char** argv) {
   std::optional<ColorScale> explicit_scale;
   if (!range_arg.empty()) {
     try {
-      ScaleOptions so;
-      so.range = parse_color_range(range_arg);
-      so.symmetric = curvature_field_signed(choice.field);
-      explicit_scale = make_color_scale({}, so);
+      explicit_scale = explicit_color_scale(range_arg, curvature_field_signed(choice.field), false);
     } catch (const std::invalid_argument& e) {
       std::cerr << "subdiv-view: --range: " << e.what() << "\n";
       return 1;

@@ -8,6 +8,14 @@
 
 namespace subdiv::render {
 
+ColorScale explicit_color_scale(const std::string& range_text, bool symmetric, bool log) {
+  ScaleOptions o;
+  o.range = parse_color_range(range_text);
+  o.symmetric = symmetric;
+  o.log = log;
+  return make_color_scale({}, o);
+}
+
 std::pair<double, double> parse_color_range(const std::string& text) {
   const size_t sep = text.find_first_of(",:");
   double v[2] = {0, 0};

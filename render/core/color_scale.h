@@ -39,6 +39,10 @@ ColorScale make_color_scale(const std::vector<double>& values, const ScaleOption
 //! \throw std::invalid_argument saying what was expected and what was given
 std::pair<double, double> parse_color_range(const std::string& text);
 
+//! \brief The scale of an explicit `--range` text: parse_color_range, then make_color_scale.
+//! \throw std::invalid_argument from either (a bad spelling, or a log scale the range cannot take)
+ColorScale explicit_color_scale(const std::string& range_text, bool symmetric, bool log);
+
 //! \brief [0, 1] for a value (clamped, +-inf to the ends); NaN stays NaN (the neutral colour).
 double scale_to_unit(const ColorScale& s, double value);
 //! \brief Inverse of scale_to_unit on [0, 1] (legend ticks).

@@ -35,6 +35,19 @@ int quantisation_max(TransferQuantisation q) {
   return q == TransferQuantisation::Int16 ? 32767 : q == TransferQuantisation::Int8 ? 127 : 0;
 }
 
+std::size_t value_bytes(TransferQuantisation q) {
+  return q == TransferQuantisation::Float32 ? 4 : q == TransferQuantisation::Int16 ? 2 : 1;
+}
+
+// The first entry of each tile, plus the total, from per-tile offsets.
+std::vector<std::uint64_t> tile_bases(const std::vector<std::uint32_t>& offset, std::size_t rows) {
+  const std::size_t tiles = offset.size() / (rows + 1);
+  std::vector<std::uint64_t> base(tiles + 1, 0);
+  for (std::size_t t = 0; t < tiles; ++t) base[t + 1] = base[t] + offset[t * (rows + 1) + rows];
+  return base;
+}
+
+
 }  // namespace
 
 // Storage slot of each wavelet index: coarse levels first (the face scaling coefficients of all
@@ -188,19 +201,12 @@ std::size_t SparseTransfer::tile_count(std::size_t t) const {
 }
 
 void SparseTransfer::finish_layout() {
-  const std::size_t rows = scale_.size(), tiles = offset_.size() / (rows + 1);
-  tile_base_.assign(tiles + 1, 0);
-  local_base_.assign(tiles + 1, 0);
-  for (std::size_t t = 0; t < tiles; ++t) {
-    tile_base_[t + 1] = tile_base_[t] + offset_[t * (rows + 1) + rows];
-    local_base_[t + 1] = local_base_[t] + local_offset_[t * (rows + 1) + rows];
-  }
-  const std::size_t value_bytes = quantisation_ == TransferQuantisation::Float32 ? 4
-                                  : quantisation_ == TransferQuantisation::Int16 ? 2
-                                                                                 : 1;
+  const std::size_t rows = scale_.size();
+  tile_base_ = tile_bases(offset_, rows);
+  local_base_ = tile_bases(local_offset_, rows);
   stats_.bytes = scale_.size() * sizeof(float) + (offset_.size() + local_offset_.size()) * sizeof(std::uint32_t) +
                  (tile_base_.size() + local_base_.size()) * sizeof(std::uint64_t) +
-                 local_base_.back() * sizeof(std::uint16_t) + tile_base_.back() * value_bytes;
+                 local_base_.back() * sizeof(std::uint16_t) + tile_base_.back() * value_bytes(quantisation_);
 }
 
 namespace {
@@ -287,14 +293,6 @@ std::pair<double, double> quantise_all(const std::vector<Slot>& slots, std::size
   std::pair<double, double> total{0.0, 0.0};
   for (const auto& s : sums) total.first += s.first, total.second += s.second;
   return total;
-}
-
-// The first entry of each tile, plus the total, from per-tile offsets.
-std::vector<std::uint64_t> tile_bases(const std::vector<std::uint32_t>& offset, std::size_t rows) {
-  const std::size_t tiles = offset.size() / (rows + 1);
-  std::vector<std::uint64_t> base(tiles + 1, 0);
-  for (std::size_t t = 0; t < tiles; ++t) base[t + 1] = base[t] + offset[t * (rows + 1) + rows];
-  return base;
 }
 
 // The arrays of the final layout.
@@ -524,9 +522,7 @@ void SparseTransfer::relight(const std::vector<LightingTerm>& terms, float* rgb_
 
 SparseTransfer::RelightWork SparseTransfer::relight_work(const std::vector<LightingTerm>& terms) const {
   RelightWork w;
-  const std::size_t rows = scale_.size(), value_bytes = quantisation_ == TransferQuantisation::Float32 ? 4
-                                                        : quantisation_ == TransferQuantisation::Int16 ? 2
-                                                                                                       : 1;
+  const std::size_t rows = scale_.size();
   for (const Factor& f : make_factors(terms, scale_, slot_))
     for (std::size_t t = 0; t + 1 < tile_base_.size(); ++t) {
       const std::size_t k = t * (rows + 1) + f.row, values = offset_[k + 1] - offset_[k];
@@ -535,7 +531,8 @@ SparseTransfer::RelightWork SparseTransfer::relight_work(const std::vector<Light
       else
         w.dense_values += values;
     }
-  w.bytes = (w.dense_values + w.sparse_entries) * value_bytes + w.sparse_entries * sizeof(std::uint16_t);
+  w.bytes = (w.dense_values + w.sparse_entries) * value_bytes(quantisation_) +
+            w.sparse_entries * sizeof(std::uint16_t);
   return w;
 }
 
