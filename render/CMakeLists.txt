@@ -1,6 +1,7 @@
 # render: two libraries, split by what they need (docs/ARCHITECTURE.md).
 #
-#   render_core (core/)  no OpenGL: colour maps, the colour range, legends (colour bars), 8-bit
+#   render_core (core/)  no OpenGL: colour maps, the colour range, legends (colour bars) with
+#                        their font (stb_truetype, DejaVu Sans), 8-bit
 #                        images and PNG files, HDR environment maps with their sampling,
 #                        prefiltering and SH projection, the Embree ray-traced shadow reference,
 #                        and the display geometry built from subdiv (surface meshes, limit
@@ -18,13 +19,15 @@ find_library(STB_LIBRARY stb REQUIRED)
 find_path(STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb REQUIRED)
 
 set(RENDER_CORE_HEADERS
-  core/camera.h core/colormap.h core/color_scale.h core/color_bar.h core/env_map.h
+  core/camera.h core/model_frame.h core/colormap.h core/color_scale.h core/color_bar.h core/text_font.h core/env_map.h
   core/env_prefilter.h core/sh_irradiance.h core/image.h core/limit_tessellation.h
-  core/primitive_shapes.h core/ray_scene.h core/scene_geometry.h core/shadow_reference.h core/surface_mesh.h)
+  core/primitive_shapes.h core/ray_scene.h core/scene_geometry.h core/shadow_reference.h core/surface_mesh.h
+  core/cage_tags.h core/field_histogram.h core/surface_pick.h)
 set(RENDER_CORE_SOURCES
-  core/camera.cpp core/colormap.cpp core/colormap_tables.cpp core/color_scale.cpp core/color_bar.cpp core/env_map.cpp
+  core/camera.cpp core/model_frame.cpp core/colormap.cpp core/colormap_tables.cpp core/color_scale.cpp core/color_bar.cpp core/text_font.cpp core/env_map.cpp
   core/env_prefilter.cpp core/sh_irradiance.cpp core/image.cpp core/limit_tessellation.cpp
-  core/primitive_shapes.cpp core/ray_scene.cpp core/scene_geometry.cpp core/shadow_reference.cpp core/surface_mesh.cpp)
+  core/primitive_shapes.cpp core/ray_scene.cpp core/scene_geometry.cpp core/shadow_reference.cpp core/surface_mesh.cpp
+  core/cage_tags.cpp core/field_histogram.cpp core/surface_pick.cpp)
 add_library(render_core STATIC ${RENDER_CORE_SOURCES} ${RENDER_CORE_HEADERS})
 target_include_directories(render_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_include_directories(render_core SYSTEM PUBLIC ${STB_INCLUDE_DIR})

@@ -3,6 +3,7 @@
 // a limit tessellation coloured by a curvature field (PLY vertex colours, any mesh viewer),
 // its legend OUT-legend.png, and a summary of the field (where its extremes are).
 #include "apps/cli/commands.h"
+#include "apps/cli/progress_bar.h"
 #include "apps/cli/tessellation_output.h"
 #include "apps/cli/guards.h"
 #include "apps/cli/point_flags.h"
@@ -27,7 +28,7 @@ struct CurvArgs {
   std::string input, output, field, range, map;
   double tolerance = 1e-3, percentile = 1;
   int grid = 0;
-  bool log = false, json = false, binary = false;
+  bool log = false, json = false, binary = false, quiet = false;
 };
 
 std::string legend_path(const std::string& out) {
@@ -71,10 +72,13 @@ int run_curvature(const CurvArgs& a) {
   if (!(a.percentile >= 0 && a.percentile < 50)) throw CliError("--percentile must be in [0, 50)");
 
   const Mesh mesh = read_mesh(a.input);
-  const TessellateOptions o = tessellate_options(a.tolerance, a.grid, false, 14, 4);
+  TessellateOptions o = tessellate_options(a.tolerance, a.grid, false, 14, 4);
+  ProgressBar bar = ProgressBar::for_terminal("curvature", "", a.quiet || a.json);
+  o.progress = bar.callback();
   if (o.mode == TessMode::Uniform) check_tessellate_grid(mesh, o.grid, a.output, true);
   const LimitEvaluator eval(mesh);
   const Tessellation t = tessellate(mesh, eval, o);
+  bar.finish();
   const std::vector<double> values = curvature_values(t, kind);
   const FieldStats st = field_stats(values);
   render::ColorScale scale;
@@ -88,7 +92,7 @@ int run_curvature(const CurvArgs& a) {
   } catch (const std::invalid_argument& e) {
     throw CliError(e.what());
   }
-  const render::ColorBar legend = render::color_bar_legend(map, scale, curvature_field_label(kind));
+  const render::ColorBar legend = render::color_bar_legend(map, scale, curvature_field_title(kind));
 
   WriteOptions w;
   w.binary = a.binary;
@@ -165,6 +169,7 @@ SUBDIV_REGISTER_COMMAND(
       sub.add_option("-o,--output", a->output, "Output .ply")->required();
       sub.add_flag("--binary", a->binary, "Binary PLY");
       sub.add_flag("--json", a->json, "Print the summary as JSON");
+      sub.add_flag("-q,--quiet", a->quiet, "No progress bar");
       return [a]() { return run_curvature(*a); };
     });
 

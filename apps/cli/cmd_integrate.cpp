@@ -9,6 +9,7 @@
 // is reported term by term (subdiv/integrals/gauss_bonnet.h); a result that did not converge
 // names the faces (patches) and edges and why.
 #include "apps/cli/commands.h"
+#include "apps/cli/progress_bar.h"
 #include "mesh/mesh_io.h"
 #include "subdiv/integrals/integrate.h"
 
@@ -29,7 +30,7 @@ constexpr int kExitUnconverged = 3;
 struct IntegrateArgs {
   std::string input;
   double tol = 1e-8;
-  bool json = false, allow_unconverged = false;
+  bool json = false, allow_unconverged = false, quiet = false;
 };
 
 // The faces whose patches carry most of integrand i's error: "faces 12 (3e-7), 40 (1e-7)".
@@ -149,8 +150,11 @@ int run_integrate(const IntegrateArgs& a) {
   Mesh mesh = read_mesh(a.input);
   IntegrateOptions opts;
   opts.tol = a.tol;
+  ProgressBar bar = ProgressBar::for_terminal("integrate", "", a.quiet || a.json);
+  opts.progress = bar.callback();
   const auto start = std::chrono::steady_clock::now();
   LimitIntegrals r = integrate_limit_surface(mesh, opts);
+  bar.finish();
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const SurfaceIntegrals& s = r.integrals;
   auto value = [&](Integrand i) { return s.value[static_cast<int>(i)]; };
@@ -232,6 +236,7 @@ SUBDIV_REGISTER_COMMAND(integrate, "integrate",
                                   },
                                   "POSITIVE"));
                           sub.add_flag("--json", a->json, "machine-readable output");
+                          sub.add_flag("-q,--quiet", a->quiet, "No progress bar");
                           sub.add_flag("--allow-unconverged", a->allow_unconverged,
                                        "exit 0 even when an integral did not converge (else exit 3)");
                           return [a]() { return run_integrate(*a); };

@@ -5,6 +5,7 @@
 // is reported too (the energy the basis keeps). Needs no GL.
 #include "apps/cli/commands.h"
 #include "apps/cli/prt_options.h"
+#include "apps/cli/up_option.h"
 #include "mesh/mesh_io.h"
 #include "render/core/env_map.h"
 #include "render/prt/relight.h"
@@ -17,7 +18,7 @@ namespace subdiv::cli {
 namespace {
 
 struct PrtCommandArgs {
-  std::string input, output, env;
+  std::string input, output, env, up = "auto";
   int level = 2;
   double tolerance = 0.0;
   PrtArgs prt;
@@ -39,7 +40,8 @@ int run_prt(const PrtCommandArgs& a) {
       throw CliError(e.what());
     }
   }
-  const Mesh mesh = read_mesh(a.input);
+  Mesh mesh = read_mesh(a.input);
+  orient_for_display(mesh, a.up, a.prt.quiet);  // the transfer lives in the frame `render` draws in
   const render::SurfaceMesh surface = prt_surface(mesh, a.level, a.tolerance);
   const render::PrtTransfer t = obtain_transfer(surface, s, a.prt, "prt");  // checks the memory first
   if (t.stats.cancelled) throw CliError("prt: cancelled");
@@ -70,6 +72,7 @@ SUBDIV_REGISTER_COMMAND(prt, "prt", "Precompute radiance transfer (SH, Haar wave
                           auto a = std::make_shared<PrtCommandArgs>();
                           sub.add_option("input", a->input, "Input mesh (.obj, .off, .ply)")->required();
                           sub.add_option("-o,--output", a->output, "Transfer file (.bin or .prt)")->required();
+                          add_up_option(sub, a->up);
                           auto* level = sub.add_option("--level", a->level,
                                                        "Limit tessellation at max(8, 2^K) samples a face edge, 0..7 "
                                                        "(default 2)")

@@ -5,6 +5,7 @@
 // format (.obj keeps the remaining crease/corner tags; .off/.ply drop them). Hole faces
 // are not written; vertices keep Far's numbering, so vertices only holes used remain.
 #include "apps/cli/commands.h"
+#include "apps/cli/progress_bar.h"
 #include "apps/cli/guards.h"
 #include "mesh/mesh_io.h"
 #include "subdiv/refine/refine.h"
@@ -20,7 +21,7 @@ namespace {
 struct RefineArgs {
   std::string input, output;
   int level = 1;
-  bool limit = false, binary = false, split = false;
+  bool limit = false, binary = false, split = false, quiet = false;
 };
 
 int run_refine(const RefineArgs& a) {
@@ -40,7 +41,10 @@ int run_refine(const RefineArgs& a) {
   check_refine_output(mesh, a.level, a.output, ext == ".ply" && a.binary);
   RefineOptions opts;
   opts.limit = a.limit;
+  ProgressBar bar = ProgressBar::for_terminal("refine", "faces", a.quiet);
+  opts.progress = bar.callback();
   const Polygons out = refine_uniform(mesh, a.level, opts);
+  bar.finish();
   std::vector<char> used(out.points.size(), 0);
   for (int v : out.face_vertices) used[v] = 1;
   size_t unused = 0;
@@ -69,6 +73,7 @@ SUBDIV_REGISTER_COMMAND(
       sub.add_flag("--limit", a->limit, "Move the last level's vertices to their exact limit positions");
       sub.add_flag("--binary", a->binary, "Binary PLY");
       sub.add_flag("--split-nonmanifold", a->split, "Make non-manifold input manifold by duplicating vertices");
+      sub.add_flag("-q,--quiet", a->quiet, "No progress bar (the 'wrote' line stays)");
       return [a]() { return run_refine(*a); };
     });
 

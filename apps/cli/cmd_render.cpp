@@ -3,8 +3,10 @@
 // and camera chosen on the command line; `--turntable N` writes N frames around the model.
 #include "subdiv/tessellate/curvature_field.h"
 #include "apps/cli/commands.h"
+#include "apps/cli/progress_bar.h"
 #include "apps/cli/prt_options.h"
 #include "apps/cli/render_options.h"
+#include "apps/cli/up_option.h"
 #include "mesh/resource.h"
 #include "render/gl/renderer.h"
 #include "render/core/scene_geometry.h"
@@ -22,12 +24,13 @@ namespace subdiv::cli {
 namespace {
 
 struct RenderArgs {
-  std::string input, output = "", size = "512x512", shading = "phong", shadows = "pcf", env, camera, light;
+  std::string input, output = "", size = "512x512", shading = "phong", shadows = "pcf", env, camera, light, up = "auto";
   std::string range, map;
   bool log = false;
   int level = 2, turntable = 0, samples = 4, shadow_map = 2048, grid = 0;
   double tolerance = 0.0, exposure = 1.0, light_size = 0.04, light_intensity = 2.5, env_rotation = 0.0;
   bool limit = false, cage = false, wire = false, no_ground = false, linear = false, fixed_exposure = false;
+  bool opaque_lines = false;
   PrtArgs prt;
 };
 
@@ -118,7 +121,8 @@ int run_render(const RenderArgs& a) {
   }
   if (a.shadow_map < 16 || a.shadow_map > 16384) throw CliError("--shadow-map: expected 16..16384 texels");
 
-  const RenderInputs in = load_render_inputs(a.input, a.env);
+  RenderInputs in = load_render_inputs(a.input, a.env);
+  orient_for_display(in.mesh, a.up, a.prt.quiet);
   SceneOptions so;
   so.level = a.level;
   so.limit = a.limit;
@@ -127,7 +131,12 @@ int run_render(const RenderArgs& a) {
   so.grid = a.grid;
   so.tolerance = a.tolerance;
   so.exact_limit = prt;  // PRT lights the exact limit tessellation (exact normals)
-  SceneGeometry scene = build_scene(in.mesh, so);
+  SceneGeometry scene;
+  {
+    ProgressBar bar = ProgressBar::for_terminal("render: geometry", "", a.prt.quiet);
+    so.progress = bar.callback();
+    scene = build_scene(in.mesh, so);
+  }
   std::vector<glm::vec3> prt_irradiance;
   if (prt) {
     const PrtTransfer transfer = obtain_transfer(scene.surface, prt_settings, a.prt, "render");
@@ -146,6 +155,7 @@ int run_render(const RenderArgs& a) {
   s.shadows.mode = shadow_mode;
   s.shadows.map_size = a.shadow_map;
   s.shadows.light_size = float(a.light_size);
+  s.line_fade = !a.opaque_lines;
   s.show_cage = a.cage, s.show_wire = a.wire, s.show_ground = !a.no_ground && !prt;  // PRT: no key light
   s.light_azimuth_deg = light[0], s.light_elevation_deg = light[1];
   s.light_intensity = float(a.light_intensity);
@@ -154,7 +164,14 @@ int run_render(const RenderArgs& a) {
   s.auto_exposure = !a.fixed_exposure;
   s.tone_map.curve = a.linear || s.shading == Shading::Curvature ? ToneMapCurve::Linear : ToneMapCurve::Filmic;
   s.field_label = scene.field_label;
-  Camera camera = Camera::framed(renderer.bounds(), cam[0], cam[1], cam[2]);
+  Camera camera = Camera::framed(renderer.bounds(), cam[0], cam[1], cam[2], float(width) / float(height));
+  {  // fit what is drawn (the cage encloses the surface when shown), one size for a turntable
+    std::vector<glm::vec3> drawn = scene.surface.positions;
+    if (a.cage) drawn.insert(drawn.end(), scene.cage.positions.begin(), scene.cage.positions.end());
+    std::vector<float> azimuths;
+    for (int i = 0; i < a.turntable; ++i) azimuths.push_back(cam[0] + 360.0f * float(i) / float(a.turntable));
+    camera.fit_points(drawn, azimuths);
+  }
 
   ensure_parent_dir(a.output);
   if (s.shading == Shading::Curvature && !a.prt.quiet) {  // the range the colours span, as `curvature` says it
@@ -175,12 +192,15 @@ int run_render(const RenderArgs& a) {
     if (!a.prt.quiet) std::printf("wrote %s (%d x %d)\n", a.output.c_str(), width, height);
     return 0;
   }
+  ProgressBar frames = ProgressBar::for_terminal("render", "frames", a.prt.quiet);
   for (int i = 0; i < a.turntable; ++i) {
     Camera c = camera;
     c.azimuth_deg = cam[0] + 360.0f * float(i) / float(a.turntable);
     renderer.render(c, s);
     write_png(renderer.read_image(), frame_path(a.output, i));
+    frames.update(size_t(i + 1), size_t(a.turntable));
   }
+  frames.finish();
   if (!a.prt.quiet)
     std::printf("wrote %d frames %s .. %s (%d x %d)\n", a.turntable, frame_path(a.output, 0).c_str(),
                 frame_path(a.output, a.turntable - 1).c_str(), width, height);
@@ -242,7 +262,12 @@ SUBDIV_REGISTER_COMMAND(render, "render", "Render a mesh to PNG headlessly (Open
   sub.add_flag("--cage", args->cage, "Overlay the control cage");
   sub.add_flag("--wire", args->wire, "Overlay the wireframe of the drawn polygons");
   sub.add_flag("--no-ground", args->no_ground, "No ground plane");
-  sub.add_option("--camera", args->camera, "Camera azimuth,elevation,distance (degrees, relative; default 35,20,1)");
+  sub.add_flag("--opaque-lines", args->opaque_lines,
+               "Wire and cage lines fully opaque (default: segments under 8 (cage 5) pixels on screen fade)");
+  sub.add_option("--camera", args->camera,
+                 "Camera azimuth,elevation,distance (degrees from the model's front, relative distance; default "
+                 "35,20,1: the front three-quarter view, the model fitted to the frame)");
+  add_up_option(sub, args->up);
   sub.add_option("--samples", args->samples, "MSAA samples, 1..32 (default 4)")->check(CLI::Range(1, 32));
   sub.add_option("--turntable", args->turntable, "Write N frames around the model (and an MP4 with ffmpeg), 1..3600")
       ->check(CLI::Range(1, 3600));

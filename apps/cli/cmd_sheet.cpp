@@ -5,7 +5,9 @@
 // before/after pair in that field on one colour range, and the faired surface lit.
 #include "subdiv/tessellate/curvature_field.h"
 #include "apps/cli/commands.h"
+#include "apps/cli/progress_bar.h"
 #include "apps/cli/render_options.h"
+#include "apps/cli/up_option.h"
 #include "mesh/mesh_io.h"
 #include "render/gl/renderer.h"
 #include "render/core/scene_geometry.h"
@@ -19,7 +21,7 @@ namespace subdiv::cli {
 namespace {
 
 struct SheetArgs {
-  std::string input, output, env, camera, after, field = "mean", range;
+  std::string input, output, env, camera, after, field = "mean", range, up = "auto";
   int tile = 320;
   bool log = false, quiet = false;
 };
@@ -45,7 +47,8 @@ int run_sheet(const SheetArgs& a) {
       throw CliError(std::string("--range: ") + e.what());
     }
   }
-  const RenderInputs in = load_render_inputs(a.input, a.env);
+  RenderInputs in = load_render_inputs(a.input, a.env);
+  const render::ModelFrame model = orient_for_display(in.mesh, a.up, a.quiet);
   const Mesh& mesh = in.mesh;
 
   Mesh faired;
@@ -54,6 +57,7 @@ int run_sheet(const SheetArgs& a) {
     if (faired.n_vertices() != mesh.n_vertices() || faired.n_faces() != mesh.n_faces())
       throw CliError("--after " + a.after + ": not the same cage as " + a.input + " (" +
                      std::to_string(faired.n_vertices()) + " vs " + std::to_string(mesh.n_vertices()) + " vertices)");
+    apply_model_frame(faired, model);  // the input's frame, so both rows show the same view
   }
   const int cols = 3, rows = a.after.empty() ? 2 : 3;
   Image sheet(cols * a.tile, rows * a.tile);
@@ -62,7 +66,9 @@ int run_sheet(const SheetArgs& a) {
   Bounds frame = cage.surface.bounds();
   for (const auto& p : cage.cage.positions) frame.min = glm::min(frame.min, p), frame.max = glm::max(frame.max, p);
   Camera camera = Camera::framed(frame, az, el, 1.0f);
+  camera.fit_points(cage.cage.positions);
 
+  ProgressBar bar = ProgressBar::for_terminal("sheet", "panels", a.quiet);
   Renderer r;  // one renderer: shaders compile once, the environment is prefiltered once
   if (!a.env.empty()) r.set_environment(in.env);
   auto panel = [&](int index, const SceneGeometry& g, RenderSettings s, bool cage_lines) {
@@ -72,6 +78,7 @@ int run_sheet(const SheetArgs& a) {
     s.width = s.height = a.tile;
     r.render(camera, s);
     sheet.paste(r.read_image(), (index % cols) * a.tile, (index / cols) * a.tile);
+    bar.update(size_t(index + 1), size_t(rows * cols));
   };
 
   RenderSettings base;
@@ -130,6 +137,7 @@ int run_sheet(const SheetArgs& a) {
     s.caption = "after: presentation";
     panel(8, build_scene(faired, SceneOptions{3, true, false, CurvatureField::Mean, 0}), s, false);
   }
+  bar.finish();
   ensure_parent_dir(a.output);
   write_png(sheet, a.output);
   if (!a.quiet) std::printf("wrote %s (%d x %d, %d panels)\n", a.output.c_str(), sheet.width, sheet.height, rows * cols);
@@ -145,7 +153,9 @@ SUBDIV_REGISTER_COMMAND(
       sub.add_option("--tile", args->tile, "Panel size in pixels, 32..4096 (default 320; the sheet is 3 x 2 panels)")
           ->check(CLI::Range(32, 4096));
       sub.add_option("--env", args->env, "Environment map (.hdr) for the presentation panel");
-      sub.add_option("--camera", args->camera, "Camera azimuth,elevation in degrees (default 35,20)");
+      sub.add_option("--camera", args->camera,
+                     "Camera azimuth,elevation in degrees from the model's front (default 35,20: front three-quarter)");
+      add_up_option(sub, args->up);
       sub.add_option(
           "--field", args->field,
           "Curvature field of the curvature panels: " + curvature_field_names() + " (default mean)");

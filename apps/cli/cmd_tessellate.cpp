@@ -6,6 +6,7 @@
 // Exit 3 (file written) when --tolerance is not met within --max-level, naming the face of the
 // largest deviation, unless --allow-unconverged.
 #include "apps/cli/commands.h"
+#include "apps/cli/progress_bar.h"
 #include "apps/cli/guards.h"
 #include "apps/cli/point_flags.h"
 #include "apps/cli/tessellation_output.h"
@@ -31,7 +32,7 @@ struct TessArgs {
   std::string input, output;
   double tolerance = 0;
   int grid = 0;
-  bool quads = false, binary = false, json = false, allow_unconverged = false;
+  bool quads = false, binary = false, json = false, allow_unconverged = false, quiet = false;
   int max_level = 14, order = 4;
 };
 
@@ -55,11 +56,14 @@ int run_tessellate(const TessArgs& a) {
   if (ext != ".ply" && ext != ".obj" && ext != ".off") throw CliError(a.output + ": output must be .ply, .obj or .off");
   check_binary_applies(a.binary, a.output);
   const Mesh mesh = read_mesh(a.input);
-  const TessellateOptions o = tessellate_options(a.tolerance, a.grid, a.quads, a.max_level, a.order);
+  TessellateOptions o = tessellate_options(a.tolerance, a.grid, a.quads, a.max_level, a.order);
+  ProgressBar bar = ProgressBar::for_terminal("tessellate", "", a.quiet || a.json);
+  o.progress = bar.callback();
   if (o.mode == TessMode::Uniform) check_tessellate_grid(mesh, o.grid, a.output, ext == ".ply");
   const auto t0 = std::chrono::steady_clock::now();
   const LimitEvaluator eval(mesh);
   const Tessellation t = tessellate(mesh, eval, o);
+  bar.finish();
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ensure_parent_dir(a.output);
   WriteOptions w;
@@ -144,6 +148,7 @@ std::function<int()> setup_tessellate(CLI::App& sub) {
   sub.add_flag("--quads", a->quads, "Keep regular cells as quads (transition cells are triangles)");
   sub.add_flag("--binary", a->binary, "Binary PLY");
   sub.add_flag("--json", a->json, "Print a JSON summary");
+  sub.add_flag("-q,--quiet", a->quiet, "No progress bar");
   sub.add_flag(
       "--allow-unconverged", a->allow_unconverged,
       "exit 0 also when --tolerance is not met within --max-level (else exit 3; the file is written either way)");

@@ -34,10 +34,18 @@ void ProgressBar::update(size_t done, size_t total, const std::string& rate_text
   char eta[32] = "", rate[48] = "";
   if (frac > 0.01 && frac < 1.0) std::snprintf(eta, sizeof eta, ", ETA %.0f s", elapsed * (1.0 - frac) / frac);
   if (elapsed > 0.05) std::snprintf(rate, sizeof rate, ", %.3g %s/s", double(done) / elapsed, unit_.c_str());
-  std::fprintf(stderr, "\r%s: [%s] %3.0f%% %zu/%zu %s%s%s%s%s\033[K", label_.c_str(), bar, 100.0 * frac, done, total,
-               unit_.c_str(), rate, rate_text.empty() ? "" : ", ", rate_text.c_str(), eta);
+  char count[64] = "";  // "1200/2500 vertices"; work measured in per mille (no unit) shows the percentage alone
+  if (!unit_.empty()) std::snprintf(count, sizeof count, " %zu/%zu %s", done, total, unit_.c_str());
+  else rate[0] = '\0';
+  std::fprintf(stderr, "\r%s: [%s] %3.0f%%%s%s%s%s%s\033[K", label_.c_str(), bar, 100.0 * frac, count, rate,
+               rate_text.empty() ? "" : ", ", rate_text.c_str(), eta);
   std::fflush(stderr);
   drawn_ = true;
+}
+
+ProgressFn ProgressBar::callback() {
+  if (!enabled_) return {};
+  return [this](size_t done, size_t total) { update(done, total); };
 }
 
 void ProgressBar::finish() {

@@ -4,6 +4,8 @@
 // its own).
 #pragma once
 
+#include "mesh/progress.h"
+
 #include <chrono>
 #include <cstddef>
 #include <mutex>
@@ -13,13 +15,20 @@ namespace subdiv::cli {
 
 class ProgressBar {
  public:
-  //! \param label  what is running ("prt"); \param unit  what is counted ("vertices").
+  //! \param label  what is running ("prt"); \param unit  what is counted ("vertices"; "" for work
+  //! reported in per mille: the bar shows the percentage alone).
   //! \param enabled  false: every call is a no-op (not a terminal, or --quiet).
   ProgressBar(std::string label, std::string unit, bool enabled);
   ~ProgressBar();  // ends the line if one was drawn
   //! Redraws (at most 10 times a second); `rate_text` is appended ("3.1 Mrays/s").
   void update(size_t done, size_t total, const std::string& rate_text = "");
   void finish();
+  //! The bar as a library progress callback (mesh/progress.h); empty when disabled (no cost).
+  ProgressFn callback();
+  //! A bar that draws only on a terminal and without --quiet.
+  static ProgressBar for_terminal(std::string label, std::string unit, bool quiet) {
+    return ProgressBar(std::move(label), std::move(unit), !quiet && stderr_is_terminal());
+  }
   //! True when stderr is a terminal (and TERM is not "dumb").
   static bool stderr_is_terminal();
 

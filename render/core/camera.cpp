@@ -7,8 +7,9 @@
 
 namespace subdiv::render {
 
-Camera Camera::framed(const Bounds& b, float az, float el, float dist) {
+Camera Camera::framed(const Bounds& b, float az, float el, float dist, float aspect) {
   Camera c;
+  c.aspect = aspect > 0 ? aspect : 1.0f;
   c.target = b.center();
   c.radius = std::max(b.radius(), 1e-6f);
   c.azimuth_deg = az;
@@ -17,10 +18,43 @@ Camera Camera::framed(const Bounds& b, float az, float el, float dist) {
   return c;
 }
 
+float Camera::half_fov_min() const {
+  const float half_y = glm::radians(fov_y_deg) * 0.5f;
+  const float half_x = std::atan(std::tan(half_y) * std::max(aspect, 1e-3f));
+  return std::min(half_y, half_x);
+}
+
 float Camera::absolute_distance() const {
-  // Sphere of radius r fits a cone of half-angle fov/2 at distance r / sin(fov/2); 10% margin.
-  float half = glm::radians(fov_y_deg) * 0.5f;
-  return distance * 1.1f * radius / std::sin(half);
+  if (fit_distance > 0) return distance * fit_distance;
+  // Sphere of radius r fits a cone of half-angle h at distance r / sin(h); 10% margin; h is the
+  // smaller half-angle, so a portrait frame fits the sphere's width too.
+  return distance * 1.1f * radius / std::sin(half_fov_min());
+}
+
+void Camera::fit_points(const std::vector<glm::vec3>& points, const std::vector<float>& azimuths) {
+  // Eye at target + d * w (w toward the eye); a point q = p - target at depth d - q.w must
+  // satisfy |q.r| <= (d - q.w) tan(hx) / 1.1 and |q.u| <= (d - q.w) tan(hy) / 1.1, so
+  // d = max over points of q.w + 1.1 max(|q.r| / tan hx, |q.u| / tan hy).
+  fit_distance = 0;
+  const float sphere = 1.1f * radius / std::sin(half_fov_min());
+  const float ty = std::tan(glm::radians(fov_y_deg) * 0.5f), tx = ty * std::max(aspect, 1e-3f);
+  const float saved_az = azimuth_deg, saved_dist = distance;
+  distance = 1.0f;
+  float need = 0;
+  const std::vector<float> dirs = azimuths.empty() ? std::vector<float>{azimuth_deg} : azimuths;
+  for (float az : dirs) {
+    azimuth_deg = az;
+    const glm::mat4 v = view();
+    const glm::vec3 r(v[0][0], v[1][0], v[2][0]), u(v[0][1], v[1][1], v[2][1]), w(v[0][2], v[1][2], v[2][2]);
+    for (const glm::vec3& p : points) {
+      const glm::vec3 q = p - target;
+      const float d = glm::dot(q, w) + 1.1f * std::max(std::abs(glm::dot(q, r)) / tx, std::abs(glm::dot(q, u)) / ty);
+      need = std::max(need, d);
+    }
+  }
+  azimuth_deg = saved_az, distance = saved_dist;
+  // Keep the eye outside the model's sphere (near plane) and never farther than the sphere rule.
+  fit_distance = std::clamp(need, 1.05f * radius, sphere);
 }
 
 glm::vec3 Camera::eye() const {
@@ -35,11 +69,11 @@ glm::mat4 Camera::view() const {
   return glm::lookAt(eye(), target, up);
 }
 
-glm::mat4 Camera::projection(float aspect) const {
+glm::mat4 Camera::projection(float frame_aspect) const {
   float d = absolute_distance();
   float near = std::max(d - 12.0f * radius, 0.01f * d);
   float far = d + 12.0f * radius;
-  return glm::perspective(glm::radians(fov_y_deg), aspect, near, far);
+  return glm::perspective(glm::radians(fov_y_deg), frame_aspect, near, far);
 }
 
 void Camera::orbit(float daz, float del) {

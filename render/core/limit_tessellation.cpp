@@ -43,6 +43,7 @@ LimitTessellation tessellate_limit(const Mesh& mesh, const LimitTessOptions& o) 
   }
   to.primitive = TessPrimitive::Quads;
   to.fields = true;  // normals (and curvature)
+  to.progress = o.progress;
   Tessellation t = tessellate(mesh, eval, to);
   const std::vector<double> f =
       o.curvature ? curvature_values(t, o.field) : std::vector<double>{};  // before the move below

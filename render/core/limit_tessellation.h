@@ -34,6 +34,7 @@ struct LimitTessOptions {
   int samples_per_edge = 8;
   bool curvature = true;  // fill surface.field with `field`
   CurvatureField field = CurvatureField::Mean;
+  ProgressFn progress{};  // the tessellation's (TessellateOptions::progress, per mille)
 };
 
 LimitTessellation tessellate_limit(const Mesh& mesh, const LimitTessOptions& opts);

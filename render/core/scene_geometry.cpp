@@ -8,6 +8,10 @@ namespace subdiv::render {
 
 SceneGeometry build_scene(const Mesh& mesh, const SceneOptions& o) {
   SceneGeometry g;
+  // The subdivision's own per mille, scaled to 900; the display geometry the last 100.
+  ProgressFn scaled;
+  if (o.progress)
+    scaled = [&o](size_t done, size_t total) { o.progress(total ? 900 * done / total : 0, 1000); };
   Polygons cage = to_polygons(mesh);
   g.cage = polygon_edges(cage);
   if (o.tolerance > 0.0 || o.curvature || o.exact_limit) {
@@ -18,15 +22,23 @@ SceneGeometry build_scene(const Mesh& mesh, const SceneOptions& o) {
     lo.samples_per_edge = o.grid > 0 ? o.grid : std::max(8, 1 << std::clamp(o.level, 0, 6));
     lo.curvature = o.curvature;
     lo.field = o.field;
+    lo.progress = scaled;
     LimitTessellation t = tessellate_limit(mesh, lo);
     g.surface = std::move(t.surface);
     g.wire = polygon_edges(t.grid);
-    if (o.curvature) g.field_label = curvature_field_label(o.field);
+    if (o.curvature) g.field_label = curvature_field_title(o.field);
+    if (o.progress) o.progress(1000, 1000);
     return g;
   }
-  Polygons drawn = o.level == 0 && !o.limit ? cage : refine_uniform(mesh, o.level, RefineOptions{o.limit});
+  RefineOptions ro;
+  ro.limit = o.limit;
+  ro.progress = scaled;
+  Polygons drawn = o.level == 0 && !o.limit ? cage : refine_uniform(mesh, o.level, ro);
+  if (o.progress) o.progress(900, 1000);
   g.surface = triangulate(drawn);
+  if (o.progress) o.progress(950, 1000);
   g.wire = polygon_edges(drawn);
+  if (o.progress) o.progress(1000, 1000);
   return g;
 }
 

@@ -23,12 +23,15 @@ struct SceneOptions {
   // The exact limit tessellation (positions and normals from the limit evaluator) at
   // max(8, 2^level) (or `grid`) samples per face edge, without a field: what PRT lights.
   bool exact_limit = false;
+  // Reports per mille (total 1000) of the build: the refinement or the tessellation to 900,
+  // the display geometry (triangles, normals, wire) to 1000.
+  ProgressFn progress{};
 };
 
 struct SceneGeometry {
   SurfaceMesh surface;
   LineSet cage, wire;
-  std::string field_label;  // set when surface.field holds curvature
+  std::string field_label;  // set when surface.field holds curvature: curvature_field_title
 };
 
 SceneGeometry build_scene(const Mesh& mesh, const SceneOptions& opts);

@@ -1,9 +1,30 @@
 #include "render/core/surface_mesh.h"
 
 #include <algorithm>
-#include <unordered_set>
+#include <cstdint>
 
 namespace subdiv::render {
+namespace {
+
+// Edges bucketed by one of their vertices with a counting sort: `other[offset[v] .. offset[v+1])`
+// are the far ends of the edges filed under v. Linear in the edges, where a sort of 64-bit keys
+// (or a hash set) was most of a level-7 render's set-up (docs/BENCHMARKS.md).
+struct VertexBuckets {
+  std::vector<std::uint32_t> offset, other;
+  // each(emit) calls emit(key_vertex, other_vertex) for every edge, twice: a count, then a fill.
+  template <class Each>
+  VertexBuckets(size_t n_vertices, Each each) : offset(n_vertices + 1, 0) {
+    each([&](std::uint32_t v, std::uint32_t) { ++offset[v + 1]; });
+    for (size_t v = 0; v < n_vertices; ++v) offset[v + 1] += offset[v];
+    other.resize(offset[n_vertices]);
+    std::vector<std::uint32_t> fill(offset.begin(), offset.end() - 1);
+    each([&](std::uint32_t v, std::uint32_t w) { other[fill[v]++] = w; });
+  }
+  const std::uint32_t* begin(std::uint32_t v) const { return other.data() + offset[v]; }
+  const std::uint32_t* end(std::uint32_t v) const { return other.data() + offset[v + 1]; }
+};
+
+}  // namespace
 
 Bounds SurfaceMesh::bounds() const {
   Bounds b;
@@ -70,19 +91,26 @@ LineSet polygon_edges(const Polygons& polys) {
   ls.positions.reserve(polys.points.size());
   for (const auto& p : polys.points) ls.positions.emplace_back(float(p[0]), float(p[1]), float(p[2]));
   auto hole = hole_flags(polys);
-  std::unordered_set<std::uint64_t> seen;
-  seen.reserve(polys.face_vertices.size());
-  for (size_t f = 0; f < polys.n_faces(); ++f) {
-    if (hole[f]) continue;
-    const int* v = &polys.face_vertices[polys.face_offsets[f]];
-    int n = polys.face_size(f);
-    for (int i = 0; i < n; ++i) {
-      std::uint32_t a = std::uint32_t(v[i]), b = std::uint32_t(v[(i + 1) % n]);
-      std::uint64_t key = (std::uint64_t(std::min(a, b)) << 32) | std::max(a, b);
-      if (!seen.insert(key).second) continue;
-      ls.segments.push_back(a);
-      ls.segments.push_back(b);
+  // Every face edge filed under its smaller vertex; the distinct far ends of each bucket are the
+  // segments (a shared edge appears once, whichever way its faces run).
+  const VertexBuckets by_min(polys.points.size(), [&](auto emit) {
+    for (size_t f = 0; f < polys.n_faces(); ++f) {
+      if (hole[f]) continue;
+      const int* v = &polys.face_vertices[polys.face_offsets[f]];
+      const int n = polys.face_size(f);
+      for (int i = 0; i < n; ++i) {
+        const std::uint32_t a = std::uint32_t(v[i]), b = std::uint32_t(v[(i + 1) % n]);
+        emit(std::min(a, b), std::max(a, b));
+      }
     }
+  });
+  ls.segments.reserve(polys.face_vertices.size());
+  std::vector<std::uint32_t> ends;
+  for (std::uint32_t a = 0; a + 1 < by_min.offset.size(); ++a) {
+    ends.assign(by_min.begin(a), by_min.end(a));
+    std::sort(ends.begin(), ends.end());
+    for (size_t i = 0; i < ends.size(); ++i)
+      if (i == 0 || ends[i] != ends[i - 1]) ls.segments.push_back(a), ls.segments.push_back(ends[i]);
   }
   return ls;
 }
@@ -90,20 +118,26 @@ LineSet polygon_edges(const Polygons& polys) {
 int closed_orientation(const SurfaceMesh& m) {
   size_t n = m.n_triangles();
   if (n == 0) return 0;
-  // Directed edges (a, b) as a << 32 | b: each must occur once, and so must its reverse.
-  std::vector<std::uint64_t> edges(3 * n);
+  // Directed edges (a, b) filed under a: each must occur once, and so must its reverse.
+  for (std::uint32_t i : m.triangles)
+    if (i >= m.positions.size()) return 0;
+  const VertexBuckets out(m.positions.size(), [&](auto emit) {
+    for (size_t t = 0; t < n; ++t) {
+      const std::uint32_t* v = &m.triangles[3 * t];
+      for (int k = 0; k < 3; ++k) emit(v[k], v[(k + 1) % 3]);
+    }
+  });
+  for (std::uint32_t a = 0; a + 1 < out.offset.size(); ++a) {
+    for (const std::uint32_t* b = out.begin(a); b != out.end(a); ++b) {
+      if (std::count(out.begin(a), out.end(a), *b) != 1) return 0;            // (a, b) twice
+      if (std::find(out.begin(*b), out.end(*b), a) == out.end(*b)) return 0;  // no (b, a)
+    }
+  }
   double volume = 0.0;
   for (size_t t = 0; t < n; ++t) {
     const std::uint32_t* v = &m.triangles[3 * t];
-    for (int k = 0; k < 3; ++k) edges[3 * t + k] = std::uint64_t(v[k]) << 32 | v[(k + 1) % 3];
     glm::dvec3 a(m.positions[v[0]]), b(m.positions[v[1]]), c(m.positions[v[2]]);
     volume += glm::dot(a, glm::cross(b, c));
-  }
-  std::sort(edges.begin(), edges.end());
-  for (size_t i = 0; i < edges.size(); ++i) {
-    if (i + 1 < edges.size() && edges[i + 1] == edges[i]) return 0;
-    std::uint64_t rev = (edges[i] << 32) | (edges[i] >> 32);
-    if (!std::binary_search(edges.begin(), edges.end(), rev)) return 0;
   }
   return volume > 0.0 ? 1 : volume < 0.0 ? -1 : 0;
 }

@@ -30,7 +30,9 @@ void main() { frag_vis = vec4(key_light_visibility(v_pos, vec3(0.0, 1.0, 0.0)));
 
 bool GroundBake::Key::operator==(const Key& o) const {
   return map_redraws == o.map_redraws && mode == o.mode && size == o.size && pcf_radius == o.pcf_radius &&
-         light_size == o.light_size && normal_offset == o.normal_offset && rect == o.rect;
+         light_size == o.light_size && normal_offset == o.normal_offset && lookup_bias == o.lookup_bias &&
+         min_taps == o.min_taps && max_taps == o.max_taps && blocker_taps == o.blocker_taps && rotation == o.rotation &&
+         rect == o.rect;
 }
 
 GroundBake::GroundBake() { glCreateVertexArrays(1, &vao_); }
@@ -64,6 +66,8 @@ void GroundBake::update(const ShadowMap& map, const ShadowSettings& s, const Bou
   Key key;
   key.map_redraws = map.redraw_count(), key.mode = int(s.mode), key.size = size;
   key.pcf_radius = s.pcf_radius_texels, key.light_size = s.light_size, key.normal_offset = s.normal_offset_texels;
+  key.lookup_bias = s.lookup_bias_texels, key.rotation = int(s.rotation);
+  key.min_taps = s.min_taps, key.max_taps = s.max_taps, key.blocker_taps = s.blocker_taps;
   key.rect = rect;
   if (key == drawn_ && ground_y_ == gc.y) return;
 

@@ -44,7 +44,8 @@ class GroundBake {
  private:
   struct Key {
     int map_redraws = -1, mode = -1, size = 0;
-    float pcf_radius = 0, light_size = 0, normal_offset = 0;
+    float pcf_radius = 0, light_size = 0, normal_offset = 0, lookup_bias = 0;
+    int min_taps = 0, max_taps = 0, blocker_taps = 0, rotation = -1;
     glm::vec4 rect{0.0f};
     bool operator==(const Key& o) const;
   };

@@ -52,7 +52,7 @@ static void require_complete(GLuint fbo, const char* what) {
 Renderer::Renderer()
     : overlay_(std::make_unique<Overlay>()),
       background_("background", sky_vertex_glsl(), background_fragment_glsl()),
-      lines_("lines", line_vertex_glsl(), line_fragment_glsl()),
+      lines_("lines", line_vertex_glsl(), line_geometry_glsl(), line_fragment_glsl()),
       probe_("shadow probe", surface_vertex_glsl(), shadow_probe_fragment_glsl()),
       gbuffer_("G-buffer", surface_vertex_glsl(), gbuffer_fragment_glsl()),
       coverage_copy_("MSAA coverage copy", surface_vertex_glsl(), coverage_copy_fragment_glsl()) {
@@ -112,6 +112,14 @@ void Renderer::set_cage(const LineSet& cage) {
   if (!cage.positions.empty()) place_ground(b);
 }
 void Renderer::set_wire(const LineSet& wire) { wire_gpu_.upload(wire); }
+void Renderer::set_marks(const std::vector<MarkLines>& marks) {
+  marks_.resize(marks.size());
+  for (size_t i = 0; i < marks.size(); ++i) {
+    if (!marks_[i].gpu) marks_[i].gpu = std::make_unique<GpuMesh>();
+    marks_[i].gpu->upload(marks[i].lines);
+    marks_[i].color = marks[i].color, marks_[i].with_cage = marks[i].with_cage, marks_[i].on_top = marks[i].on_top;
+  }
+}
 void Renderer::set_environment(const EnvMap& map, const EnvLightingOptions& opts) { env_.load(map, opts); }
 
 Bounds Renderer::ground_bounds() const {
@@ -272,8 +280,33 @@ bool Renderer::update_ground_bake(const RenderSettings& s, bool map_redrawn) {
   return true;
 }
 
+float view_aspect(const RenderSettings& s) {
+  const bool bar = s.shading == Shading::Curvature && s.show_color_bar;
+  const int margin = bar ? color_bar_margin(s.width, s.height, s.field_label) : 0;
+  return float(std::max(s.width - margin - std::max(s.view_left_px, 0), 1)) / float(s.height);
+}
+
+// The frame's projection (aspect: the frame's). With the curvature colour bar the view fills
+// the part of the frame left of the bar's margin band: the camera's projection for that part's
+// aspect, mapped off-axis into it (clip x' = f x + (f - 1) w, f its share of the width), and
+// shrunk about its centre where the camera was fitted to a wider aspect than the part's, so
+// that what the camera framed stays out of the band.
+static glm::mat4 frame_projection(const Camera& camera, const RenderSettings& s, float aspect) {
+  const float view = view_aspect(s);
+  if (view >= aspect) return camera.projection(aspect);
+  const float f = view / aspect, shrink = std::min(1.0f, view / std::max(camera.aspect, 1e-3f));
+  const float left = 2.0f * float(std::max(s.view_left_px, 0)) / float(std::max(s.width, 1));  // in NDC
+  glm::mat4 to_part(1.0f);
+  to_part[0][0] = f * shrink, to_part[1][1] = shrink, to_part[3][0] = f - 1.0f + left;
+  return to_part * camera.projection(view);
+}
+
+glm::mat4 view_projection(const Camera& camera, const RenderSettings& s) {
+  return frame_projection(camera, s, float(s.width) / float(std::max(s.height, 1))) * camera.view();
+}
+
 void Renderer::set_common(ShaderProgram& p, const Camera& camera, const RenderSettings& s, float aspect) {
-  p.set("u_view_proj", camera.projection(aspect) * camera.view());
+  p.set("u_view_proj", frame_projection(camera, s, aspect) * camera.view());
   p.set("u_eye", camera.eye());
   p.set("u_to_light", s.to_light());
   p.set("u_light_radiance", glm::vec3(s.light_intensity));
@@ -290,6 +323,7 @@ void Renderer::set_common(ShaderProgram& p, const Camera& camera, const RenderSe
   // Samplers of different types must never share a unit, even when unused.
   p.set("u_shadow_cmp", 0);
   p.set("u_shadow_raw", 1);
+  p.set("u_shadow_noise", ShadowMap::kNoiseUnit);
 }
 
 void Renderer::draw_object(ShaderProgram& surf, const Camera& camera, const RenderSettings& s, float aspect,
@@ -337,7 +371,9 @@ void Renderer::draw_object(ShaderProgram& surf, const Camera& camera, const Rend
     glClear(GL_DEPTH_BUFFER_BIT);  // else shared with the HDR target, cleared
   }
   gbuffer_.use();
-  gbuffer_.set("u_view_proj", camera.projection(aspect) * camera.view());
+  gbuffer_.set("u_view_proj", frame_projection(camera, s, aspect) * camera.view());
+  gbuffer_.set("u_eye", camera.eye());  // with u_shadow_light: the triangle's facing (shadow_map.h)
+  gbuffer_.set("u_shadow_light", glm::normalize(s.to_light()));
   draw_surface();
   // 2. Shade once per pixel where the G-buffer has the object (depth < 1).
   glBindFramebuffer(GL_FRAMEBUFFER, t.samples > 1 ? t.object_fbo : t.msaa_fbo);
@@ -362,7 +398,7 @@ void Renderer::draw_object(ShaderProgram& surf, const Camera& camera, const Rend
   // 3. MSAA: rasterise the object again for its sample coverage, copying per-pixel colours.
   glBindFramebuffer(GL_FRAMEBUFFER, t.msaa_fbo);
   coverage_copy_.use();
-  coverage_copy_.set("u_view_proj", camera.projection(aspect) * camera.view());
+  coverage_copy_.set("u_view_proj", frame_projection(camera, s, aspect) * camera.view());
   coverage_copy_.set("u_eye", camera.eye());
   glBindTextureUnit(7, t.object_tex);
   glBindSampler(7, 0);
@@ -375,7 +411,7 @@ void Renderer::render(const Camera& camera, const RenderSettings& s) {
   ensure_targets(s.width, s.height, s.samples);
   Targets& t = *targets_;
   float aspect = float(s.width) / float(s.height);
-  glm::mat4 view_proj = camera.projection(aspect) * camera.view();
+  glm::mat4 view_proj = frame_projection(camera, s, aspect) * camera.view();
   float env_rot = glm::radians(s.env_rotation_deg);
 
   // Before binding: may compile. Shadow mode as set_common() binds it.
@@ -404,6 +440,7 @@ void Renderer::render(const Camera& camera, const RenderSettings& s) {
     c->scale = field_scale(s);
   }
   bool lines = (s.show_wire && !wire_gpu_.empty()) || (s.show_cage && !cage_gpu_.empty());
+  for (const Mark& m : marks_) lines = lines || (!m.gpu->empty() && (s.show_cage || !m.with_cage));
   draw_object(surf, camera, s, aspect, lines);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LEQUAL);
@@ -425,7 +462,12 @@ void Renderer::render(const Camera& camera, const RenderSettings& s) {
   background_.use();
   bool show_env = env_.loaded() && s.show_background_env && s.shading != Shading::Curvature;
   background_.set("u_show_env", show_env ? 1 : 0);
-  background_.set("u_flat_color", s.shading == Shading::Curvature ? glm::vec3(0.45f) : glm::vec3(0.16f, 0.17f, 0.19f));
+  // One background for every shading: curvature frames are tone-mapped linearly, so they get the
+  // filmic image of the same colour (the sheet's panels then share one background).
+  const glm::vec3 flat(0.16f, 0.17f, 0.19f);
+  background_.set("u_flat_color", s.tone_map.curve == ToneMapCurve::Linear
+                                      ? glm::vec3(aces_narkowicz(flat.x), aces_narkowicz(flat.y), aces_narkowicz(flat.z))
+                                      : flat);
   background_.set("u_inv_view_proj", glm::inverse(view_proj));
   background_.set("u_eye", camera.eye());
   env_.bind(background_, 2, env_rot, s.env_intensity);
@@ -445,14 +487,28 @@ void Renderer::render(const Camera& camera, const RenderSettings& s) {
   if (lines) {
     lines_.use();
     lines_.set("u_view_proj", view_proj);
-    if (s.show_wire) {
+    lines_.set("u_viewport", glm::vec2(float(s.width), float(s.height)));
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    if (s.show_wire) {  // fades below kWireFadePixels on screen (docs/RENDERING.md, Levels and cage)
+      lines_.set("u_fade_px", s.line_fade ? kWireFadePixels : 0.0f);
       lines_.set("u_color", glm::vec3(0.02f, 0.02f, 0.025f));
       wire_gpu_.draw();
     }
     if (s.show_cage) {
+      lines_.set("u_fade_px", s.line_fade ? kCageFadePixels : 0.0f);
       lines_.set("u_color", glm::vec3(1.0f, 0.35f, 0.05f));
       cage_gpu_.draw();
     }
+    for (const Mark& m : marks_) {  // tags and pick marker: full opacity, after the cage
+      if (m.gpu->empty() || (m.with_cage && !s.show_cage)) continue;
+      if (m.on_top) glDisable(GL_DEPTH_TEST);
+      lines_.set("u_fade_px", 0.0f);
+      lines_.set("u_color", m.color);
+      m.gpu->draw();
+      if (m.on_top) glEnable(GL_DEPTH_TEST);
+    }
+    glDisable(GL_BLEND);
   }
   glDepthMask(GL_TRUE);
 
@@ -467,10 +523,10 @@ void Renderer::render(const Camera& camera, const RenderSettings& s) {
     overlay_->draw(color_bar_on_image(s.width, s.height, color_map(s), field_scale(s), s.field_label));
   }
   if (!s.caption.empty()) {
-    float scale = std::max(1.0f, std::floor(float(std::min(s.width, s.height)) / 200.0f));
-    overlay_->rect(0, 0, Overlay::text_width(s.caption, scale) + 8.0f * scale,
-                   Overlay::text_height(scale) + 8.0f * scale, glm::vec4(1, 1, 1, 0.7f));
-    overlay_->text(4.0f * scale, 4.0f * scale, s.caption, scale, glm::vec4(0.05f, 0.05f, 0.05f, 1));
+    const float px = label_text_size(s.width, s.height), pad = std::round(0.4f * px);
+    overlay_->rect(0, 0, Overlay::text_width(s.caption, px) + 2.0f * pad, Overlay::text_height(px) + 2.0f * pad,
+                   glm::vec4(1, 1, 1, 0.7f));
+    overlay_->text(pad, pad, s.caption, px, glm::vec4(0.05f, 0.05f, 0.05f, 1));
   }
   overlay_->flush(s.width, s.height);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
@@ -521,33 +577,39 @@ void Renderer::blit_to(unsigned fbo, int w, int h) const {
                          GL_COLOR_BUFFER_BIT, GL_LINEAR);
 }
 
-ShadowProbe Renderer::probe_ground_shadows(const Camera& camera, const RenderSettings& s) {
+ShadowProbe Renderer::probe_ground_shadows(const Camera& camera, const RenderSettings& s, bool with_object) {
   ensure_targets(s.width, s.height, s.samples);
   Targets& t = *targets_;
   float aspect = float(s.width) / float(s.height);
   update_shadow_map(s);
-  glBindFramebuffer(GL_FRAMEBUFFER, t.probe_fbo);
-  glViewport(0, 0, s.width, s.height);
-  const float clear[4] = {0, 0, 0, ShadowProbe::kBackground};
-  glClearBufferfv(GL_COLOR, 0, clear);
-  glDepthMask(GL_TRUE);
-  glClear(GL_DEPTH_BUFFER_BIT);
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LEQUAL);
-  glDisable(GL_BLEND);
-  probe_.use();
-  set_common(probe_, camera, s, aspect);
-  probe_.set("u_surface_kind", 0);
-  surface_gpu_.draw();
-  probe_.set("u_surface_kind", 1);
-  ground_gpu_.draw();
   ShadowProbe out;
   out.width = s.width, out.height = s.height;
-  std::vector<glm::vec4> rows(size_t(s.width) * s.height);
-  read_pixels(t.probe_fbo, s.width, s.height, GL_RGBA, GL_FLOAT, rows.data());
-  out.pixels.resize(rows.size());
-  for (int y = 0; y < s.height; ++y)
-    std::copy_n(&rows[size_t(s.height - 1 - y) * s.width], s.width, &out.pixels[size_t(y) * s.width]);
+  // Output 0: ground visibility; 1: visibility on object and ground; 2: normals.
+  auto pass = [&](int output, std::vector<glm::vec4>& dst) {
+    glBindFramebuffer(GL_FRAMEBUFFER, t.probe_fbo);
+    glViewport(0, 0, s.width, s.height);
+    const float clear[4] = {0, 0, 0, ShadowProbe::kBackground};
+    glClearBufferfv(GL_COLOR, 0, clear);
+    glDepthMask(GL_TRUE);
+    glClear(GL_DEPTH_BUFFER_BIT);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LEQUAL);
+    glDisable(GL_BLEND);
+    probe_.use();
+    set_common(probe_, camera, s, aspect);
+    probe_.set("u_probe_output", output);
+    probe_.set("u_surface_kind", 0);
+    surface_gpu_.draw();
+    probe_.set("u_surface_kind", 1);
+    ground_gpu_.draw();
+    std::vector<glm::vec4> rows(size_t(s.width) * s.height);
+    read_pixels(t.probe_fbo, s.width, s.height, GL_RGBA, GL_FLOAT, rows.data());
+    dst.resize(rows.size());
+    for (int y = 0; y < s.height; ++y)
+      std::copy_n(&rows[size_t(s.height - 1 - y) * s.width], s.width, &dst[size_t(y) * s.width]);
+  };
+  pass(with_object ? 1 : 0, out.pixels);
+  if (with_object) pass(2, out.normals);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   check_gl("Renderer::probe_ground_shadows");
   return out;

@@ -33,6 +33,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace subdiv::render {
 
@@ -42,12 +43,19 @@ class CurvatureShading;
 
 enum class Shading { Phong, Curvature, Env, Mirror, Prt };
 
+//! Screen length in pixels from which a wire (cage) segment is drawn fully opaque.
+inline constexpr float kWireFadePixels = 8.0f;
+inline constexpr float kCageFadePixels = 5.0f;
+
 struct RenderSettings {
   int width = 512, height = 512;
   int samples = 4;  // MSAA samples (clamped to what the driver offers; 1 = off)
   Shading shading = Shading::Phong;
   ShadowSettings shadows;
   bool show_cage = false, show_wire = false, show_ground = true;
+  // Wire and cage segments shorter on screen than kWireFadePixels / kCageFadePixels fade out
+  // (opacity linear in their length from 1 pixel), so dense levels stay readable; false: opaque.
+  bool line_fade = true;
   bool show_background_env = true;  // env background when a map is loaded (not for curvature)
   // false: shade the object forward at every fragment (the pre-deferred path, slower).
   bool deferred_shading = true;
@@ -70,10 +78,31 @@ struct RenderSettings {
   std::optional<ColorScale> field_scale;
   bool field_log = false;
   bool show_color_bar = true;
-  std::string field_label = "field";
+  std::string field_label = "field";  // the colour bar's title (curvature_field_title)
   std::string caption;  // optional text at the top left
+  // Pixels at the frame's left edge the 3D view leaves free (the viewer's panel): the view is
+  // projected off-axis into the rest, as it is for the colour bar's margin on the right.
+  int view_left_px = 0;
 
   glm::vec3 to_light() const;
+};
+
+//! \brief Width / height of the part of the frame the 3D view fills: the whole frame, or with the
+//! curvature colour bar the part left of its margin band (color_bar_margin), which the renderer
+//! projects the view into off-axis. Cameras framed to this aspect fill that part; framed to a
+//! wider one, the view is shrunk to keep the object out of the band.
+float view_aspect(const RenderSettings& s);
+//! \brief The matrix the scene is drawn with (clip = it * world): the camera's projection, off-axis
+//! into the view's part of the frame (view_aspect), times its view. What picking inverts.
+glm::mat4 view_projection(const Camera& camera, const RenderSettings& s);
+
+//! \brief Segments in one colour drawn over the scene after the cage and wireframe (the viewer's
+//! crease and corner tags, its pick marker).
+struct MarkLines {
+  LineSet lines;
+  glm::vec3 color{1.0f};   // linear, like the cage's
+  bool with_cage = false;  // drawn only while the cage is shown
+  bool on_top = false;     // not hidden by the surface (no depth test)
 };
 
 // Per-pixel result of the shadow probe pass (see Renderer::probe_ground_shadows).
@@ -81,6 +110,10 @@ struct ShadowProbe {
   int width = 0, height = 0;
   std::vector<glm::vec4> pixels;                                // row 0 = top; xyz world position, w as below
   static constexpr float kObject = -1.0f, kBackground = -2.0f;  // else w = visibility in [0,1]
+  //! Only with_object: xyz the normal the shading uses (object: turned towards the eye), w 1
+  //! on the object, 0 on the ground, kBackground elsewhere; `pixels` then hold the
+  //! visibility on the object too.
+  std::vector<glm::vec4> normals;
 };
 
 class Renderer {
@@ -93,6 +126,8 @@ class Renderer {
   void set_surface(const SurfaceMesh& surface);  // also places the ground under it
   void set_cage(const LineSet& cage);
   void set_wire(const LineSet& wire);
+  //! Replaces the mark line sets (an empty list: none).
+  void set_marks(const std::vector<MarkLines>& marks);
   void set_environment(const EnvMap& map, const EnvLightingOptions& opts = {});
   // Per-vertex RGB of the surface (PRT irradiance, Shading::Prt), rewritten without
   // re-uploading the geometry; a cheap per-frame call.
@@ -107,8 +142,9 @@ class Renderer {
   void blit_to(unsigned fbo, int w, int h) const;
 
   // One sample a pixel, no MSAA: where the ground is seen, its world position and the key
-  // light's visibility by the shadow map (s.shadows.mode decides the filter).
-  ShadowProbe probe_ground_shadows(const Camera& camera, const RenderSettings& s);
+  // light's visibility by the shadow map (s.shadows.mode decides the filter). with_object:
+  // on the object too (its self-shadows), plus the normals (see ShadowProbe).
+  ShadowProbe probe_ground_shadows(const Camera& camera, const RenderSettings& s, bool with_object = false);
 
   // What the camera should frame: the surface and, once set, the cage.
   const Bounds& bounds() const { return frame_bounds_; }
@@ -153,6 +189,12 @@ class Renderer {
   mutable std::optional<ColorScale> auto_scale_[2];  // auto_field_scale(false / true), per surface
   Bounds bounds_, frame_bounds_;
   GpuMesh surface_gpu_, ground_gpu_, cage_gpu_, wire_gpu_;
+  struct Mark {
+    std::unique_ptr<GpuMesh> gpu;
+    glm::vec3 color{1.0f};
+    bool with_cage = false, on_top = false;
+  };
+  std::vector<Mark> marks_;
   unsigned surface_version_ = 0;
   int closed_ = 0;
   bool map_redrawn_last_frame_ = false;  // closed_orientation(surface_): back faces may be culled

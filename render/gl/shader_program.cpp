@@ -20,26 +20,41 @@ static unsigned compile(GLenum type, const std::string& src, const std::string& 
     char log[4096];
     glGetShaderInfoLog(s, sizeof log, nullptr, log);
     glDeleteShader(s);
-    throw std::runtime_error("shader " + name + (type == GL_VERTEX_SHADER ? " (vertex)" : " (fragment)") +
+    const char* stage = type == GL_VERTEX_SHADER ? " (vertex)" : type == GL_GEOMETRY_SHADER ? " (geometry)" : " (fragment)";
+    throw std::runtime_error("shader " + name + stage +
                              " does not compile: " + log);
   }
   return s;
 }
 
 ShaderProgram::ShaderProgram(const std::string& name, const std::string& vs, const std::string& fs) : name_(name) {
-  GLuint v = compile(GL_VERTEX_SHADER, vs, name);
-  GLuint f = 0;
+  link(vs, nullptr, fs);
+}
+
+ShaderProgram::ShaderProgram(const std::string& name, const std::string& vs, const std::string& gs,
+                             const std::string& fs)
+    : name_(name) {
+  link(vs, &gs, fs);
+}
+
+void ShaderProgram::link(const std::string& vs, const std::string* gs, const std::string& fs) {
+  const std::string& name = name_;
+  GLuint v = compile(GL_VERTEX_SHADER, vs, name), g = 0, f = 0;
   try {
+    if (gs) g = compile(GL_GEOMETRY_SHADER, *gs, name);
     f = compile(GL_FRAGMENT_SHADER, fs, name);
   } catch (...) {
     glDeleteShader(v);
+    if (g) glDeleteShader(g);
     throw;
   }
   id_ = glCreateProgram();
   glAttachShader(id_, v);
+  if (g) glAttachShader(id_, g);
   glAttachShader(id_, f);
   glLinkProgram(id_);
   glDeleteShader(v);
+  if (g) glDeleteShader(g);
   glDeleteShader(f);
   GLint ok = 0;
   glGetProgramiv(id_, GL_LINK_STATUS, &ok);

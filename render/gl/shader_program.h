@@ -15,6 +15,9 @@ class ShaderProgram {
   ShaderProgram() = default;
   // `name` appears in error messages. Sources exclude the #version line (4.50 core is added).
   ShaderProgram(const std::string& name, const std::string& vertex_src, const std::string& fragment_src);
+  // With a geometry stage between them.
+  ShaderProgram(const std::string& name, const std::string& vertex_src, const std::string& geometry_src,
+                const std::string& fragment_src);
   ~ShaderProgram();
   ShaderProgram(ShaderProgram&& o) noexcept;
   ShaderProgram& operator=(ShaderProgram&& o) noexcept;
@@ -36,6 +39,7 @@ class ShaderProgram {
 
  private:
   int location(const char* name);
+  void link(const std::string& vs, const std::string* gs, const std::string& fs);
   unsigned id_ = 0;
   std::string name_;
   std::unordered_map<std::string, int> locations_;

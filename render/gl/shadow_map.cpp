@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
+#include <vector>
 
 namespace subdiv::render {
 
@@ -17,6 +19,66 @@ void main() { gl_Position = u_mvp * vec4(a_pos, 1.0); }
 static const char* kDepthFragment = R"(
 void main() {}
 )";
+
+// Blue-noise ranks on an n x n torus by void and cluster (Ulichney 1993): a random initial
+// pattern relaxed until its tightest cluster is its largest void, then ranked by removing
+// tightest clusters and adding into largest voids (energy: a Gaussian of sigma 1.5 pixels).
+// Values (rank + 0.5) / n^2 in [0, 1); deterministic (fixed seed, xorshift).
+static std::vector<float> blue_noise(int n) {
+  const int N = n * n, R = 5, W = 2 * R + 1;
+  std::vector<float> g(size_t(W * W));
+  for (int dy = -R; dy <= R; ++dy)
+    for (int dx = -R; dx <= R; ++dx) g[size_t((dy + R) * W + dx + R)] = std::exp(-float(dx * dx + dy * dy) / 4.5f);
+  std::vector<char> on(size_t(N), 0);
+  std::vector<float> energy(size_t(N), 0.0f);
+  auto splat = [&](int i, bool add) {
+    on[size_t(i)] = add;
+    for (int dy = -R; dy <= R; ++dy)
+      for (int dx = -R; dx <= R; ++dx) {
+        int x = (i % n + dx + n) % n, y = (i / n + dy + n) % n;
+        energy[size_t(y * n + x)] += (add ? 1.0f : -1.0f) * g[size_t((dy + R) * W + dx + R)];
+      }
+  };
+  auto extreme = [&](bool cluster) {  // tightest cluster among the points, largest void among the rest
+    int best = -1;
+    for (int i = 0; i < N; ++i) {
+      if (bool(on[size_t(i)]) != cluster) continue;
+      float e = energy[size_t(i)];
+      if (best < 0 || (cluster ? e > energy[size_t(best)] : e < energy[size_t(best)])) best = i;
+    }
+    return best;
+  };
+  uint32_t state = 12345u;
+  int ones = 0;
+  while (ones < N / 10) {
+    state ^= state << 13, state ^= state >> 17, state ^= state << 5;
+    int i = int(state % uint32_t(N));
+    if (!on[size_t(i)]) splat(i, true), ++ones;
+  }
+  for (int iter = 0; iter < N; ++iter) {
+    int c = extreme(true);
+    splat(c, false);
+    int v = extreme(false);
+    splat(v, true);
+    if (v == c) break;
+  }
+  const std::vector<char> proto = on;
+  const std::vector<float> proto_energy = energy;
+  std::vector<float> rank(size_t(N), 0.0f);
+  for (int r = ones - 1; r >= 0; --r) {
+    int c = extreme(true);
+    splat(c, false);
+    rank[size_t(c)] = float(r);
+  }
+  on = proto, energy = proto_energy;
+  for (int r = ones; r < N; ++r) {
+    int v = extreme(false);
+    splat(v, true);
+    rank[size_t(v)] = float(r);
+  }
+  for (float& r : rank) r = (r + 0.5f) / float(N);
+  return rank;
+}
 
 ShadowMap::ShadowMap() : depth_program_("shadow depth", kDepthVertex, kDepthFragment) {
   glCreateSamplers(1, &sampler_cmp_);
@@ -33,11 +95,17 @@ ShadowMap::ShadowMap() : depth_program_("shadow depth", kDepthVertex, kDepthFrag
   glSamplerParameteri(sampler_cmp_, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
   glSamplerParameteri(sampler_raw_, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
   glSamplerParameteri(sampler_raw_, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  // One blue-noise tile for every map (computed once per process, a few ms), read with texelFetch.
+  static const std::vector<float> noise = blue_noise(kNoiseSize);
+  glCreateTextures(GL_TEXTURE_2D, 1, &noise_);
+  glTextureStorage2D(noise_, 1, GL_R32F, kNoiseSize, kNoiseSize);
+  glTextureSubImage2D(noise_, 0, 0, 0, kNoiseSize, kNoiseSize, GL_RED, GL_FLOAT, noise.data());
 }
 
 ShadowMap::~ShadowMap() {
   if (fbo_) glDeleteFramebuffers(1, &fbo_);
   if (depth_) glDeleteTextures(1, &depth_);
+  glDeleteTextures(1, &noise_);
   glDeleteSamplers(1, &sampler_cmp_);
   glDeleteSamplers(1, &sampler_raw_);
 }
@@ -105,14 +173,17 @@ void ShadowMap::update(const GpuMesh& casters, unsigned version, const Bounds& c
   glDepthFunc(GL_LESS);
   glDisable(GL_CULL_FACE);
   glEnable(GL_POLYGON_OFFSET_FILL);
-  // Slope-scaled bias; faces turned away from the light (closed casters) need none: lit
-  // surfaces lie a whole thickness in front of them.
-  glPolygonOffset(closed != 0 ? 0.0f : s.slope_bias, 1.0f);
+  // Slope-scaled bias: each texel's depth is pushed back by slope_bias times its steepest
+  // depth change per texel (plus one unit). A closed mesh draws only the faces turned
+  // towards the light (the light is outside). Drawing only those turned away, unbiased, left
+  // lit faces free of acne but leaked light into concave creases: beside the crease line
+  // the map holds only the far side of the solid, and filter taps there saw the receiver lit.
+  glPolygonOffset(s.slope_bias, 1.0f);
   depth_program_.use();
   depth_program_.set("u_mvp", proj * view);
   if (closed != 0) {
     glEnable(GL_CULL_FACE);
-    glCullFace(closed > 0 ? GL_FRONT : GL_BACK);
+    glCullFace(closed > 0 ? GL_BACK : GL_FRONT);
   }
   casters.draw();
   glDisable(GL_CULL_FACE);
@@ -131,87 +202,148 @@ void ShadowMap::bind(ShaderProgram& p, int unit, const ShadowSettings& s) const 
   glBindSampler(GLuint(unit), sampler_cmp_);
   glBindTextureUnit(GLuint(unit + 1), depth_);
   glBindSampler(GLuint(unit + 1), sampler_raw_);
+  glBindTextureUnit(GLuint(kNoiseUnit), noise_);
+  glBindSampler(GLuint(kNoiseUnit), 0);
   p.set("u_shadow_cmp", unit);
   p.set("u_shadow_raw", unit + 1);
+  p.set("u_shadow_noise", kNoiseUnit);
   p.set("u_shadow_mode", int(s.mode));
   p.set("u_light_matrix", light_matrix_);
+  // World normals to texture-space plane normals (inverse transpose), for receiver slopes.
+  p.set("u_light_normal", glm::transpose(glm::inverse(glm::mat3(light_matrix_))));
+  p.set("u_shadow_light", drawn_light_);
   float texel = 1.0f / float(std::max(size_, 1));
   p.set("u_shadow_texel", texel);
   p.set("u_pcf_radius", s.pcf_radius_texels * texel);
   // Penumbra (uv) per unit of depth-texture depth: depth range * tan(angle) / map width.
   p.set("u_penumbra_scale", s.light_size * depth_range_ / world_per_uv_);
   p.set("u_normal_offset", s.normal_offset_texels * world_per_uv_ * texel);
+  // Steepest receiver slope (depth per uv) the lookup follows: 85 degrees from the light.
+  p.set("u_max_slope", 11.43f * world_per_uv_ / depth_range_);
+  p.set("u_lookup_bias", s.lookup_bias_texels * texel);
+  p.set("u_min_taps", std::clamp(s.min_taps, 1, s.max_taps));
+  p.set("u_max_taps", std::max(s.max_taps, 1));
+  p.set("u_blocker_taps", std::max(s.blocker_taps, 1));
+  p.set("u_kernel_rotation", int(s.rotation));
+}
+
+std::string ShadowMap::facing_glsl() {
+  return R"(
+uniform vec3 u_shadow_light;  // towards the light (world)
+// Cosine between the light and the normal of the triangle under P (from the screen-space
+// derivatives of P, turned towards the eye); 1 where they are degenerate.
+float shadow_geometric_facing(vec3 P, vec3 eye) {
+  vec3 n = cross(dFdx(P), dFdy(P));
+  float l = length(n);
+  if (!(l > 0.0) || l > 1e20) return 1.0;
+  n /= l;
+  return dot(n, eye - P) < 0.0 ? -dot(n, u_shadow_light) : dot(n, u_shadow_light);
+}
+)";
 }
 
 std::string ShadowMap::glsl() {
-  return R"(
+  return facing_glsl() + R"(
 uniform int u_shadow_mode;  // 0 none, 1 hard, 2 pcf, 3 pcss
 uniform mat4 u_light_matrix;
+uniform mat3 u_light_normal;  // world normal -> texture-space plane normal
 uniform sampler2DShadow u_shadow_cmp;
 uniform sampler2D u_shadow_raw;
-uniform float u_shadow_texel, u_pcf_radius, u_penumbra_scale, u_normal_offset;
+uniform sampler2D u_shadow_noise;  // 64 x 64 blue-noise ranks in [0, 1)
+uniform float u_shadow_texel, u_pcf_radius, u_penumbra_scale, u_normal_offset, u_max_slope, u_lookup_bias;
+uniform int u_min_taps, u_max_taps, u_blocker_taps, u_kernel_rotation;
 
-const vec2 kPoisson[16] = vec2[](
-  vec2(-0.94201624, -0.39906216), vec2(0.94558609, -0.76890725), vec2(-0.09418410, -0.92938870),
-  vec2(0.34495938, 0.29387760), vec2(-0.91588581, 0.45771432), vec2(-0.81544232, -0.87912464),
-  vec2(-0.38277543, 0.27676845), vec2(0.97484398, 0.75648379), vec2(0.44323325, -0.97511554),
-  vec2(0.53742981, -0.47373420), vec2(-0.26496911, -0.41893023), vec2(0.79197514, 0.19090188),
-  vec2(-0.24188840, 0.99706507), vec2(-0.81409955, 0.91437590), vec2(0.19984126, 0.78641367),
-  vec2(0.14383161, -0.14100790));
-
-// Per-pixel rotation of the Poisson disk (interleaved gradient noise, Jimenez 2014) turns
-// banding into fine noise.
-mat2 poisson_rotation() {
-  float a = 6.2831853 * fract(52.9829189 * fract(dot(gl_FragCoord.xy, vec2(0.06711056, 0.00583715))));
-  float c = cos(a), s = sin(a);
-  return mat2(c, s, -s, c);
+// Per-pixel rotation (cos, sin) of the tap discs: a tiled blue-noise texture (its error
+// pattern has no low frequencies and no checker at the pixel rate), or interleaved gradient
+// noise (Jimenez 2014), or none. `shift` decorrelates the discs of one pixel.
+vec2 shadow_rotation(float shift) {
+  float b = 0.0;
+  if (u_kernel_rotation == 2) b = texelFetch(u_shadow_noise, ivec2(gl_FragCoord.xy) & 63, 0).r;
+  else if (u_kernel_rotation == 1) b = fract(52.9829189 * fract(dot(gl_FragCoord.xy, vec2(0.06711056, 0.00583715))));
+  float a = 6.2831853 * fract(b + shift);
+  return vec2(cos(a), sin(a));
 }
 
-// Four outer taps first (one per quadrant); where they agree (fully lit or fully shadowed)
-// the other twelve are skipped. The skip is a loop with a dynamic trip count of 0 or 1:
-// llvmpipe runs both sides of an if (masked) but leaves a loop once no lane needs it.
-float pcf(vec3 uvz, float radius, mat2 rot) {
-  float sum = texture(u_shadow_cmp, vec3(uvz.xy + rot * kPoisson[0] * radius, uvz.z))
-            + texture(u_shadow_cmp, vec3(uvz.xy + rot * kPoisson[1] * radius, uvz.z))
-            + texture(u_shadow_cmp, vec3(uvz.xy + rot * kPoisson[7] * radius, uvz.z))
-            + texture(u_shadow_cmp, vec3(uvz.xy + rot * kPoisson[13] * radius, uvz.z));
-  int rest = (sum == 0.0 || sum == 4.0) ? 0 : 1;
-  for (int k = 0; k < rest; ++k) {
-    sum += texture(u_shadow_cmp, vec3(uvz.xy + rot * kPoisson[2] * radius, uvz.z))
-         + texture(u_shadow_cmp, vec3(uvz.xy + rot * kPoisson[3] * radius, uvz.z))
-         + texture(u_shadow_cmp, vec3(uvz.xy + rot * kPoisson[4] * radius, uvz.z))
-         + texture(u_shadow_cmp, vec3(uvz.xy + rot * kPoisson[5] * radius, uvz.z))
-         + texture(u_shadow_cmp, vec3(uvz.xy + rot * kPoisson[6] * radius, uvz.z))
-         + texture(u_shadow_cmp, vec3(uvz.xy + rot * kPoisson[8] * radius, uvz.z))
-         + texture(u_shadow_cmp, vec3(uvz.xy + rot * kPoisson[9] * radius, uvz.z))
-         + texture(u_shadow_cmp, vec3(uvz.xy + rot * kPoisson[10] * radius, uvz.z))
-         + texture(u_shadow_cmp, vec3(uvz.xy + rot * kPoisson[11] * radius, uvz.z))
-         + texture(u_shadow_cmp, vec3(uvz.xy + rot * kPoisson[12] * radius, uvz.z))
-         + texture(u_shadow_cmp, vec3(uvz.xy + rot * kPoisson[14] * radius, uvz.z))
-         + texture(u_shadow_cmp, vec3(uvz.xy + rot * kPoisson[15] * radius, uvz.z));
-    return sum / 16.0;
+// Depth slope d(depth)/d(uv) of the receiver's tangent plane (receiver-plane depth bias,
+// Isidoro 2006): a tap compares the plane's depth at the tap, not the centre's, so wide
+// kernels do not shadow sloped receivers themselves. Clamped near grazing incidence.
+vec2 receiver_slope(vec3 N) {
+  vec3 n = u_light_normal * N;
+  vec2 g = -n.xy / min(n.z, -1e-6 * length(n));
+  float l = length(g);
+  return l > u_max_slope ? g * (u_max_slope / l) : g;
+}
+
+// Sum of the hardware 2x2 comparisons at the n taps of a Vogel (golden-angle) disc of the
+// given radius, rotated by dir: evenly spread for every n, so n can follow the penumbra.
+float vogel_pcf(vec3 uvz, vec2 slope, float radius, vec2 dir, int n) {
+  const vec2 golden = vec2(-0.73736887, 0.67549029);  // cos, sin of 2.39996323
+  float sum = 0.0, inv = 1.0 / float(n);
+  vec2 d = dir;
+  for (int i = 0; i < n; ++i) {
+    vec2 o = d * (radius * sqrt((float(i) + 0.5) * inv));
+    sum += texture(u_shadow_cmp, vec3(uvz.xy + o, uvz.z + dot(slope, o)));
+    d = vec2(d.x * golden.x - d.y * golden.y, d.x * golden.y + d.y * golden.x);
   }
-  return sum / 4.0;
+  return sum;
+}
+
+// Eight taps first; where they agree (fully lit or fully shadowed) the rest is skipped.
+// Otherwise a second disc of 4 taps per texel of radius (u_min_taps..u_max_taps): wide
+// penumbrae get enough taps. The skip is a loop with a dynamic trip count of 0 or 1:
+// llvmpipe runs both sides of an if (masked) but leaves a loop once no lane needs it.
+float pcf(vec3 uvz, vec2 slope, float radius) {
+  vec2 dir = shadow_rotation(0.0);
+  float sum = vogel_pcf(uvz, slope, radius, dir, 8);
+  int rest = (sum == 0.0 || sum == 8.0) ? 0 : 1;
+  for (int k = 0; k < rest; ++k) {
+    int n = clamp(int(ceil(4.0 * radius / u_shadow_texel)), u_min_taps, u_max_taps);
+    return (sum + vogel_pcf(uvz, slope, radius, vec2(-dir.y, dir.x), n)) / float(8 + n);
+  }
+  return sum / 8.0;
+}
+
+// The triangle's own facing (shadow_geometric_facing), set by main() where it knows it. A
+// triangle turned away from the light is in its own shadow, also where the interpolated
+// normal N (bent along creases and at the terminator) is turned towards the light: there
+// the normal offset and the biases would light it (bright pixels along creases). The cut
+// fades over facings -0.1..0, so that the facets of a coarse mesh just past the terminator
+// do not turn black at once (tried: Chiang et al. 2019's g (1 + g - g^2), g = facing / N.L,
+// also darkens facets turned towards the light: 15 times the acne against the rays on Spot).
+float shadow_facing = 1.0;
+
+// Normal offset (Holbert 2011) of sin(angle to the light) texels: none where the light falls
+// head-on (it would only shrink the shadow), a texel at grazing light where acne starts.
+float shadow_map_visibility(vec3 P, vec3 N, float ndl) {
+  vec4 q = u_light_matrix * vec4(P + N * (u_normal_offset * sqrt(1.0 - ndl * ndl)), 1.0);
+  vec3 uvz = q.xyz / q.w;
+  if (uvz.x < 0.0 || uvz.x > 1.0 || uvz.y < 0.0 || uvz.y > 1.0 || uvz.z > 1.0) return 1.0;
+  vec2 slope = receiver_slope(N);
+  // Slope-scaled lookup bias: the depth change of the receiver plane over u_lookup_bias.
+  uvz.z -= u_lookup_bias * length(slope) + 1e-5;
+  if (u_shadow_mode == 1) return texture(u_shadow_raw, uvz.xy).r < uvz.z ? 0.0 : 1.0;
+  if (u_shadow_mode == 2) return pcf(uvz, slope, u_pcf_radius);
+  // PCSS: average blocker depth over the region the light can see through.
+  float search = clamp(u_penumbra_scale * uvz.z, 2.0 * u_shadow_texel, 0.1);
+  const vec2 golden = vec2(-0.73736887, 0.67549029);
+  vec2 d = shadow_rotation(0.5);
+  float blockers = 0.0, n = 0.0, inv = 1.0 / float(u_blocker_taps);
+  for (int i = 0; i < u_blocker_taps; ++i) {
+    vec2 o = d * (search * sqrt((float(i) + 0.5) * inv));
+    float z = texture(u_shadow_raw, uvz.xy + o).r;
+    if (z < uvz.z + dot(slope, o)) { blockers += z; n += 1.0; }
+    d = vec2(d.x * golden.x - d.y * golden.y, d.x * golden.y + d.y * golden.x);
+  }
+  if (n == 0.0) return 1.0;
+  float penumbra = u_penumbra_scale * (uvz.z - blockers / n);
+  return pcf(uvz, slope, max(penumbra, u_shadow_texel));
 }
 
 float key_light_visibility(vec3 P, vec3 N) {
   if (u_shadow_mode == 0) return 1.0;
-  vec4 q = u_light_matrix * vec4(P + N * u_normal_offset, 1.0);
-  vec3 uvz = q.xyz / q.w;
-  if (uvz.x < 0.0 || uvz.x > 1.0 || uvz.y < 0.0 || uvz.y > 1.0 || uvz.z > 1.0) return 1.0;
-  if (u_shadow_mode == 1) return texture(u_shadow_raw, uvz.xy).r < uvz.z ? 0.0 : 1.0;
-  mat2 rot = poisson_rotation();
-  if (u_shadow_mode == 2) return pcf(uvz, u_pcf_radius, rot);
-  // PCSS: average blocker depth over the region the light can see through.
-  float search = clamp(u_penumbra_scale * uvz.z, 2.0 * u_shadow_texel, 0.1);
-  float blockers = 0.0, n = 0.0;
-  for (int i = 0; i < 16; ++i) {
-    float d = texture(u_shadow_raw, uvz.xy + rot * kPoisson[i] * search).r;
-    if (d < uvz.z) { blockers += d; n += 1.0; }
-  }
-  if (n == 0.0) return 1.0;
-  float penumbra = u_penumbra_scale * (uvz.z - blockers / n);
-  return pcf(uvz, max(penumbra, u_shadow_texel), rot);
+  float terminator = smoothstep(-0.1, 0.0, shadow_facing);
+  if (terminator <= 0.0) return 0.0;
+  return terminator * shadow_map_visibility(P, N, clamp(dot(N, u_shadow_light), 0.0, 1.0));
 }
 )";
 }

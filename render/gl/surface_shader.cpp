@@ -91,7 +91,10 @@ void shade_main() {
 )";
 
 static const char* kForwardMain = R"(
-void main() { shade_main(); }
+void main() {
+  shadow_facing = shadow_geometric_facing(v_pos, u_eye);
+  shade_main();
+}
 )";
 
 // Deferred: the surface point comes from the G-buffer at this pixel (gbuffer_fragment_glsl).
@@ -110,7 +113,9 @@ void main() {
   vec4 g = texelFetch(u_gbuf_pos, px, 0);
   v_pos = g.xyz;
   v_field = g.w;
-  v_normal = texelFetch(u_gbuf_normal, px, 0).xyz;
+  vec4 n = texelFetch(u_gbuf_normal, px, 0);
+  v_normal = n.xyz;
+  shadow_facing = n.w;  // gbuffer_fragment_glsl()
   v_rgb = texelFetch(u_gbuf_rgb, px, 0).rgb;
   shade_main();
 }
@@ -143,13 +148,14 @@ std::string surface_fragment_glsl(const ShadingModule& module, const SurfaceVari
 }
 
 std::string gbuffer_fragment_glsl() {
-  return std::string(kVaryings) + R"(
+  return std::string(kVaryings) + ShadowMap::facing_glsl() + R"(
 layout(location = 0) out vec4 g_pos;
-layout(location = 1) out vec4 g_normal;
+layout(location = 1) out vec4 g_normal;  // w: the triangle's facing towards the light
 layout(location = 2) out vec4 g_rgb;
+uniform vec3 u_eye;
 void main() {
   g_pos = vec4(v_pos, v_field);
-  g_normal = vec4(v_normal, 0.0);
+  g_normal = vec4(v_normal, shadow_geometric_facing(v_pos, u_eye));
   g_rgb = vec4(v_rgb, 0.0);
 }
 )";
@@ -192,9 +198,17 @@ void main() {
 
 std::string shadow_probe_fragment_glsl() {
   return std::string(kVaryings) + kPrelude + ShadowMap::glsl() + R"(
+uniform int u_probe_output;  // 0 ground visibility (object -1), 1 visibility on both, 2 normals
 void main() {
-  if (u_surface_kind == 1) frag_color = vec4(v_pos, key_light_visibility(v_pos, vec3(0.0, 1.0, 0.0)));
-  else frag_color = vec4(v_pos, -1.0);
+  shadow_facing = shadow_geometric_facing(v_pos, u_eye);
+  vec3 N = vec3(0.0, 1.0, 0.0);
+  if (u_surface_kind == 0) {
+    N = normalize(v_normal);
+    if (dot(N, u_eye - v_pos) < 0.0) N = -N;  // as shade_main(): two-sided
+  }
+  if (u_probe_output == 2) frag_color = vec4(N, u_surface_kind == 0 ? 1.0 : 0.0);
+  else if (u_surface_kind == 0 && u_probe_output == 0) frag_color = vec4(v_pos, -1.0);
+  else frag_color = vec4(v_pos, key_light_visibility(v_pos, N));
 }
 )";
 }
@@ -247,11 +261,41 @@ void main() { gl_Position = u_view_proj * vec4(a_pos, 1.0); }
 )";
 }
 
+// Wire and cage at any density: each segment's opacity follows its length on screen, so that
+// edges a few pixels apart fade instead of covering the surface (a level-3 wire of a dense mesh
+// in a small panel was a black patch with moire). Full opacity from u_fade_px pixels up; 0: none.
+std::string line_geometry_glsl() {
+  return R"(
+layout(lines) in;
+layout(line_strip, max_vertices = 2) out;
+uniform vec2 u_viewport;
+uniform float u_fade_px;
+out float g_alpha;
+void main() {
+  vec4 a = gl_in[0].gl_Position, b = gl_in[1].gl_Position;
+  float alpha = 1.0;
+  if (u_fade_px > 0.0 && a.w > 0.0 && b.w > 0.0) {
+    float len = length((b.xy / b.w - a.xy / a.w) * 0.5 * u_viewport);
+    // A floor keeps a hint of the finest wire (about 10% darker at 1-2 pixel spacing).
+    alpha = max(clamp((len - 1.0) / max(u_fade_px - 1.0, 1e-3), 0.0, 1.0), 0.15);
+  }
+  g_alpha = alpha;
+  gl_Position = a;
+  EmitVertex();
+  g_alpha = alpha;
+  gl_Position = b;
+  EmitVertex();
+  EndPrimitive();
+}
+)";
+}
+
 std::string line_fragment_glsl() {
   return R"(
 uniform vec3 u_color;
+in float g_alpha;
 out vec4 frag_color;
-void main() { frag_color = vec4(u_color, 1.0); }
+void main() { frag_color = vec4(u_color, g_alpha); }
 )";
 }
 

@@ -36,14 +36,18 @@ std::string specialize_int_uniform(std::string src, const std::string& name, int
 // MSAA coverage pass gives each fragment the per-pixel colour of its nearest G-buffer point.
 std::string gbuffer_fragment_glsl();
 std::string coverage_copy_fragment_glsl();
-// Writes vec4(world position, v): v = key-light visibility on the ground, -1 on the object.
+// Writes vec4(world position, v) (u_probe_output 0: v = key-light visibility on the ground, -1
+// on the object; 1: visibility on both) or (u_probe_output 2) vec4(normal, 1 object / 0 ground).
 std::string shadow_probe_fragment_glsl();
 // Full-screen triangle at depth 1 (v_ndc: its NDC position).
 std::string background_vertex_glsl();
 // The background: full-screen triangle with the view ray; env_radiance (or a flat colour).
 std::string sky_vertex_glsl();
 std::string background_fragment_glsl();
+// Wire and cage lines: the geometry stage fades each segment by its length on screen
+// (u_viewport in pixels, full opacity from u_fade_px, at least 0.15; 0 turns fading off); blend them.
 std::string line_vertex_glsl();
+std::string line_geometry_glsl();
 std::string line_fragment_glsl();
 
 }  // namespace subdiv::render

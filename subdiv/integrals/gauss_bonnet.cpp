@@ -5,6 +5,7 @@
 #include "subdiv/integrals/integrate.h"
 #include "subdiv/refine/topology.h"
 
+#include <Eigen/Dense>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -245,6 +246,32 @@ double face_corner_angle(const Topology& t, const PatchSurface& s, int f, int i,
   };
   const double first = aitken(a[0], a[1], a[2]), second = aitken(a[3], a[4], a[5]);
   error = std::abs(second - first);
+  if (error <= 1e-10) return second;
+  // Not geometric: at corners where creases meet, a sector whose leading eigenvalue is not
+  // simple (a Jordan block) makes the edge directions converge like 1/m in the depth
+  // m = log2(1/tau) (catmark_inf_crease1, vertex 26: the angle still moves by 4e-5 a halving at
+  // tau = 2^-50). There the angles at m = 8, 10, ..., 50 are fitted by a + sum_{j=1..3} c_j / m^j
+  // over m = 30..50 and over m = 20..40; the first is returned, their difference the error.
+  double b[22], m[22];
+  for (int k = 0; k < 22; ++k) {
+    m[k] = 8.0 + 2.0 * k;
+    const double tau = std::ldexp(1.0, -8 - 2 * k);
+    b[k] = angle_between(corner_tangent(s, patch, c, 1, tau, evals), corner_tangent(s, patch, c, 3, tau, evals));
+  }
+  auto fit = [&](int lo, int hi) {
+    Eigen::MatrixXd X(hi - lo + 1, 4);
+    Eigen::VectorXd y(hi - lo + 1);
+    for (int k = lo; k <= hi; ++k) {
+      for (int j = 0; j < 4; ++j) X(k - lo, j) = std::pow(m[k], -j);
+      y(k - lo) = b[k];
+    }
+    return X.colPivHouseholderQr().solve(y)(0);
+  };
+  const double late = fit(11, 21), early = fit(6, 16), late_error = std::abs(late - early);
+  if (std::isfinite(late) && late_error < error) {
+    error = late_error;
+    return late;
+  }
   return second;
 }
 

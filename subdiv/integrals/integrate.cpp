@@ -185,6 +185,23 @@ class PatchIntegrator {
       regular_square(patch, u0 + h * (q & 1), v0 + h * (q >> 1), h, child, split + 1, acc, near_ev);
   }
 
+  // Wynn's epsilon algorithm on the partial sums sums[k..k+4] of integrand i: the Shanks
+  // transform e_2, the limit of a sum of two geometric sequences; NaN where it breaks down.
+  static double shanks2(const std::vector<IntegralValues>& sums, int k, int i) {
+    double e[5], prev[5] = {0, 0, 0, 0, 0};
+    for (int j = 0; j < 5; ++j) e[j] = sums[size_t(k + j)][i];
+    for (int col = 1; col <= 4; ++col) {
+      double next[5];
+      for (int j = 0; j + col < 5; ++j) {
+        const double d = e[j + 1] - e[j];
+        if (!(std::abs(d) > 1e-300)) return std::numeric_limits<double>::quiet_NaN();
+        next[j] = prev[j + 1] + 1.0 / d;
+      }
+      for (int j = 0; j + col < 5; ++j) prev[j] = e[j], e[j] = next[j];
+    }
+    return e[0];
+  }
+
   // A square with the EV at its corner `corner` (0: (u0,v0), 1: (u0+s,v0), 2: (u0+s,v0+s),
   // 3: (u0,v0+s)): Stam's rings plus the geometric tail.
   void ev_square(int patch, double u0, double v0, double s, const EvCorner& ev, int corner,
@@ -198,7 +215,8 @@ class PatchIntegrator {
       double r = which == Integrand::Area || which == Integrand::Volume ? r0 : which == Integrand::H ? r1 : r2;
       ratio[i] = std::clamp(r, 0.0, 0.9999);
     }
-    IntegralValues total_abs{}, previous{}, before{};
+    IntegralValues total_abs{}, previous{}, before{}, partial{};
+    std::vector<IntegralValues> sums;  // partial sums of the rings, for the Shanks transform
     for (int n = 1; n <= opts_.max_ring_depth; ++n) {
       const double h = std::ldexp(s, -n);
       Accum ring;
@@ -227,6 +245,8 @@ class PatchIntegrator {
       // r, the difference between the tails from the measured and the eigenvalue ratio.
       bool done = n >= 3;
       IntegralValues tail, tail_err;
+      for (int i = 0; i < kIntegrandCount; ++i) partial[i] += ring.value[i];
+      sums.push_back(partial);
       for (int i = 0; i < kIntegrandCount; ++i) {
         const double c = ring.value[i], r = ratio[i];
         total_abs[i] += std::abs(c);
@@ -237,6 +257,28 @@ class PatchIntegrator {
           for (double rho : {c / previous[i], previous[i] / before[i]})
             worst = std::max(worst, rho < 1 ? std::abs(c * (rho / (1 - rho) - r / (1 - r))) : INFINITY);
           tail_err[i] = std::min(tail_err[i], worst);
+        }
+        // Rings that are a sum of two geometric sequences (at corners between creases the sectors
+        // have different eigenvalues): the measured ratio drifts, and the Shanks transform e_2 of
+        // the last five partial sums (exact for two ratios) is the better limit when it agrees
+        // with the one a ring earlier.
+        // Only for rings of one sign whose ratios stay in (0, 1), and a tail no larger than the
+        // geometric one at the largest measured ratio (elsewhere the transform can be garbage).
+        if (n >= 8) {
+          double rho_max = 0;
+          bool monotone = true;
+          for (int j = n - 4; j < n && monotone; ++j) {
+            const double cur = sums[size_t(j)][i] - sums[size_t(j - 1)][i];
+            const double prev = sums[size_t(j - 1)][i] - (j >= 2 ? sums[size_t(j - 2)][i] : 0.0);
+            const double rho = prev != 0 ? cur / prev : -1;
+            monotone = rho > 0 && rho < 1;
+            rho_max = std::max(rho_max, rho);
+          }
+          const double now = shanks2(sums, n - 5, i), before_now = shanks2(sums, n - 6, i);
+          const double err = std::abs(now - before_now), bound = std::abs(c) * rho_max / (1 - rho_max);
+          if (monotone && std::isfinite(now) && std::isfinite(err) && err < tail_err[i] &&
+              std::abs(now - partial[i]) <= 2 * bound)
+            tail[i] = now - partial[i], tail_err[i] = err;
         }
         done = done && tail_err[i] <= std::max(budget[i] / 2, 1e-15 * total_abs[i]);
       }
@@ -288,9 +330,13 @@ SurfaceIntegrals integrate_surface(const PatchSurface& surface, const IntegrateO
   // Scale of each integral, max(1, int |f| dA), from a coarse pass (order 4 per patch);
   // each patch gets an equal share of tol * scale.
   std::vector<IntegralValues> coarse(static_cast<size_t>(std::max(np, 0)));
+  ProgressCounter progress(opts.progress, 1000);
+  ProgressStage coarse_stage(progress, 0, 100, size_t(std::max(np, 0)));
+  ProgressStage main_stage(progress, 100, 900, size_t(std::max(np, 0)));
   auto coarse_body = [&](int p) {
     Accum ignored;
     integrator.quad(p, 0, 0, 1, rules[0], coarse[p], ignored);
+    if (opts.progress) coarse_stage.item();
   };
   if (opts.parallel)
     tbb::parallel_for(0, np, coarse_body);
@@ -302,11 +348,15 @@ SurfaceIntegrals integrate_surface(const PatchSurface& surface, const IntegrateO
     for (const auto& c : coarse) scale += c[i];
     budget[i] = opts.tol * std::max(1.0, scale) / std::max(np, 1);
   }
-  auto body = [&](int p) { integrator.patch(p, budget, per_patch[p]); };
+  auto body = [&](int p) {
+    integrator.patch(p, budget, per_patch[p]);
+    if (opts.progress) main_stage.item();
+  };
   if (opts.parallel)
     tbb::parallel_for(0, np, body);
   else
     for (int p = 0; p < np; ++p) body(p);
+  progress.finish();
   SurfaceIntegrals out;
   out.patch_issue.reserve(per_patch.size());
   out.patch_error.reserve(per_patch.size());

@@ -20,6 +20,7 @@
 #pragma once
 
 #include "mesh/mesh.h"
+#include "mesh/progress.h"
 #include "subdiv/eval/limit_point.h"
 #include "subdiv/integrals/gauss_bonnet.h"
 
@@ -66,6 +67,7 @@ struct IntegrateOptions {
   int max_split = 5;         // h-refinement depth limit of a (sub)patch
   int max_ring_depth = 400;  // ring limit around an EV
   bool parallel = true;      // patches in parallel (TBB)
+  ProgressFn progress{};     // per mille (total 1000): the coarse pass to 100, the patches to 1000
 };
 
 //! \brief Why a patch did not converge (bits of SurfaceIntegrals::patch_issue).

@@ -84,7 +84,7 @@ void check_refine_memory(const Level& base, int levels, std::int64_t avail, cons
 // is all the parallelism two cores (the development machine's) can use; on those shared cores it
 // helps only where the levels are large (docs/BENCHMARKS.md, column "ours, 2 tasks").
 void UniformRefiner::refine(const Level& base, const std::vector<Vec3>& points, const SchemeOptions& options,
-                            int levels, bool two_tasks) {
+                            int levels, bool two_tasks, ProgressCounter* progress) {
   last_ = &base;
   last_points_ = &points;
   for (int k = 0; k < levels; ++k) {
@@ -104,6 +104,7 @@ void UniformRefiner::refine(const Level& base, const std::vector<Vec3>& points, 
     }
     last_ = &child;
     last_points_ = &q;
+    if (progress) progress->add(size_t(child.n_faces()));
   }
 }
 
@@ -145,8 +146,12 @@ Polygons refine_uniform(const Mesh& mesh, int levels, const RefineOptions& opts)
   const Level base = level_from_mesh(mesh, &options);
   check_refine_memory(base, levels);
   const std::vector<Vec3> points = mesh_points(mesh);
+  size_t total = 0;  // faces over the levels (the last one dominates: 3/4 of the work)
+  for (int k = 1; k <= levels; ++k) total += size_t(level_counts(base, k).faces);
+  ProgressCounter progress(opts.progress, total);
   UniformRefiner refiner;
-  refiner.refine(base, points, options, levels);
+  refiner.refine(base, points, options, levels, false, &progress);
+  progress.finish();
   if (!opts.limit) return level_polygons(refiner.level(), refiner.points(), mesh);
   std::vector<Vec3> limit;
   limit_positions(refiner.level(), options, refiner.points(), limit);

@@ -18,6 +18,7 @@
 #pragma once
 
 #include "mesh/mesh.h"
+#include "mesh/progress.h"
 #include "mesh/resource.h"
 #include "subdiv/refine/refine_level.h"
 #include "subdiv/refine/topology.h"
@@ -30,6 +31,8 @@ namespace subdiv {
 //! Options of refine_uniform.
 struct RefineOptions {
   bool limit = false;  //!< move the last level's vertices to their exact limit positions (limit_mask.h)
+  //! Reports the faces produced, summed over the levels (level k counts its faces when done).
+  ProgressFn progress{};
 };
 
 //! \brief Refine `mesh` uniformly `levels` times and return the last level.
@@ -89,10 +92,11 @@ class UniformRefiner {
   //! \param levels     refinement steps, >= 0.
   //! \param two_tasks  compute each level's connectivity and points as two concurrent TBB tasks
   //!                   (same result).
+  //! \param progress   when given, each level adds its face count when done.
   //! \pre `base` is complete (build_edges() done); `base` and `points` are not this refiner's
   //! own level()/points().
   void refine(const Level& base, const std::vector<Vec3>& points, const SchemeOptions& options, int levels,
-              bool two_tasks = false);
+              bool two_tasks = false, ProgressCounter* progress = nullptr);
   //! \brief The last level. \pre refine() was called.
   const Level& level() const { return *last_; }
   //! \brief The points of the last level. \pre refine() was called.

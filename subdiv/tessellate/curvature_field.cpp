@@ -67,6 +67,58 @@ std::string curvature_field_label(CurvatureField k) {
   return "?";
 }
 
+// No-break spaces (U+00A0) keep a definition on one line when a legend wraps its title.
+std::string curvature_field_definition(CurvatureField k) {
+  switch (k) {
+    case CurvatureField::Mean:
+      return "H\u00a0=\u00a0(k₁\u00a0+\u00a0k₂)/2";
+    case CurvatureField::Gauss:
+      return "K\u00a0=\u00a0k₁k₂";
+    case CurvatureField::K1:
+      return "k₁\u00a0≥\u00a0k₂";
+    case CurvatureField::K2:
+      return "k₂\u00a0≤\u00a0k₁";
+    case CurvatureField::MaxAbs:
+      return "max(|k₁|,\u00a0|k₂|)";
+    case CurvatureField::Willmore:
+      return "H²\u00a0=\u00a0(k₁\u00a0+\u00a0k₂)²/4";
+    case CurvatureField::Conformal:
+      return "H²\u00a0−\u00a0K\u00a0=\u00a0(k₁\u00a0−\u00a0k₂)²/4";
+  }
+  return "?";
+}
+
+std::string curvature_field_unit(CurvatureField k) {
+  const bool squared = k == CurvatureField::Gauss || k == CurvatureField::Willmore || k == CurvatureField::Conformal;
+  return squared ? "1/length²" : "1/length";
+}
+
+std::string curvature_field_title(CurvatureField k) {
+  std::string name;
+  switch (k) {  // the label without the symbol the definition starts with
+    case CurvatureField::Mean:
+      name = "mean curvature";
+      break;
+    case CurvatureField::Gauss:
+      name = "Gaussian curvature";
+      break;
+    case CurvatureField::K1:
+    case CurvatureField::K2:
+      name = "principal curvature";
+      break;
+    case CurvatureField::MaxAbs:
+      name = "max |k| =";
+      break;
+    case CurvatureField::Willmore:
+      name = "Willmore density";
+      break;
+    case CurvatureField::Conformal:
+      name = "conformal Willmore density";
+      break;
+  }
+  return name + " " + curvature_field_definition(k) + " [" + curvature_field_unit(k) + "]";
+}
+
 bool curvature_field_signed(CurvatureField k) {
   return k != CurvatureField::MaxAbs && k != CurvatureField::Willmore && k != CurvatureField::Conformal;
 }

@@ -34,6 +34,15 @@ std::string curvature_field_names();
 std::string curvature_field_name(CurvatureField k);
 //! \brief What legends and captions show, e.g. "mean curvature H".
 std::string curvature_field_label(CurvatureField k);
+//! \brief The field's definition in UTF-8 (subscripts, superscripts, U+2212 minus), e.g.
+//! "H = (k₁ + k₂)/2"; the one place the definitions live.
+std::string curvature_field_definition(CurvatureField k);
+//! \brief The field's unit in those of the mesh coordinates: "1/length" (H, k1, k2, max |k|) or
+//! "1/length²" (K, H^2, H^2 - K).
+std::string curvature_field_unit(CurvatureField k);
+//! \brief The colour bar's title: label, definition where it adds to the label, unit, e.g.
+//! "mean curvature H = (k₁ + k₂)/2 [1/length]".
+std::string curvature_field_title(CurvatureField k);
 //! \brief True for the fields with both signs (Mean, Gauss, K1, K2): diverging colour map,
 //! range symmetric about zero. MaxAbs, Willmore and Conformal are magnitudes.
 bool curvature_field_signed(CurvatureField k);

@@ -493,7 +493,10 @@ class Quadtrees {
 }  // namespace
 
 void build_adaptive(const Mesh& mesh, const LimitEvaluator& eval, const BaseTopology& T, const TessellateOptions& opts,
-                    Tessellation& t) {
+                    Tessellation& t, ProgressCounter* progress) {
+  auto report = [&](size_t per_mille) {
+    if (progress) progress->report(per_mille);
+  };
   // Root grid: fixed, or chosen among the odd R in 1..15 (with the dyadic levels every
   // N = R 2^L, steps of at most 1/8 above N = 8): every R is refined to 4x the tolerance (the
   // probe, about a quarter of the work; triangles scale about as 1/tolerance, so the ranking
@@ -519,7 +522,9 @@ void build_adaptive(const Mesh& mesh, const LimitEvaluator& eval, const BaseTopo
       const size_t tris = Q->triangles();
       best = std::min(best, tris);
       tries.push_back({tris, std::move(Q)});
+      report(size_t(300 * (R + 1) / 16));
     }
+    report(300);
     std::sort(tries.begin(), tries.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
     size_t keep = best < 20000 ? tries.size() : 2;
     if (tries.size() > 1 && keep == 2 && double(tries[1].first) > 1.1 * double(tries[0].first)) keep = 1;
@@ -527,10 +532,11 @@ void build_adaptive(const Mesh& mesh, const LimitEvaluator& eval, const BaseTopo
   }
   Quadtrees* win = nullptr;
   size_t best_tris = std::numeric_limits<size_t>::max();
-  for (auto& tr : tries) {
-    Quadtrees& Q = *tr.second;
+  for (size_t i = 0; i < tries.size(); ++i) {
+    Quadtrees& Q = *tries[i].second;
     Q.set_tolerance(t.tolerance);
     const int rounds = Q.refine(best_tris);
+    report(300 + 550 * (i + 1) / tries.size());
     if (rounds == 0) continue;
     const size_t tris = Q.triangles();
     if (tris < best_tris) win = &Q, best_tris = tris, t.passes = rounds, t.root_grid = Q.root_grid();

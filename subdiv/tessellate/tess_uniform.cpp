@@ -229,7 +229,7 @@ class FaceBuilder {
 }  // namespace
 
 void build_uniform(const Mesh& mesh, const LimitEvaluator& eval, const BaseTopology& T, const TessellateOptions& opts,
-                   Tessellation& t) {
+                   Tessellation& t, ProgressStage* progress) {
   const int nf = T.n_faces();
   const Rates R = make_rates(T, opts.grid);
   Numbering N;
@@ -259,6 +259,7 @@ void build_uniform(const Mesh& mesh, const LimitEvaluator& eval, const BaseTopol
   std::vector<FaceOut> faces(nf);
   tbb::parallel_for(0, nf, [&](int f) {
     if (!T.hole[f]) FaceBuilder(T, R, &N, &rec, f).build(faces[f]);
+    if (progress) progress->item();
   });
   finish(mesh, eval, std::move(rec), faces, opts, t);
   t.face_level.assign(nf, opts.grid);

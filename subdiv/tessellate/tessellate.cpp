@@ -79,7 +79,7 @@ double tess::triangle_deviation(const LimitEvaluator& eval, int f, const Vec3& a
 }
 
 DeviationSample measure_deviation(const Tessellation& t, const LimitEvaluator& eval, int order,
-                                  std::vector<double>* per_polygon) {
+                                  std::vector<double>* per_polygon, ProgressStage* progress) {
   order = std::max(order, 2);
   const auto& P = t.polygons;
   const int np = static_cast<int>(P.n_faces());
@@ -98,6 +98,7 @@ DeviationSample measure_deviation(const Tessellation& t, const LimitEvaluator& e
                                                          t.corner_uv[c[1]], t.corner_uv[c[2]], order, best));
       }
       if (per_polygon) (*per_polygon)[p] = worst;
+      if (progress) progress->item();
     }
   });
   DeviationSample out;
@@ -118,13 +119,21 @@ Tessellation tessellate(const Mesh& mesh, const LimitEvaluator& eval, const Tess
   const tess::BaseTopology T = tess::base_topology(mesh, eval);
   Tessellation t;
   t.diagonal = control_bbox_diagonal(mesh);
+  ProgressCounter progress(opts.progress, 1000);
   if (opts.mode == TessMode::Uniform) {
-    tess::build_uniform(mesh, eval, T, opts, t);
-    if (opts.measure_samples > 0) t.max_deviation = measure_deviation(t, eval, opts.measure_samples);
+    const size_t build_share = opts.measure_samples > 0 ? 500 : 1000;
+    ProgressStage build(progress, 0, build_share, size_t(T.n_faces()));
+    tess::build_uniform(mesh, eval, T, opts, t, opts.progress ? &build : nullptr);
+    if (opts.measure_samples > 0) {
+      ProgressStage measure(progress, build_share, 1000 - build_share, t.polygons.n_faces());
+      t.max_deviation = measure_deviation(t, eval, opts.measure_samples, nullptr, opts.progress ? &measure : nullptr);
+    }
+    progress.finish();
     return t;
   }
   t.tolerance = opts.tolerance * t.diagonal;
-  tess::build_adaptive(mesh, eval, T, opts, t);
+  tess::build_adaptive(mesh, eval, T, opts, t, &progress);
+  progress.finish();
   return t;
 }
 

@@ -37,6 +37,7 @@
 #pragma once
 
 #include "mesh/mesh.h"
+#include "mesh/progress.h"
 #include "subdiv/eval/limit_eval.h"
 
 #include <array>
@@ -68,6 +69,10 @@ struct TessellateOptions {
                             // its centroid (Uniform: 0 skips the check; Adaptive: at least 2)
   TessPrimitive primitive = TessPrimitive::Triangles;
   bool fields = true;  // compute normals, curvatures and directions at the vertices
+  // Reports per mille of the estimated work (total 1000): Uniform: the faces built, then the
+  // polygons measured; Adaptive: the root-grid probes (30%), the refinement to the tolerance
+  // (55%), the output (15%).
+  ProgressFn progress{};
 };
 
 //! Where a deviation was measured: base face, its (u, v) and the distance there.
@@ -139,9 +144,10 @@ Tessellation tessellate(const Mesh& mesh, const LimitEvaluator& eval, const Tess
 //! \param order        lattice order; values below 2 are raised to 2.
 //! \param per_polygon  if not null, resized to t.n_polygons() and filled with each polygon's
 //!                     largest distance.
+//! \param progress     if not null, told of each polygon measured.
 //! \return the largest point-to-triangle distance (absolute) and where it was found.
 DeviationSample measure_deviation(const Tessellation& t, const LimitEvaluator& eval, int order,
-                                  std::vector<double>* per_polygon = nullptr);
+                                  std::vector<double>* per_polygon = nullptr, ProgressStage* progress = nullptr);
 
 //! \brief Euclidean distance from p to the closed triangle (a, b, c) (closest point, C. Ericson,
 //! "Real-Time Collision Detection", 2005, 5.1.5). A degenerate triangle gives the distance to

@@ -175,8 +175,8 @@ TEST(CliCurvature, TorusColoursMapBackToValuesAndLegendEnds) {
   EXPECT_EQ(ticks.front()["value"].get<double>(), lo);
   EXPECT_EQ(ticks.back()["value"].get<double>(), hi);
   char lab[32];
-  std::snprintf(lab, sizeof lab, "%.4g", lo);
-  EXPECT_EQ(ticks.front()["label"].get<std::string>(), lab);
+  std::snprintf(lab, sizeof lab, "%.4g", std::abs(lo));  // the label shows U+2212 for a minus
+  EXPECT_EQ(ticks.front()["label"].get<std::string>(), (lo < 0 ? "\u2212" : "") + std::string(lab));
   std::filesystem::remove_all(dir);
 }
 

@@ -105,11 +105,12 @@ double triangle_deviation(const LimitEvaluator& eval, int f, const Vec3& a, cons
 
 // Uniform: every patch an N x N grid (tess_uniform.cpp).
 void build_uniform(const Mesh& mesh, const LimitEvaluator& eval, const BaseTopology& T, const TessellateOptions& opts,
-                   Tessellation& t);
+                   Tessellation& t, ProgressStage* progress = nullptr);
 
 // Adaptive: per-patch restricted quadtrees refined by measured deviation (tess_adaptive.cpp).
+// `progress` (total 1000): the probes to 300, the refinement to 850, the output to 1000.
 void build_adaptive(const Mesh& mesh, const LimitEvaluator& eval, const BaseTopology& T, const TessellateOptions& opts,
-                    Tessellation& t);
+                    Tessellation& t, ProgressCounter* progress = nullptr);
 
 // Strips (tess_strips.cpp): for all-quad meshes, per-chord segment counts with grid or
 // staggered-row faces, chosen by measurement. Replaces t (the adaptive mode's output) and

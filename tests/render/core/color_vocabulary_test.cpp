@@ -134,11 +134,13 @@ TEST(ColorVocabulary, LegendPixelsAreTheColourMap) {
   for (int y = 0; y < bar.bar_top; ++y)
     for (int xx = 0; xx < bar.width; ++xx) ink += pixel(xx, y) == std::array<std::uint8_t, 3>{0, 0, 0};
   EXPECT_GT(ink, 50);
-  // On an image: three ticks, the middle one exactly 0 for a symmetric range.
+  // On an image: round ticks -2 .. 2, the middle one exactly 0 for a symmetric range, with a
+  // real minus sign (U+2212).
   const ColorBar on = color_bar_on_image(256, 256, ColorMap::CoolWarm, s, "H");
-  ASSERT_EQ(on.ticks.size(), 3u);
-  EXPECT_EQ(on.ticks[1].second, "0");
-  EXPECT_EQ(on.ticks[2].second, "2");
+  ASSERT_EQ(on.ticks.size(), 5u);
+  EXPECT_EQ(on.ticks[0].second, "\u22122");
+  EXPECT_EQ(on.ticks[2].second, "0");
+  EXPECT_EQ(on.ticks[4].second, "2");
   EXPECT_GT(on.bar_bottom, on.bar_top);
 }
 

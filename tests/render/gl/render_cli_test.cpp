@@ -110,8 +110,8 @@ TEST(RenderCli, SheetHasSixPanels) {
 }
 
 // One curvature vocabulary (subdiv/tessellate/curvature_field.h): every field renders, on a
-// linear or log scale and any colour map, and the contact sheet takes every field too. The
-// colour bar sits at the right edge: its panel is lighter than the background there.
+// linear or log scale and any colour map, and the contact sheet takes every field too (the
+// colour bar's band at the right edge: tests/render/gl/legend_margin_test.cpp).
 TEST(RenderCli, EveryCurvatureFieldRenders) {
   SUBDIV_REQUIRE_GL();
   std::string dir = test::temp_dir("cli_fields"), cube = test::write_test_cube(dir);

@@ -1,0 +1,190 @@
+#include "render/core/model_frame.h"
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cmath>
+#include <stdexcept>
+
+namespace subdiv::render {
+namespace {
+
+// Thresholds of the rule in the header (fractions of the bounding-box diagonal or extents).
+constexpr double kFlat = 0.05;           // rule 1: extent / largest extent
+constexpr double kRestBelow = 0.01;      // rule 2: min >= -1% of the diagonal ...
+constexpr double kRestAbove = 0.05;      // ... and <= +5%
+constexpr double kRestHeight = 0.3;      // ... with max >= 30% of the diagonal
+constexpr double kBaseCos = 0.94;        // rule 3: normal within 20 degrees of the axis
+constexpr double kBaseBand = 0.03;       // ... face within 3% of the diagonal of the outermost point
+constexpr double kBaseArea = 0.02;       // ... at least 2% of the area
+constexpr double kSymmetryEqual = 0.01;  // rule 4: two extents equal within 1%
+constexpr double kSymmetryOther = 0.10;  // ... the third 10% different
+constexpr double kLongAxis = 1.15;       // front: one horizontal extent 15% longer
+constexpr double kHeightTie = 0.02;      // front: mean heights within 2% of the height: a tie
+
+int axis_of(UpAxis a) { return (int(a) - 1) / 2; }
+double sign_of(UpAxis a) { return (int(a) - 1) % 2 == 0 ? 1.0 : -1.0; }
+UpAxis signed_axis(int axis, double sign) { return UpAxis(1 + 2 * axis + (sign < 0 ? 1 : 0)); }
+glm::dvec3 vector_of(UpAxis a) {
+  glm::dvec3 v(0.0);
+  v[axis_of(a)] = sign_of(a);
+  return v;
+}
+
+struct FaceSample {
+  glm::dvec3 centroid, normal;  // unit normal (Newell)
+  double area;
+  double lo[3], hi[3];  // the face's extent along each axis
+};
+
+struct Shape {
+  glm::dvec3 min{1e300}, max{-1e300};
+  double diag = 0, area = 0;
+  std::vector<FaceSample> faces;
+};
+
+Shape analyse(const Mesh& mesh) {
+  Shape s;
+  for (auto v : mesh.poly.vertices()) {
+    const Vec3& p = mesh.poly.point(v);
+    for (int i = 0; i < 3; ++i) s.min[i] = std::min(s.min[i], p[i]), s.max[i] = std::max(s.max[i], p[i]);
+  }
+  s.diag = glm::length(s.max - s.min);
+  for (auto f : mesh.poly.faces()) {
+    if (size_t(f.idx()) < mesh.face_hole.size() && mesh.face_hole[size_t(f.idx())]) continue;
+    FaceSample fs{glm::dvec3(0.0), glm::dvec3(0.0), 0, {1e300, 1e300, 1e300}, {-1e300, -1e300, -1e300}};
+    std::vector<glm::dvec3> pts;
+    for (auto v : mesh.poly.fv_range(f)) {
+      const Vec3& p = mesh.poly.point(v);
+      pts.emplace_back(p[0], p[1], p[2]);
+    }
+    for (size_t i = 0; i < pts.size(); ++i) {
+      const glm::dvec3 &a = pts[i], &b = pts[(i + 1) % pts.size()];
+      fs.normal += glm::dvec3((a.y - b.y) * (a.z + b.z), (a.z - b.z) * (a.x + b.x), (a.x - b.x) * (a.y + b.y));
+      fs.centroid += a;
+      for (int k = 0; k < 3; ++k) fs.lo[k] = std::min(fs.lo[k], a[k]), fs.hi[k] = std::max(fs.hi[k], a[k]);
+    }
+    const double len = glm::length(fs.normal);
+    if (pts.size() < 3 || !(len > 0)) continue;
+    fs.area = 0.5 * len;
+    fs.normal /= len;
+    fs.centroid /= double(pts.size());
+    s.area += fs.area;
+    s.faces.push_back(fs);
+  }
+  return s;
+}
+
+// Area of the outermost faces facing `down` (rule 3), as a fraction of the total.
+double base_area(const Shape& s, UpAxis down) {
+  const int k = axis_of(down);
+  const double sg = sign_of(down), extreme = sg > 0 ? s.max[k] : s.min[k], band = kBaseBand * s.diag;
+  double a = 0;
+  for (const FaceSample& f : s.faces) {
+    const double far = sg > 0 ? extreme - f.lo[k] : f.hi[k] - extreme;  // farthest vertex from the extreme
+    if (sg * f.normal[k] > kBaseCos && far < band) a += f.area;
+  }
+  return s.area > 0 ? a / s.area : 0.0;
+}
+
+UpAxis auto_up(const Shape& s, std::string& reason) {
+  const glm::dvec3 ext = s.max - s.min;
+  const double largest = std::max({ext.x, ext.y, ext.z});
+  for (int k = 0; k < 3; ++k)
+    if (ext[k] < kFlat * largest) return reason = "flat model", signed_axis(k, 1);
+  int resting = -1, n_resting = 0;
+  for (int k = 0; k < 3; ++k)
+    if (s.min[k] >= -kRestBelow * s.diag && s.min[k] <= kRestAbove * s.diag && s.max[k] >= kRestHeight * s.diag)
+      resting = k, ++n_resting;
+  if (n_resting == 1) return reason = std::string("resting on ") + "xyz"[resting] + " = 0", signed_axis(resting, 1);
+  UpAxis best_down = UpAxis::NegY;
+  double best = -1;
+  for (int i = 1; i <= 6; ++i) {
+    const double a = base_area(s, UpAxis(i));
+    if (a > best + 1e-12) best = a, best_down = UpAxis(i);
+  }
+  if (best >= kBaseArea && best > 2.0 * base_area(s, UpAxis::NegY))
+    return reason = "flat base", signed_axis(axis_of(best_down), -sign_of(best_down));
+  for (int k = 0; k < 3; ++k) {
+    const double a = ext[(k + 1) % 3], b = ext[(k + 2) % 3];
+    if (std::abs(a - b) <= kSymmetryEqual * std::max(a, b) &&
+        std::abs(ext[k] - a) > kSymmetryOther * std::max(a, ext[k]))
+      return reason = "symmetry axis", signed_axis(k, 1);
+  }
+  return reason = "convention", UpAxis::PosY;
+}
+
+UpAxis auto_front(const Shape& s, UpAxis up, std::string& reason) {
+  const int u = axis_of(up);
+  const int a = (u + 1) % 3, b = (u + 2) % 3;
+  const glm::dvec3 ext = s.max - s.min;
+  const double ea = ext[a], eb = ext[b];
+  if (std::max(ea, eb) >= kLongAxis * std::min(ea, eb)) {
+    const int l = ea > eb ? a : b;
+    const double mid = 0.5 * (s.min[l] + s.max[l]), upsign = sign_of(up);
+    double h[2] = {0, 0}, w[2] = {0, 0};  // [0]: - end, [1]: + end
+    for (const FaceSample& f : s.faces) {
+      const int side = f.centroid[l] >= mid ? 1 : 0;
+      h[side] += f.area * upsign * f.centroid[u], w[side] += f.area;
+    }
+    if (w[0] > 0 && w[1] > 0) {
+      const double d = h[1] / w[1] - h[0] / w[0];
+      reason += ", front: the higher end of the long axis";
+      if (std::abs(d) >= kHeightTie * ext[u]) return signed_axis(l, d > 0 ? 1 : -1);
+      return signed_axis(l, 1);
+    }
+  }
+  reason += ", front by convention";
+  if (u == 2) return UpAxis::NegY;
+  return UpAxis::PosZ;
+}
+
+}  // namespace
+
+const char* const kUpAxisHelp =
+    "The model's up axis: x | y | z (signed: -z) | auto (default: a flat or resting base, a symmetry axis, else +y; "
+    "docs/RENDERING.md, Framing)";
+
+UpAxis parse_up_axis(const std::string& text) {
+  std::string t;
+  for (char c : text) t += char(std::tolower(static_cast<unsigned char>(c)));
+  if (t == "auto") return UpAxis::Auto;
+  double sign = 1;
+  if (!t.empty() && (t[0] == '+' || t[0] == '-')) sign = t[0] == '-' ? -1 : 1, t.erase(0, 1);
+  if (t.size() == 1 && t[0] >= 'x' && t[0] <= 'z') return signed_axis(t[0] - 'x', sign);
+  throw std::invalid_argument("expected x, y, z (optionally signed: -z) or auto, got '" + text + "'");
+}
+
+std::string up_axis_name(UpAxis axis) {
+  if (axis == UpAxis::Auto) return "auto";
+  return std::string(sign_of(axis) > 0 ? "+" : "-") + "xyz"[axis_of(axis)];
+}
+
+std::string ModelFrame::describe() const {
+  return "up " + up_axis_name(up) + ", front " + up_axis_name(front) + " (" + reason + ")";
+}
+
+ModelFrame model_frame(const Mesh& mesh, UpAxis up) {
+  const Shape s = analyse(mesh);
+  ModelFrame f;
+  if (up == UpAxis::Auto) {
+    f.up = auto_up(s, f.reason);
+  } else {
+    f.up = up, f.reason = "--up";
+  }
+  f.front = auto_front(s, f.up, f.reason);
+  const glm::dvec3 u = vector_of(f.up), fr = vector_of(f.front), r = glm::cross(u, fr);
+  f.rotation = glm::transpose(glm::dmat3(r, u, fr));  // rows: right, up, front
+  return f;
+}
+
+void apply_model_frame(Mesh& mesh, const ModelFrame& frame) {
+  if (frame.is_identity()) return;
+  for (auto v : mesh.poly.vertices()) {
+    const Vec3& p = mesh.poly.point(v);
+    const glm::dvec3 q = frame.rotation * glm::dvec3(p[0], p[1], p[2]);
+    mesh.poly.set_point(v, Vec3(q.x, q.y, q.z));
+  }
+}
+
+}  // namespace subdiv::render
