@@ -9,6 +9,7 @@
 #include "apps/cli/point_flags.h"
 #include "mesh/mesh_io.h"
 #include "render/core/color_bar.h"
+#include "render/core/surface_mesh.h"
 #include "subdiv/tessellate/curvature_field.h"
 #include "subdiv/eval/limit_eval.h"
 #include "subdiv/tessellate/tessellate.h"
@@ -88,7 +89,7 @@ int run_curvature(const CurvArgs& a) {
     so.log = a.log;
     so.percentile = a.percentile;
     if (explicit_range) so.range = std::make_pair(lo, hi);
-    scale = render::make_color_scale(values, so);
+    scale = render::make_color_scale(values, so, render::vertex_areas(t.polygons));  // by area, as render
   } catch (const std::invalid_argument& e) {
     throw CliError(e.what());
   }
@@ -162,7 +163,7 @@ SUBDIV_REGISTER_COMMAND(
       tol->excludes(grid);
       auto* range = sub.add_option("--range", a->range, "Colour range MIN,MAX (MIN:MAX accepted too)");
       auto* pct = sub.add_option("--percentile", a->percentile,
-                                 "Colour range from the [P, 100-P] percentiles, 0 <= P < 50 (default 1)");
+                                 "Colour range from the [P, 100-P] percentiles by surface area, 0 <= P < 50 (default 1)");
       range->excludes(pct);
       sub.add_option("--map", a->map, "coolwarm (default for signed fields), viridis (default for magnitudes), magma");
       sub.add_flag("--log", a->log, "Logarithmic scale (symmetric log for signed fields)");

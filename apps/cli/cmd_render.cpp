@@ -164,7 +164,8 @@ int run_render(const RenderArgs& a) {
   s.auto_exposure = !a.fixed_exposure;
   s.tone_map.curve = a.linear || s.shading == Shading::Curvature ? ToneMapCurve::Linear : ToneMapCurve::Filmic;
   s.field_label = scene.field_label;
-  Camera camera = Camera::framed(renderer.bounds(), cam[0], cam[1], cam[2], float(width) / float(height));
+  // Fitted to the part of the frame the view fills (left of a curvature colour bar's margin).
+  Camera camera = Camera::framed(renderer.bounds(), cam[0], cam[1], cam[2], view_aspect(s));
   {  // fit what is drawn (the cage encloses the surface when shown), one size for a turntable
     std::vector<glm::vec3> drawn = scene.surface.positions;
     if (a.cage) drawn.insert(drawn.end(), scene.cage.positions.begin(), scene.cage.positions.end());
@@ -177,7 +178,7 @@ int run_render(const RenderArgs& a) {
   if (s.shading == Shading::Curvature && !a.prt.quiet) {  // the range the colours span, as `curvature` says it
     const ColorScale used = s.field_scale ? *s.field_scale : renderer.auto_field_scale(a.log);
     std::printf("colour range [%.6g, %.6g] of %s (%s)%s\n", used.lo, used.hi, scene.field_label.c_str(),
-                s.field_scale ? "--range" : "1st-99th percentiles of the drawn vertices", used.log ? ", log scale" : "");
+                s.field_scale ? "--range" : "1st-99th percentiles by area", used.log ? ", log scale" : "");
   }
   if (!a.prt.quiet && s.shading != Shading::Curvature) {
     if (s.auto_exposure)

@@ -76,13 +76,19 @@ int run_sheet(const SheetArgs& a) {
     r.set_wire(g.wire);
     r.set_cage(cage_lines ? g.cage : LineSet{});
     s.width = s.height = a.tile;
-    r.render(camera, s);
+    Camera c = camera;  // curvature panels: refitted to the part left of the colour bar
+    if (view_aspect(s) < 0.999f) {
+      c.aspect = view_aspect(s);
+      c.fit_points(cage.cage.positions);
+    }
+    r.render(c, s);
     sheet.paste(r.read_image(), (index % cols) * a.tile, (index / cols) * a.tile);
     bar.update(size_t(index + 1), size_t(rows * cols));
   };
 
   RenderSettings base;
   base.shadows.mode = ShadowMode::Pcf;
+  base.show_background_env = false;  // one background for every panel (the map still lights them)
   RenderSettings s = base;
   s.show_cage = true;
   s.caption = "control cage";

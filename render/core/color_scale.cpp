@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace subdiv::render {
@@ -35,7 +36,31 @@ std::pair<double, double> parse_color_range(const std::string& text) {
   return {v[0], v[1]};
 }
 
-ColorScale make_color_scale(const std::vector<double>& values, const ScaleOptions& o) {
+namespace {
+
+// The p-th percentile of the finite values, each counted with its weight (all 1 when `weights`
+// is empty): the smallest value whose cumulative weight reaches p% of the total.
+double percentile_of(const std::vector<double>& values, const std::vector<double>& weights, double p) {
+  if (weights.empty()) return field_percentile(values, p);
+  std::vector<std::pair<double, double>> vw;
+  vw.reserve(values.size());
+  double total = 0;
+  for (size_t i = 0; i < values.size() && i < weights.size(); ++i)
+    if (std::isfinite(values[i]) && std::isfinite(weights[i]) && weights[i] > 0)
+      vw.push_back({values[i], weights[i]}), total += weights[i];
+  if (vw.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(vw.begin(), vw.end());
+  const double target = std::clamp(p, 0.0, 100.0) / 100.0 * total;
+  double sum = 0;
+  for (const auto& [v, w] : vw)
+    if ((sum += w) >= target) return v;
+  return vw.back().first;
+}
+
+}  // namespace
+
+ColorScale make_color_scale(const std::vector<double>& values, const ScaleOptions& o,
+                            const std::vector<double>& weights) {
   ColorScale s;
   s.log = o.log;
   if (o.range) {
@@ -44,12 +69,12 @@ ColorScale make_color_scale(const std::vector<double>& values, const ScaleOption
   } else if (o.symmetric) {
     std::vector<double> mag(values.size());
     std::transform(values.begin(), values.end(), mag.begin(), [](double x) { return std::abs(x); });
-    const double m = field_percentile(mag, 100 - o.percentile);  // NaN when nothing is finite
+    const double m = percentile_of(mag, weights, 100 - o.percentile);  // NaN when nothing is finite
     s.hi = m > 0 ? m : 1;
     s.lo = -s.hi;
   } else {
-    s.lo = field_percentile(values, o.percentile);
-    s.hi = field_percentile(values, 100 - o.percentile);
+    s.lo = percentile_of(values, weights, o.percentile);
+    s.hi = percentile_of(values, weights, 100 - o.percentile);
     if (std::isnan(s.lo)) s.lo = 0, s.hi = 1;
     if (o.log && !(s.lo > 0)) {  // smallest positive value at or above the percentile
       double low = 0;

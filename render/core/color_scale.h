@@ -30,10 +30,14 @@ struct ScaleOptions {
 };
 
 //! \brief The scale of `values` (non-finite ones ignored) under `o`. With no finite value the
-//! range is [-1, 1] (symmetric) or [0, 1].
+//! range is [-1, 1] (symmetric) or [0, 1]. With `weights` (one a value, e.g. the surface area
+//! each vertex stands for: vertex_areas, surface_mesh.h) the percentiles are of the weighted
+//! distribution, so that tessellations of different density (render's uniform grid, curvature's
+//! adaptive one) give the same range for the same surface.
 //! \throw std::invalid_argument for an empty or non-finite range, or a log scale of a range that
 //! does not lie above 0 (magnitudes)
-ColorScale make_color_scale(const std::vector<double>& values, const ScaleOptions& o);
+ColorScale make_color_scale(const std::vector<double>& values, const ScaleOptions& o,
+                            const std::vector<double>& weights = {});
 
 //! \brief An explicit range as the commands spell it: "MIN,MAX" (the old `curvature` spelling
 //! "MIN:MAX" is accepted too), two finite numbers with MIN < MAX.

@@ -115,6 +115,39 @@ LineSet polygon_edges(const Polygons& polys) {
   return ls;
 }
 
+std::vector<double> vertex_areas(const SurfaceMesh& m) {
+  std::vector<double> a(m.positions.size(), 0.0);
+  for (size_t t = 0; t < m.n_triangles(); ++t) {
+    const std::uint32_t* v = &m.triangles[3 * t];
+    if (v[0] >= a.size() || v[1] >= a.size() || v[2] >= a.size()) continue;
+    const glm::dvec3 p0(m.positions[v[0]]), p1(m.positions[v[1]]), p2(m.positions[v[2]]);
+    const double third = glm::length(glm::cross(p1 - p0, p2 - p0)) / 6.0;
+    for (int k = 0; k < 3; ++k) a[v[k]] += third;
+  }
+  return a;
+}
+
+std::vector<double> vertex_areas(const Polygons& p) {
+  std::vector<double> a(p.points.size(), 0.0);
+  const auto hole = hole_flags(p);
+  for (size_t f = 0; f < p.n_faces(); ++f) {
+    if (hole[f]) continue;
+    const int* v = &p.face_vertices[p.face_offsets[f]];
+    const int n = p.face_size(f);
+    Vec3 normal(0, 0, 0);  // Newell: twice the vector area
+    for (int i = 0; i < n; ++i) {
+      const auto& q0 = p.points[size_t(v[i])];
+      const auto& q1 = p.points[size_t(v[(i + 1) % n])];
+      normal[0] += (q0[1] - q1[1]) * (q0[2] + q1[2]);
+      normal[1] += (q0[2] - q1[2]) * (q0[0] + q1[0]);
+      normal[2] += (q0[0] - q1[0]) * (q0[1] + q1[1]);
+    }
+    const double share = 0.5 * normal.norm() / n;
+    for (int i = 0; i < n; ++i) a[size_t(v[i])] += share;
+  }
+  return a;
+}
+
 int closed_orientation(const SurfaceMesh& m) {
   size_t n = m.n_triangles();
   if (n == 0) return 0;

@@ -45,6 +45,11 @@ void compute_vertex_normals(SurfaceMesh& m);
 // outside); -1 the same turned inside out; 0 otherwise (open, non-manifold, inconsistent).
 // Back faces of such a mesh are hidden from any eye outside its bounding box.
 int closed_orientation(const SurfaceMesh& m);
+//! \brief The surface area each vertex stands for: a third of its triangles' areas (the
+//! weights of the robust colour range, color_scale.h).
+std::vector<double> vertex_areas(const SurfaceMesh& m);
+//! \brief The same for polygons (each split evenly among its corners; holes left out).
+std::vector<double> vertex_areas(const Polygons& p);
 // Every edge of every (non-hole) polygon once.
 LineSet polygon_edges(const Polygons& polys);
 

@@ -279,6 +279,22 @@ TextFont& label_font() {
 
 float text_width(const std::string& text, float px) { return label_font().width(text, px); }
 
+FittedText fit_text(const std::string& text, float px, float max_width, float min_px) {
+  const float w = text_width(text, px);
+  if (w <= max_width || text.empty()) return {text, px};
+  const float smaller = std::max(min_px, std::min(px, px * max_width / w));
+  if (text_width(text, smaller) <= max_width) return {text, smaller};
+  // Cut whole code points (UTF-8 continuation bytes are 10xxxxxx) until it fits with the ellipsis.
+  std::string cut = text;
+  while (!cut.empty()) {
+    do cut.pop_back();
+    while (!cut.empty() && (static_cast<unsigned char>(cut.back()) & 0xC0) == 0x80);
+    while (!cut.empty() && (cut.back() == ' ' || cut.back() == ',')) cut.pop_back();
+    if (text_width(cut + "\u2026", smaller) <= max_width) return {cut + "\u2026", smaller};
+  }
+  return {"", smaller};
+}
+
 void blend_text(std::vector<std::uint8_t>& rgb, int width, int height, const std::string& text, float x, float y,
                 float px, const std::array<float, 4>& rgba) {
   label_font().blend(rgb, width, height, text, x, y, px, rgba);

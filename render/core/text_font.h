@@ -117,6 +117,14 @@ float text_width(const std::string& text, float px);
 //! \brief Height of a line at size px (the size itself).
 inline float text_height(float px) { return px; }
 
+//! \brief A one-line label that fits `max_width` pixels: `text` at size `px`, else at a smaller
+//! size down to `min_px`, else cut at a code point and ended with an ellipsis (U+2026) at min_px.
+struct FittedText {
+  std::string text;
+  float px = 0;
+};
+FittedText fit_text(const std::string& text, float px, float max_width, float min_px = 7.0f);
+
 //! \brief Blends `text` (label_font(), line top left at (x, y), size px) into an RGB image of
 //! width x height (3 bytes a pixel, row 0 at the top) in colour rgba (sRGB, opacity), each
 //! pixel by its glyph coverage; clipped to the image.

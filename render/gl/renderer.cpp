@@ -147,8 +147,9 @@ ColorScale Renderer::auto_field_scale(bool log) const {
   if (!cached) {
     ScaleOptions o;
     o.symmetric = surface_.field_signed;
-    o.log = log;  // the robust percentile: ScaleOptions' default, as in `curvature`
-    cached = make_color_scale(std::vector<double>(surface_.field.begin(), surface_.field.end()), o);
+    o.log = log;  // the robust percentile (ScaleOptions' default) by area, as in `curvature`
+    cached = make_color_scale(std::vector<double>(surface_.field.begin(), surface_.field.end()), o,
+                              vertex_areas(surface_));
   }
   return *cached;
 }
@@ -523,10 +524,13 @@ void Renderer::render(const Camera& camera, const RenderSettings& s) {
     overlay_->draw(color_bar_on_image(s.width, s.height, color_map(s), field_scale(s), s.field_label));
   }
   if (!s.caption.empty()) {
-    const float px = label_text_size(s.width, s.height), pad = std::round(0.4f * px);
-    overlay_->rect(0, 0, Overlay::text_width(s.caption, px) + 2.0f * pad, Overlay::text_height(px) + 2.0f * pad,
+    // Fitted to the view's width (left of a colour bar's margin): smaller, then cut with an ellipsis.
+    const float px0 = label_text_size(s.width, s.height), pad = std::round(0.4f * px0);
+    const float room = view_aspect(s) * float(s.height) - 2.0f * pad;
+    const FittedText cap = fit_text(s.caption, px0, std::max(room, 1.0f));
+    overlay_->rect(0, 0, Overlay::text_width(cap.text, cap.px) + 2.0f * pad, Overlay::text_height(cap.px) + 2.0f * pad,
                    glm::vec4(1, 1, 1, 0.7f));
-    overlay_->text(pad, pad, s.caption, px, glm::vec4(0.05f, 0.05f, 0.05f, 1));
+    overlay_->text(pad, pad, cap.text, cap.px, glm::vec4(0.05f, 0.05f, 0.05f, 1));
   }
   overlay_->flush(s.width, s.height);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);

@@ -4,6 +4,10 @@
 #include "render/core/color_bar.h"
 #include "render/core/color_scale.h"
 #include "render/core/colormap.h"
+#include "render/core/surface_mesh.h"
+#include "mesh/mesh_io.h"
+#include "subdiv/tessellate/tessellate.h"
+#include "test_paths.h"
 #include "subdiv/tessellate/curvature_field.h"
 
 #include <gtest/gtest.h>
@@ -81,6 +85,41 @@ TEST(ColorVocabulary, RobustAndSymmetricRangesAreThePercentiles) {
   EXPECT_DOUBLE_EQ(scale_to_unit(fixed, 0.0), 0.25);
   o.range = std::make_pair(2.0, 1.0);
   EXPECT_THROW(make_color_scale(v, o), std::invalid_argument);
+}
+
+// The robust range by area: a weight counts like that many copies of its value; and two
+// tessellations of Spot of different density (uniform grid 8, adaptive to 1e-3, as `render` and
+// `curvature` sample) give the same range by area where the plain vertex percentiles differ
+// (+-37.5 against +-30.5 before).
+TEST(ColorVocabulary, RobustRangeByAreaIgnoresSamplingDensity) {
+  ScaleOptions sym;
+  sym.symmetric = true;
+  EXPECT_EQ(make_color_scale({1, 2, 3, 4}, sym, {1, 1, 1, 1}).hi, 4);
+  EXPECT_EQ(make_color_scale({1, 2, 3, 4}, sym, {100, 1, 1, 1}).hi, 3);  // 99% of the weight is below 4
+  ScaleOptions plain;
+  plain.percentile = 10;
+  const ColorScale w = make_color_scale({5, 1, 2, 3}, plain, {1, 0, 0, 1});  // zero weights drop out
+  EXPECT_EQ(w.lo, 3);
+  EXPECT_EQ(w.hi, 5);
+
+  SUBDIV_REQUIRE_SHARED();
+  const Mesh mesh = read_mesh(test::shared_dir() + "/models/meshes/spot_control_mesh.obj");
+  const LimitEvaluator eval(mesh);
+  double by_area[2], by_vertex[2];
+  for (int k = 0; k < 2; ++k) {
+    TessellateOptions o;
+    o.mode = k == 0 ? TessMode::Uniform : TessMode::Adaptive;
+    o.grid = 8;
+    o.tolerance = 1e-3;
+    const Tessellation t = tessellate(mesh, eval, o);
+    const std::vector<double> h = curvature_values(t, CurvatureField::Mean);
+    by_area[k] = make_color_scale(h, sym, vertex_areas(t.polygons)).hi;
+    by_vertex[k] = make_color_scale(h, sym).hi;
+  }
+  std::printf("99th percentile of |H|: by area %.4g / %.4g, by vertex %.4g / %.4g\n", by_area[0], by_area[1],
+              by_vertex[0], by_vertex[1]);
+  EXPECT_NEAR(by_area[1] / by_area[0], 1.0, 0.05);
+  EXPECT_GT(std::abs(by_vertex[1] / by_vertex[0] - 1.0), 0.1);  // what the vertex count gave
 }
 
 TEST(ColorVocabulary, LogScalesMatchTheirClosedForms) {

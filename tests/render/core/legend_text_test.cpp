@@ -226,3 +226,25 @@ TEST(LegendText, OnImageBarStaysInItsMarginBand) {
 }
 
 }  // namespace
+
+// Captions fit any tile (the sheet at --tile 96 overlapped its neighbour's caption): the text
+// as it is when it fits, smaller down to the floor, then cut at a code point with an ellipsis.
+TEST(LegendText, CaptionsFitTheirWidth) {
+  const std::string cap = "limit surface, mean curvature H = (k\u2081 + k\u2082)/2";
+  const float px = 12;
+  const float full = text_width(cap, px);
+  EXPECT_EQ(fit_text(cap, px, full + 1).text, cap);
+  EXPECT_EQ(fit_text(cap, px, full + 1).px, px);
+  const FittedText smaller = fit_text(cap, px, 0.8f * full);
+  EXPECT_EQ(smaller.text, cap);
+  EXPECT_LT(smaller.px, px);
+  EXPECT_LE(text_width(smaller.text, smaller.px), 0.8f * full + 0.5f);
+  for (float room : {0.3f * full, 0.15f * full, 20.0f}) {
+    const FittedText cut = fit_text(cap, px, room);
+    EXPECT_LE(text_width(cut.text, cut.px), room + 0.5f) << room;
+    EXPECT_EQ(cut.px, 7.0f);
+    EXPECT_NE(cut.text.find("\u2026"), std::string::npos) << cut.text;
+    const std::vector<char32_t> cps = decode_utf8(cut.text);
+    EXPECT_EQ(std::count(cps.begin(), cps.end(), char32_t(0xFFFD)), 0) << "cut inside a code point";
+  }
+}
