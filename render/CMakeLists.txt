@@ -46,7 +46,7 @@ set(RENDER_PRT_HEADERS
 set(RENDER_PRT_PRIVATE_HEADERS prt/internal/cpu_features.h)
 set(RENDER_PRT_SOURCES
   prt/haar_cube.cpp prt/prt_directions.cpp prt/prt_settings.cpp prt/relight.cpp prt/sh_basis.cpp
-  prt/sparse_transfer.cpp prt/transfer.cpp prt/transfer_file.cpp prt/internal/cpu_features.cpp)
+  prt/sparse_transfer.cpp prt/sparse_transfer_io.cpp prt/transfer.cpp prt/transfer_file.cpp prt/internal/cpu_features.cpp)
 add_library(render_prt STATIC ${RENDER_PRT_SOURCES} ${RENDER_PRT_HEADERS} ${RENDER_PRT_PRIVATE_HEADERS})
 target_link_libraries(render_prt PUBLIC render_core)
 

@@ -303,9 +303,15 @@ void Viewer::update_color_scale() {
   if (key == scale_key) return;
   scale_key = key;
   if (!auto_range && settings.field_scale) return;  // the user's (or --range's) range stays
-  // The robust range of color_scale.h, centred at zero for a diverging map, whatever the field.
+  // The robust range of color_scale.h, centred at zero for a diverging map, whatever the field:
+  // the renderer's own (that of `render` and `curvature`) when the map suits the field's sign.
+  const bool diverging = color_map_diverging(map);
+  if (diverging == renderer->surface().field_signed) {
+    settings.field_scale = renderer->auto_field_scale(settings.field_log);
+    return;
+  }
   ScaleOptions o;
-  o.symmetric = color_map_diverging(map);
+  o.symmetric = diverging;
   o.log = settings.field_log;
   const std::vector<float>& f = renderer->surface().field;
   try {
