@@ -8,6 +8,7 @@
 // interrupted by SIGINT / SIGTERM. In every one of these cases OUT holds the best iterate
 // (written atomically); 1 is bad input or options (no file written).
 #include "apps/cli/commands.h"
+#include "apps/cli/progress_bar.h"
 #include "mesh/atomic_file.h"
 #include "mesh/mesh_io.h"
 #include "optimize/fairing.h"
@@ -224,16 +225,14 @@ int run_optimize(OptimizeArgs a) {
     std::filesystem::create_directories(a.frames, ec);
     if (ec) throw CliError("--frames " + a.frames + ": cannot create: " + ec.message());
   }
-  const bool tty = isatty(2);
   int frame = 0;
+  // The shared bar (a terminal only, not with -q): iterations of --max-iter (its ETA is an upper
+  // bound: the solver usually stops earlier), with the energy and gradient norm.
+  ProgressBar bar = ProgressBar::for_terminal("optimize", "iterations", a.quiet);
   o.on_iteration = [&](const IterationInfo& it) {
-    if (a.quiet) return;
-    std::fprintf(
-        stderr,
-        "%siter %4d  E %.10g  area %.6g  willmore %.6g  thinplate %.6g  fidelity %.3g  |g| %.2e  step %.2e  %.2f s%s",
-        tty ? "\r\033[K" : "", it.iteration, it.terms.total, it.terms.area, it.terms.willmore, it.terms.thinplate,
-        it.terms.fidelity, it.gradient_norm, it.step_norm, it.elapsed, tty ? "" : "\n");
-    std::fflush(stderr);
+    char text[128];
+    std::snprintf(text, sizeof text, "E %.8g, |g| %.2e", it.terms.total, it.gradient_norm);
+    bar.update(size_t(std::max(it.iteration, 0)), size_t(std::max(a.max_iter, 1)), text);
   };
   if (!a.frames.empty())
     o.on_iterate = [&](int iteration, const std::vector<Vec3>& X) {
@@ -259,7 +258,7 @@ int run_optimize(OptimizeArgs a) {
   } catch (const std::invalid_argument& e) {
     throw CliError(std::string(e.what()));
   }
-  if (tty && !a.quiet) std::fprintf(stderr, "\n");
+  bar.finish();
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ensure_parent_dir(a.output);
   write_mesh(R.mesh, a.output);
@@ -315,7 +314,7 @@ void add_common(CLI::App& sub, OptimizeArgs& a) {
   sub.add_option("--frames-every", a.frames_every, "keep every k-th iterate, 1..1000000 (default 1)")
       ->check(CLI::Range(1, 1000000));
   sub.add_flag("--allow-unconverged", a.allow_unconverged, "exit 0 also when --max-iter is reached");
-  sub.add_flag("-q,--quiet", a.quiet, "no progress lines");
+  sub.add_flag("-q,--quiet", a.quiet, "no progress bar");
 }
 
 }  // namespace
