@@ -61,3 +61,31 @@ TEST(WireFade, DenseLevelsStayReadableCoarseWireStays) {
 }
 
 }  // namespace
+
+namespace {
+
+// All panels share one background: a curvature frame (tone-mapped linearly) shows the same
+// background pixels as a lit one (filmic); the sheet's curvature panel was lighter before.
+TEST(WireFade, CurvatureAndLitFramesShareTheBackground) {
+  SUBDIV_REQUIRE_GL();
+  const Mesh box_mesh = build_mesh(box(Vec3(-0.5, -0.5, -0.5), Vec3(0.5, 0.5, 0.5)), "box");
+  SceneOptions so{2};
+  so.curvature = true;
+  const SceneGeometry g = build_scene(box_mesh, so);
+  Renderer r;
+  r.set_surface(g.surface);
+  RenderSettings s;
+  s.width = s.height = 64;
+  s.show_ground = false;
+  const Camera c = Camera::framed(r.bounds(), 35, 20, 1);
+  r.render(c, s);
+  const Image lit = r.read_image();
+  s.shading = Shading::Curvature;
+  s.tone_map.curve = ToneMapCurve::Linear;
+  s.field_label = g.field_label;
+  r.render(c, s);
+  const Image curv = r.read_image();
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(int(lit.rgba[k]), int(curv.rgba[k]), 2) << "channel " << k;  // top left
+}
+
+}  // namespace
