@@ -348,7 +348,8 @@ void Viewer::update_derived() {
   const std::vector<float> key = {float(geometry_version), float(s.lo), float(s.hi), float(s.log), float(s.lin)};
   if (key == histogram_key) return;
   histogram_key = key;
-  histogram = field_histogram(renderer->surface().field, s, kHistogramBins);
+  // By area, as the robust range is taken (color_scale.h).
+  histogram = field_histogram(renderer->surface().field, s, kHistogramBins, vertex_areas(renderer->surface()));
 }
 
 std::string Viewer::next_screenshot_name() {

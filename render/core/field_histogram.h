@@ -15,7 +15,8 @@ namespace subdiv::render {
 
 //! \brief Counts of a field's values along a colour scale.
 struct FieldHistogram {
-  std::vector<float> counts;  //!< per bin, bin i = scale positions [i / n, (i + 1) / n)
+  std::vector<float> counts;  //!< per bin, bin i = scale positions [i / n, (i + 1) / n): values, or
+                              //!< their weights (surface area) when given
   size_t below = 0;           //!< values below the range's low end (also -inf)
   size_t above = 0;           //!< values above its high end (also +inf)
   size_t undefined = 0;       //!< NaN values
@@ -23,7 +24,10 @@ struct FieldHistogram {
   float max_count = 0;        //!< the largest bin
 };
 
-//! \brief The histogram of `values` along `scale` in `bins` bins (at least 1).
-FieldHistogram field_histogram(const std::vector<float>& values, const ColorScale& scale, int bins);
+//! \brief The histogram of `values` along `scale` in `bins` bins (at least 1). With `weights` (one a
+//! value: vertex_areas, surface_mesh.h) a bin holds the area of its values, the distribution the
+//! robust range is taken from; below/above/undefined still count values.
+FieldHistogram field_histogram(const std::vector<float>& values, const ColorScale& scale, int bins,
+                               const std::vector<double>& weights = {});
 
 }  // namespace subdiv::render

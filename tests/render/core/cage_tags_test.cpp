@@ -70,4 +70,10 @@ TEST(FieldHistogram, BinsFollowTheScaleAndCountOutliersApart) {
   EXPECT_EQ(l.counts[3], 1.0f);
   EXPECT_EQ(l.below, 1u);  // 0 lies below a log range
   EXPECT_EQ(field_histogram({}, lin, 0).counts.size(), 1u);
+  // By area: a bin holds its values' weights; outliers still count values.
+  const FieldHistogram w = field_histogram({-0.9f, -0.8f, 0.5f, 2.0f}, lin, 2, {1.0, 3.0, 0.5, 7.0});
+  EXPECT_EQ(w.counts[0], 4.0f);
+  EXPECT_EQ(w.counts[1], 0.5f);
+  EXPECT_EQ(w.above, 1u);
+  EXPECT_EQ(w.max_count, 4.0f);
 }
