@@ -23,6 +23,7 @@ for e in lebombo_1k venice_sunset_1k studio_small_03_1k; do
 done
 "$bin" render "$SPOT" -o "$img/mirror_venice.png" --size 320x320 --level 3 --shading mirror \
   --env "$S/envmaps/venice_sunset_1k.hdr" $q
-# The main job's sheet (README): scripts/demo.sh writes it to out/.
+# The main job's sheets (README): scripts/demo.sh writes them to out/ (the smoothing one is copied
+# from out/genus2-smooth-sheet.png after a demo run).
 "$bin" sheet "$root/models/creased_cube.obj" -o "$img/main_job_creased_cube_sheet.png" $q
 echo "wrote the gallery images in $img"

@@ -99,9 +99,11 @@ UpAxis auto_up(const Shape& s, std::string& reason) {
   if (n_resting == 1) return reason = std::string("resting on ") + "xyz"[resting] + " = 0", signed_axis(resting, 1);
   UpAxis best_down = UpAxis::NegY;
   double best = -1;
-  for (int i = 1; i <= 6; ++i) {
-    const double a = base_area(s, UpAxis(i));
-    if (a > best + 1e-12) best = a, best_down = UpAxis(i);
+  // Downward candidates -x, +x, -y, +y, -z, +z: a tie between opposite sides (a symmetric slab)
+  // keeps the negative one, so such a model stands up along +axis; 1% counts as a tie.
+  for (const UpAxis down : {UpAxis::NegX, UpAxis::PosX, UpAxis::NegY, UpAxis::PosY, UpAxis::NegZ, UpAxis::PosZ}) {
+    const double a = base_area(s, down);
+    if (a > 1.01 * best + 1e-12) best = a, best_down = down;
   }
   if (best >= kBaseArea && best > 2.0 * base_area(s, UpAxis::NegY))
     return reason = "flat base", signed_axis(axis_of(best_down), -sign_of(best_down));
@@ -129,8 +131,11 @@ UpAxis auto_front(const Shape& s, UpAxis up, std::string& reason) {
     }
     if (w[0] > 0 && w[1] > 0) {
       const double d = h[1] / w[1] - h[0] / w[0];
-      reason += ", front: the higher end of the long axis";
-      if (std::abs(d) >= kHeightTie * ext[u]) return signed_axis(l, d > 0 ? 1 : -1);
+      if (std::abs(d) >= kHeightTie * ext[u]) {
+        reason += ", front: the higher end of the long axis";
+        return signed_axis(l, d > 0 ? 1 : -1);
+      }
+      reason += ", front: the + end of the long axis (both ends equally high)";
       return signed_axis(l, 1);
     }
   }

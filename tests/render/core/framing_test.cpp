@@ -70,6 +70,9 @@ TEST(Framing, OurModels) {
   const ModelFrame grid = model_frame(read_mesh(test::model("plane_grid.obj")));
   EXPECT_EQ(grid.up, UpAxis::PosZ) << grid.describe();
   EXPECT_NE(grid.reason.find("flat model"), std::string::npos);
+  // A slab symmetric in z (flat faces top and bottom, equal area): up +z, not -z.
+  const ModelFrame slab = model_frame(read_mesh(test::model("genus2.obj")));
+  EXPECT_EQ(slab.up, UpAxis::PosZ) << slab.describe();
 }
 
 TEST(Framing, SpotStandsOnItsHoovesAndFacesTheCamera) {
