@@ -48,20 +48,37 @@ int repeated_vertex(const Polygons& p, size_t f) {
 // two faces or twice in the same direction.
 template <class OnEdge>
 std::vector<int> glue_sides(const Polygons& p, const Corners& c, OnEdge on_edge) {
-  const size_t n = p.face_vertices.size();
-  std::vector<std::pair<std::uint64_t, int>> sides(n);
-  for (size_t k = 0; k < n; ++k) {
-    std::uint64_t a = static_cast<std::uint32_t>(p.face_vertices[k]),
-                  b = static_cast<std::uint32_t>(p.face_vertices[c.next[k]]);
-    sides[k] = {std::min(a, b) << 32 | std::max(a, b), static_cast<int>(k)};
+  // Sides in the order of (smaller vertex, larger vertex, corner): a counting sort by the smaller
+  // vertex, then a stable sort of each (short) bucket by the larger one; the same order a sort of
+  // 64-bit keys gave, in linear time (that sort was a quarter of reading a 190k-face PLY).
+  const size_t n = p.face_vertices.size(), nv = p.points.size();
+  auto ends = [&](size_t k) {
+    const std::uint32_t a = static_cast<std::uint32_t>(p.face_vertices[k]);
+    const std::uint32_t b = static_cast<std::uint32_t>(p.face_vertices[c.next[k]]);
+    return std::pair<std::uint32_t, std::uint32_t>(std::min(a, b), std::max(a, b));
+  };
+  std::vector<std::uint32_t> offset(nv + 1, 0);
+  for (size_t k = 0; k < n; ++k) ++offset[ends(k).first + 1];
+  for (size_t v = 0; v < nv; ++v) offset[v + 1] += offset[v];
+  std::vector<std::pair<std::uint32_t, int>> sides(n);  // (larger vertex, corner)
+  {
+    std::vector<std::uint32_t> fill(offset.begin(), offset.end() - 1);
+    for (size_t k = 0; k < n; ++k) {
+      const auto [lo, hi] = ends(k);
+      sides[fill[lo]++] = {hi, static_cast<int>(k)};
+    }
   }
-  std::sort(sides.begin(), sides.end());
+  for (size_t v = 0; v < nv; ++v)
+    std::stable_sort(sides.begin() + offset[v], sides.begin() + offset[v + 1],
+                     [](const auto& x, const auto& y) { return x.first < y.first; });
   std::vector<int> partner(n, -1);
   std::vector<int> group, fwd, bwd;
   for (size_t i = 0; i < n;) {
     size_t j = i;
     group.clear();
-    while (j < n && sides[j].first == sides[i].first) group.push_back(sides[j++].second);
+    const std::uint32_t lo = ends(static_cast<size_t>(sides[i].second)).first;
+    while (j < n && sides[j].first == sides[i].first && ends(static_cast<size_t>(sides[j].second)).first == lo)
+      group.push_back(sides[j++].second);
     fwd.clear(), bwd.clear();
     for (int k : group) (p.face_vertices[k] < p.face_vertices[c.next[k]] ? fwd : bwd).push_back(k);
     const size_t pairs = std::min(fwd.size(), bwd.size());
