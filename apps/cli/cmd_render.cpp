@@ -272,7 +272,7 @@ SUBDIV_REGISTER_COMMAND(render, "render", "Render a mesh to PNG headlessly (Open
   sub.add_option("--samples", args->samples, "MSAA samples, 1..32 (default 4)")->check(CLI::Range(1, 32));
   sub.add_option("--turntable", args->turntable, "Write N frames around the model (and an MP4 with ffmpeg), 1..3600")
       ->check(CLI::Range(1, 3600));
-  sub.add_flag("-q,--quiet", args->prt.quiet, "No progress line, colour range or 'wrote' line");
+  sub.add_flag("-q,--quiet", args->prt.quiet, "No progress bar, framing, exposure, colour range or 'wrote' line");
   add_prt_options(sub, args->prt, true);
   return [args]() { return run_render(*args); };
 });

@@ -169,7 +169,7 @@ SUBDIV_REGISTER_COMMAND(
                      "Colour range MIN,MAX of the curvature panels (default: the robust range of each; with "
                      "--after, the input's)");
       sub.add_flag("--log", args->log, "Curvature panels on a log scale (symmetric log for signed fields)");
-      sub.add_flag("-q,--quiet", args->quiet, "No 'wrote' line");
+      sub.add_flag("-q,--quiet", args->quiet, "No progress bar, framing or 'wrote' line");
       sub.add_option("--after", args->after, "The same cage faired (subdiv optimize/smooth): adds a before/after row");
       return [args]() { return run_sheet(*args); };
     });
