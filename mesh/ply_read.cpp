@@ -191,8 +191,7 @@ class BodyReader {
     }
     unsigned char b[8];
     const int n = type_size(t);
-    if (!in_.read(reinterpret_cast<char*>(b), n))
-      where_fail("the file ends inside " + element_->name + " " + std::to_string(index_));
+    if (!read_bytes(b, n)) where_fail("the file ends inside " + element_->name + " " + std::to_string(index_));
     if (swap_) std::reverse(b, b + n);
     switch (t) {
       case Type::Int8: return static_cast<std::int8_t>(b[0]);
@@ -213,8 +212,31 @@ class BodyReader {
   }
   int line() const { return format_ == Format::Ascii ? lines_.line() : 0; }
   bool ascii_has_more() { return format_ == Format::Ascii && next_nonempty(); }
+  // Binary: bytes left after the last element (buffered or still in the stream).
+  bool binary_has_more() {
+    return format_ != Format::Ascii && (pos_ < len_ || in_.peek() != std::char_traits<char>::eof());
+  }
 
  private:
+  // Binary bodies are read in 64 KiB blocks: value by value through std::istream::read was about
+  // 15% of reading a binary PLY (docs/BENCHMARKS.md, Reading PLY).
+  bool read_bytes(unsigned char* out, int n) {
+    if (len_ - pos_ < size_t(n)) {
+      if (len_ > pos_) std::memmove(buf_.data(), buf_.data() + pos_, len_ - pos_);
+      len_ -= pos_, pos_ = 0;
+      if (buf_.size() < kBlock) buf_.resize(kBlock);
+      in_.read(buf_.data() + len_, std::streamsize(kBlock - len_));
+      len_ += size_t(in_.gcount());
+      if (len_ < size_t(n)) return false;
+    }
+    std::memcpy(out, buf_.data() + pos_, size_t(n));
+    pos_ += size_t(n);
+    return true;
+  }
+  static constexpr size_t kBlock = 1 << 16;
+  std::vector<char> buf_;
+  size_t pos_ = 0, len_ = 0;
+
   template <class T>
   static double load(const unsigned char* b) {
     T v;
@@ -339,8 +361,7 @@ Polygons read_ply_polygons(std::istream& in, const std::string& name, const Read
     }
   }
   if (body.ascii_has_more()) fail(name, body.line(), "data after the last element declared in the header");
-  if (h.format != Format::Ascii && in.peek() != std::char_traits<char>::eof())
-    fail(name, 0, "bytes after the last element declared in the header");
+  if (body.binary_has_more()) fail(name, 0, "bytes after the last element declared in the header");
   return p;
 }
 
