@@ -250,29 +250,39 @@ double face_corner_angle(const Topology& t, const PatchSurface& s, int f, int i,
   // Not geometric: at corners where creases meet, a sector whose leading eigenvalue is not
   // simple (a Jordan block) makes the edge directions converge like 1/m in the depth
   // m = log2(1/tau) (catmark_inf_crease1, vertex 26: the angle still moves by 4e-5 a halving at
-  // tau = 2^-50). There the angles at m = 8, 10, ..., 50 are fitted by a + sum_{j=1..3} c_j / m^j
-  // over m = 30..50 and over m = 20..40; the first is returned, their difference the error.
+  // tau = 2^-50). There the angles at m = 8, 10, ..., 50 are fitted by a + sum_{j=1..3} c_j / (m + m0)^j
+  // over m = 30..50 and over m = 20..40; the first is returned, their difference the error
+  // (unless the deep Aitken below agrees better).
   double b[22], m[22];
   for (int k = 0; k < 22; ++k) {
     m[k] = 8.0 + 2.0 * k;
     const double tau = std::ldexp(1.0, -8 - 2 * k);
     b[k] = angle_between(corner_tangent(s, patch, c, 1, tau, evals), corner_tangent(s, patch, c, 3, tau, evals));
   }
-  auto fit = [&](int lo, int hi) {
+  // The series is in 1/(m + m0) for an offset m0 the sector sets (the depth the patch's own level
+  // adds); m0 in 0, 0.5, ..., 6 is chosen where the two windows agree best (catmark_inf_crease1
+  // face 14: 1.5e-5 apart at m0 = 0, 2.6e-7 at m0 = 3).
+  auto fit = [&](int lo, int hi, double m0) {
     Eigen::MatrixXd X(hi - lo + 1, 4);
     Eigen::VectorXd y(hi - lo + 1);
     for (int k = lo; k <= hi; ++k) {
-      for (int j = 0; j < 4; ++j) X(k - lo, j) = std::pow(m[k], -j);
+      for (int j = 0; j < 4; ++j) X(k - lo, j) = std::pow(m[k] + m0, -j);
       y(k - lo) = b[k];
     }
     return X.colPivHouseholderQr().solve(y)(0);
   };
-  const double late = fit(11, 21), early = fit(6, 16), late_error = std::abs(late - early);
-  if (std::isfinite(late) && late_error < error) {
-    error = late_error;
-    return late;
+  double late = NAN, late_error = INFINITY;
+  for (int step = 0; step <= 12; ++step) {
+    const double m0 = 0.5 * step, l = fit(11, 21, m0), e = std::abs(l - fit(6, 16, m0));
+    if (std::isfinite(l) && e < late_error) late = l, late_error = e;
   }
-  return second;
+  // Geometric but slow (ratio about 0.86 a halving, e.g. faces 12 and 16 there): Aitken on the
+  // deepest samples (m = 46, 48, 50), its error the difference with m = 40, 42, 44.
+  const double deep = aitken(b[19], b[20], b[21]), deep_error = std::abs(deep - aitken(b[16], b[17], b[18]));
+  double best = second;
+  if (std::isfinite(deep) && deep_error < error) best = deep, error = deep_error;
+  if (std::isfinite(late) && late_error < error) best = late, error = late_error;
+  return best;
 }
 
 // The wedges (pieces' corners) at the measured vertices: interior angle the sum of the face

@@ -193,15 +193,15 @@ TEST(GaussBonnetTermsLong, UnresolvedSharpShapesSayWhy) {
 
 // The corners between three creases of catmark_inf_crease1 (vertex 26: a Jordan block of the
 // sector matrix): the face angles converge like 1/m in the depth m and int K dA's rings like a
-// sum of two geometric sequences. With the 1/m fit of the angles and the Shanks tail of the rings
-// the residual is 1.5e-4 (it was 1.2e-3 with Aitken and the geometric tail alone), and int K dA
-// meets 1e-6; still not the tolerance, and said so.
+// sum of two geometric sequences. With the 1/(m + m0) fit or the deep Aitken of the angles and
+// the Shanks tail of the rings the residual is 3.6e-6 (it was 1.2e-3 with Aitken at 2^-20..2^-25
+// and the geometric tail alone), and int K dA meets 1e-6; still not the tolerance, and said so.
 TEST(GaussBonnetTerms, ThreeCreaseCornerCloses) {
   SUBDIV_REQUIRE_SHARED();
   SUBDIV_SKIP_UNDER_SANITIZERS("a 3 s integration; GaussBonnetTerms' other tests run the same code instrumented");
   const LimitIntegrals r = shape(subdiv::test::shared_dir() + "/models/opensubdiv/catmark_inf_crease1.obj");
   print_terms("catmark_inf_crease1", r);
-  EXPECT_LT(r.gauss_bonnet_residual, 3e-4);
+  EXPECT_LT(r.gauss_bonnet_residual, 2e-5);
   EXPECT_LT(r.integrals.error[static_cast<int>(Integrand::K)], 1e-6);
-  EXPECT_FALSE(r.gauss_bonnet.converged);  // the angles at vertex 26: error estimates 1e-4
+  EXPECT_FALSE(r.gauss_bonnet.converged);  // the angles at vertex 26: error estimates 1e-6
 }
