@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <stdexcept>
 
@@ -27,101 +28,41 @@ std::string curvature_field_names() {
   return out;
 }
 
-std::string curvature_field_name(CurvatureField k) {
-  switch (k) {
-    case CurvatureField::Mean:
-      return "mean";
-    case CurvatureField::Gauss:
-      return "gauss";
-    case CurvatureField::K1:
-      return "k1";
-    case CurvatureField::K2:
-      return "k2";
-    case CurvatureField::MaxAbs:
-      return "maxabs";
-    case CurvatureField::Willmore:
-      return "willmore";
-    case CurvatureField::Conformal:
-      return "conformal";
-  }
-  return "?";
-}
+namespace {
 
-std::string curvature_field_label(CurvatureField k) {
-  switch (k) {
-    case CurvatureField::Mean:
-      return "mean curvature H";
-    case CurvatureField::Gauss:
-      return "Gaussian curvature K";
-    case CurvatureField::K1:
-      return "principal curvature k1";
-    case CurvatureField::K2:
-      return "principal curvature k2";
-    case CurvatureField::MaxAbs:
-      return "max |k|";
-    case CurvatureField::Willmore:
-      return "Willmore density H^2";
-    case CurvatureField::Conformal:
-      return "conformal Willmore H^2-K = (k1-k2)^2/4";
-  }
-  return "?";
-}
+// The vocabulary, one row a field in enum order: its name, its label, the words its title puts
+// before the definition, the definition (no-break spaces U+00A0 keep it on one line when a
+// legend wraps its title), whether the unit is squared, whether it takes both signs.
+struct FieldWords {
+  const char *name, *label, *title_words, *definition;
+  bool squared, both_signs;
+};
+constexpr FieldWords kFieldWords[] = {
+    {"mean", "mean curvature H", "mean curvature", "H\u00a0=\u00a0(k₁\u00a0+\u00a0k₂)/2", false, true},
+    {"gauss", "Gaussian curvature K", "Gaussian curvature", "K\u00a0=\u00a0k₁k₂", true, true},
+    {"k1", "principal curvature k1", "principal curvature", "k₁\u00a0≥\u00a0k₂", false, true},
+    {"k2", "principal curvature k2", "principal curvature", "k₂\u00a0≤\u00a0k₁", false, true},
+    {"maxabs", "max |k|", "max |k| =", "max(|k₁|,\u00a0|k₂|)", false, false},
+    {"willmore", "Willmore density H^2", "Willmore density", "H²\u00a0=\u00a0(k₁\u00a0+\u00a0k₂)²/4", true, false},
+    {"conformal", "conformal Willmore H^2-K = (k1-k2)^2/4", "conformal Willmore density",
+     "H²\u00a0−\u00a0K\u00a0=\u00a0(k₁\u00a0−\u00a0k₂)²/4", true, false},
+};
+static_assert(std::size(kFieldWords) == std::size(kCurvatureFields) &&
+                  static_cast<size_t>(CurvatureField::Conformal) + 1 == std::size(kFieldWords),
+              "one row a field, in enum order");
 
-// No-break spaces (U+00A0) keep a definition on one line when a legend wraps its title.
-std::string curvature_field_definition(CurvatureField k) {
-  switch (k) {
-    case CurvatureField::Mean:
-      return "H\u00a0=\u00a0(k₁\u00a0+\u00a0k₂)/2";
-    case CurvatureField::Gauss:
-      return "K\u00a0=\u00a0k₁k₂";
-    case CurvatureField::K1:
-      return "k₁\u00a0≥\u00a0k₂";
-    case CurvatureField::K2:
-      return "k₂\u00a0≤\u00a0k₁";
-    case CurvatureField::MaxAbs:
-      return "max(|k₁|,\u00a0|k₂|)";
-    case CurvatureField::Willmore:
-      return "H²\u00a0=\u00a0(k₁\u00a0+\u00a0k₂)²/4";
-    case CurvatureField::Conformal:
-      return "H²\u00a0−\u00a0K\u00a0=\u00a0(k₁\u00a0−\u00a0k₂)²/4";
-  }
-  return "?";
-}
+const FieldWords& words(CurvatureField k) { return kFieldWords[static_cast<size_t>(k)]; }
 
-std::string curvature_field_unit(CurvatureField k) {
-  const bool squared = k == CurvatureField::Gauss || k == CurvatureField::Willmore || k == CurvatureField::Conformal;
-  return squared ? "1/length²" : "1/length";
-}
+}  // namespace
 
+std::string curvature_field_name(CurvatureField k) { return words(k).name; }
+std::string curvature_field_label(CurvatureField k) { return words(k).label; }
+std::string curvature_field_definition(CurvatureField k) { return words(k).definition; }
+std::string curvature_field_unit(CurvatureField k) { return words(k).squared ? "1/length²" : "1/length"; }
 std::string curvature_field_title(CurvatureField k) {
-  std::string name;
-  switch (k) {  // the label without the symbol the definition starts with
-    case CurvatureField::Mean:
-      name = "mean curvature";
-      break;
-    case CurvatureField::Gauss:
-      name = "Gaussian curvature";
-      break;
-    case CurvatureField::K1:
-    case CurvatureField::K2:
-      name = "principal curvature";
-      break;
-    case CurvatureField::MaxAbs:
-      name = "max |k| =";
-      break;
-    case CurvatureField::Willmore:
-      name = "Willmore density";
-      break;
-    case CurvatureField::Conformal:
-      name = "conformal Willmore density";
-      break;
-  }
-  return name + " " + curvature_field_definition(k) + " [" + curvature_field_unit(k) + "]";
+  return std::string(words(k).title_words) + " " + words(k).definition + " [" + curvature_field_unit(k) + "]";
 }
-
-bool curvature_field_signed(CurvatureField k) {
-  return k != CurvatureField::MaxAbs && k != CurvatureField::Willmore && k != CurvatureField::Conformal;
-}
+bool curvature_field_signed(CurvatureField k) { return words(k).both_signs; }
 
 std::vector<double> curvature_values(const Tessellation& t, CurvatureField k) {
   if (t.H.size() != t.n_vertices()) throw std::invalid_argument("tessellation has no curvature fields");
