@@ -80,4 +80,18 @@ struct Polygons {
 // Flatten a Mesh (with its tags) into Polygons; hole faces are kept and listed in `holes`.
 Polygons to_polygons(const Mesh& mesh);
 
+//! \brief Newell's vector of the polygon with n corners at(0) .. at(n - 1) (each indexable by
+//! 0..2): twice its vector area, i.e. the normal times twice the area (exact for planar polygons,
+//! a robust average of a non-planar one); zero for a degenerate polygon.
+template <class At>
+Vec3 newell_vector(int n, At at) {
+  Vec3 v(0, 0, 0);
+  for (int i = 0; i < n; ++i) {
+    const auto& a = at(i);
+    const auto& b = at((i + 1) % n);
+    v += Vec3((a[1] - b[1]) * (a[2] + b[2]), (a[2] - b[2]) * (a[0] + b[0]), (a[0] - b[0]) * (a[1] + b[1]));
+  }
+  return v;
+}
+
 }  // namespace subdiv

@@ -36,15 +36,9 @@ struct FlagCounts {
 
 // Unit Newell normal of base face F (0, 0, 1 when the polygon has no area).
 inline Vec3 face_fallback_normal(const Mesh& mesh, int f) {
-  Vec3 n(0, 0, 0);
-  const auto fh = mesh.poly.face_handle(f);
   std::vector<Vec3> p;
-  for (auto v : mesh.poly.fv_range(fh)) p.push_back(mesh.poly.point(v));
-  for (size_t i = 0; i < p.size(); ++i) {
-    const Vec3& a = p[i];
-    const Vec3& b = p[(i + 1) % p.size()];
-    n += Vec3((a[1] - b[1]) * (a[2] + b[2]), (a[2] - b[2]) * (a[0] + b[0]), (a[0] - b[0]) * (a[1] + b[1]));
-  }
+  for (auto v : mesh.poly.fv_range(mesh.poly.face_handle(f))) p.push_back(mesh.poly.point(v));
+  const Vec3 n = newell_vector(int(p.size()), [&](int i) -> const Vec3& { return p[size_t(i)]; });
   const double len = n.norm();
   return len > 0 && std::isfinite(len) ? n / len : Vec3(0, 0, 1);
 }

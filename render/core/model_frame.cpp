@@ -58,12 +58,12 @@ Shape analyse(const Mesh& mesh) {
       const Vec3& p = mesh.poly.point(v);
       pts.emplace_back(p[0], p[1], p[2]);
     }
-    for (size_t i = 0; i < pts.size(); ++i) {
-      const glm::dvec3 &a = pts[i], &b = pts[(i + 1) % pts.size()];
-      fs.normal += glm::dvec3((a.y - b.y) * (a.z + b.z), (a.z - b.z) * (a.x + b.x), (a.x - b.x) * (a.y + b.y));
+    for (const glm::dvec3& a : pts) {
       fs.centroid += a;
       for (int k = 0; k < 3; ++k) fs.lo[k] = std::min(fs.lo[k], a[k]), fs.hi[k] = std::max(fs.hi[k], a[k]);
     }
+    const Vec3 twice_area = newell_vector(int(pts.size()), [&](int i) -> const glm::dvec3& { return pts[size_t(i)]; });
+    fs.normal = glm::dvec3(twice_area[0], twice_area[1], twice_area[2]);
     const double len = glm::length(fs.normal);
     if (pts.size() < 3 || !(len > 0)) continue;
     fs.area = 0.5 * len;

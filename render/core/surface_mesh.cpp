@@ -134,15 +134,9 @@ std::vector<double> vertex_areas(const Polygons& p) {
     if (hole[f]) continue;
     const int* v = &p.face_vertices[p.face_offsets[f]];
     const int n = p.face_size(f);
-    Vec3 normal(0, 0, 0);  // Newell: twice the vector area
-    for (int i = 0; i < n; ++i) {
-      const auto& q0 = p.points[size_t(v[i])];
-      const auto& q1 = p.points[size_t(v[(i + 1) % n])];
-      normal[0] += (q0[1] - q1[1]) * (q0[2] + q1[2]);
-      normal[1] += (q0[2] - q1[2]) * (q0[0] + q1[0]);
-      normal[2] += (q0[0] - q1[0]) * (q0[1] + q1[1]);
-    }
-    const double share = 0.5 * normal.norm() / n;
+    const Vec3 twice_area = newell_vector(
+        n, [&](int i) -> const auto& { return p.points[size_t(v[i])]; });
+    const double share = 0.5 * twice_area.norm() / n;
     for (int i = 0; i < n; ++i) a[size_t(v[i])] += share;
   }
   return a;
