@@ -12,6 +12,7 @@
 #include "render/core/scene_geometry.h"
 #include "render/gl/shading_choice.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -166,12 +167,15 @@ int run_render(const RenderArgs& a) {
   s.field_label = scene.field_label;
   // Fitted to the part of the frame the view fills (left of a curvature colour bar's margin).
   Camera camera = Camera::framed(renderer.bounds(), cam[0], cam[1], cam[2], view_aspect(s));
-  {  // fit what is drawn (the cage encloses the surface when shown), one size for a turntable
-    std::vector<glm::vec3> drawn = scene.surface.positions;
-    if (a.cage) drawn.insert(drawn.end(), scene.cage.positions.begin(), scene.cage.positions.end());
+  {  // Fit what is drawn. With the cage shown, its points alone: every Catmull-Clark rule is a
+    // convex combination, so the surface lies in the cage's convex hull, and the fit (a convex
+    // function of the point) is largest at the hull's vertices. A turntable keeps one size: the
+    // farthest fit over its frames, sampled at 72 azimuths at most (5 degrees apart; between them
+    // the fit changes by well under its 10% margin).
     std::vector<float> azimuths;
-    for (int i = 0; i < a.turntable; ++i) azimuths.push_back(cam[0] + 360.0f * float(i) / float(a.turntable));
-    camera.fit_points(drawn, azimuths);
+    const int samples = std::min(a.turntable, 72);
+    for (int i = 0; i < samples; ++i) azimuths.push_back(cam[0] + 360.0f * float(i) / float(samples));
+    camera.fit_points(a.cage ? scene.cage.positions : scene.surface.positions, azimuths);
   }
 
   ensure_parent_dir(a.output);
