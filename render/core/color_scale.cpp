@@ -38,24 +38,36 @@ std::pair<double, double> parse_color_range(const std::string& text) {
 
 namespace {
 
-// The p-th percentile of the finite values, each counted with its weight (all 1 when `weights`
-// is empty): the smallest value whose cumulative weight reaches p% of the total.
-double percentile_of(const std::vector<double>& values, const std::vector<double>& weights, double p) {
-  if (weights.empty()) return field_percentile(values, p);
-  std::vector<std::pair<double, double>> vw;
-  vw.reserve(values.size());
-  double total = 0;
-  for (size_t i = 0; i < values.size() && i < weights.size(); ++i)
-    if (std::isfinite(values[i]) && std::isfinite(weights[i]) && weights[i] > 0)
-      vw.push_back({values[i], weights[i]}), total += weights[i];
-  if (vw.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::sort(vw.begin(), vw.end());
-  const double target = std::clamp(p, 0.0, 100.0) / 100.0 * total;
-  double sum = 0;
-  for (const auto& [v, w] : vw)
-    if ((sum += w) >= target) return v;
-  return vw.back().first;
-}
+// The percentiles of the finite values, each counted with its weight (all 1 when `weights` is
+// empty: then field_percentile's, as before): the p-th is the smallest value whose cumulative
+// weight reaches p% of the total. The weighted values are sorted once for every query.
+class Percentiles {
+ public:
+  Percentiles(const std::vector<double>& values, const std::vector<double>& weights)
+      : values_(values), weighted_(!weights.empty()) {
+    if (!weighted_) return;
+    sorted_.reserve(values.size());
+    for (size_t i = 0; i < values.size() && i < weights.size(); ++i)
+      if (std::isfinite(values[i]) && std::isfinite(weights[i]) && weights[i] > 0)
+        sorted_.push_back({values[i], weights[i]}), total_ += weights[i];
+    std::sort(sorted_.begin(), sorted_.end());
+  }
+  double at(double p) const {
+    if (!weighted_) return field_percentile(values_, p);
+    if (sorted_.empty()) return std::numeric_limits<double>::quiet_NaN();
+    const double target = std::clamp(p, 0.0, 100.0) / 100.0 * total_;
+    double sum = 0;
+    for (const auto& [v, w] : sorted_)
+      if ((sum += w) >= target) return v;
+    return sorted_.back().first;
+  }
+
+ private:
+  const std::vector<double>& values_;
+  bool weighted_;
+  std::vector<std::pair<double, double>> sorted_;  // (value, weight) by value
+  double total_ = 0;
+};
 
 }  // namespace
 
@@ -69,12 +81,13 @@ ColorScale make_color_scale(const std::vector<double>& values, const ScaleOption
   } else if (o.symmetric) {
     std::vector<double> mag(values.size());
     std::transform(values.begin(), values.end(), mag.begin(), [](double x) { return std::abs(x); });
-    const double m = percentile_of(mag, weights, 100 - o.percentile);  // NaN when nothing is finite
+    const double m = Percentiles(mag, weights).at(100 - o.percentile);  // NaN when nothing is finite
     s.hi = m > 0 ? m : 1;
     s.lo = -s.hi;
   } else {
-    s.lo = percentile_of(values, weights, o.percentile);
-    s.hi = percentile_of(values, weights, 100 - o.percentile);
+    const Percentiles pct(values, weights);
+    s.lo = pct.at(o.percentile);
+    s.hi = pct.at(100 - o.percentile);
     if (std::isnan(s.lo)) s.lo = 0, s.hi = 1;
     if (o.log && !(s.lo > 0)) {  // smallest positive value at or above the percentile
       double low = 0;
