@@ -28,6 +28,7 @@ set(SUBDIV_PRIVATE_HEADERS
   eval/internal/stam_eigen.h
   eval/internal/stam_patch.h
   tessellate/internal/tess_internal.h
+  integrals/internal/series_tail.h
 )
 set(SUBDIV_SOURCES
   refine/topology.cpp refine/refine_level.cpp refine/refine.cpp refine/limit_mask.cpp
@@ -38,7 +39,7 @@ set(SUBDIV_SOURCES
   eval/internal/stam_patch.cpp
   tessellate/tessellate.cpp tessellate/tess_uniform.cpp tessellate/tess_adaptive.cpp
   tessellate/tess_strips.cpp tessellate/tess_common.cpp tessellate/curvature_field.cpp
-  integrals/integrate.cpp integrals/gauss_bonnet.cpp
+  integrals/integrate.cpp integrals/gauss_bonnet.cpp integrals/internal/series_tail.cpp
 )
 add_library(subdiv STATIC ${SUBDIV_SOURCES} ${SUBDIV_PUBLIC_HEADERS} ${SUBDIV_PRIVATE_HEADERS})
 target_include_directories(subdiv PUBLIC ${CMAKE_SOURCE_DIR})

@@ -118,6 +118,7 @@ nlohmann::json gauss_bonnet_json(const LimitIntegrals& r) {
   j["corner_vertices"] = gb.corner_vertices;
   j["dart_vertices"] = gb.dart_vertices;
   j["cone_vertices"] = gb.cone_vertices;
+  j["sector_wedges"] = gb.sector_wedges;
   j["converged"] = gb.converged;
   j["unconverged"] = gb.unconverged;
   return j;
@@ -139,7 +140,8 @@ void print_gauss_bonnet(const LimitIntegrals& r) {
   std::printf("  int K dA:                     %.15g\n", r.integrals[Integrand::K]);
   std::printf("  int kg ds, creases (2 sides): %.15g (error estimate %.2g)\n", gb.kg_creases, gb.kg_creases_error);
   std::printf("  int kg ds, boundaries:        %.15g (error estimate %.2g)\n", gb.kg_boundary, gb.kg_boundary_error);
-  std::printf("  corner angles (pi - angle):   %.15g (error estimate %.2g)\n", gb.corner_angles, gb.corner_error);
+  std::printf("  corner angles (pi - angle):   %.15g (error estimate %.2g; %d piece corners from the sector eigen-analysis)\n",
+              gb.corner_angles, gb.corner_error, gb.sector_wedges);
   std::printf("  sum:                          %.15g\n", r.gauss_bonnet_total);
   std::printf("  2 pi chi(pieces):             %.15g (chi %d of the surface - chi %d of the crease graph)\n",
               2 * M_PI * gb.chi_pieces, gb.chi_surface, gb.chi_crease_graph);

@@ -61,6 +61,20 @@ namespace {
 
 }  // namespace
 
+LimitPoint LimitEvaluator::evaluate_near_corner(int f, int corner, double x, double y) const {
+  if (f < 0 || f >= n_faces()) return evaluate(f, 0, 0);  // throws the range error
+  if (face_size(f) != 4 || corner < 0 || corner > 3)
+    throw EvalError("face " + std::to_string(f) + ": corner " + std::to_string(corner) + " of a quad expected");
+  if (!(x >= 0 && y >= 0)) throw_outside(f, x, y);
+  const Impl& I = *impl_;
+  const double u = corner == 1 || corner == 2 ? 1 - x : x, v = corner >= 2 ? 1 - y : y;
+  if (I.faces[f].kind != FaceKind::Iterate || !I.iterated) return evaluate(f, u, v);
+  if (!(x <= 1 && y <= 1)) return evaluate(f, u, v);  // outside: evaluate() says so
+  LimitPoint p;
+  I.iterated->evaluate_near_corner(f, corner, x, y, p);
+  return p;
+}
+
 void LimitEvaluator::evaluate(int f, const double* uv, int count, LimitPoint* out) const {
   const Impl& I = *impl_;
   if (f < 0 || f >= n_faces())

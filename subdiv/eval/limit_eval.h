@@ -92,6 +92,13 @@ class LimitEvaluator {
   //! \throw EvalError for a face out of range, a hole face, (u, v) outside the domain or
   //! an iterated face with EvalOptions::allow_iteration off.
   LimitPoint evaluate(int face, double u, double v) const;
+  //! \brief The limit point at offsets (x, y) >= 0 from corner `corner` (0..3 at (0,0),
+  //! (1,0), (1,1), (0,1)) of quad `face`: (u, v) = (x or 1 - x, y or 1 - y), derivatives in
+  //! (u, v) as evaluate() gives them. For faces evaluated by local iteration x and y stay
+  //! exact however small (integrals around irregular corners sample them down to 2^-400;
+  //! evaluate(face, 1 - x, v) keeps x only to 2^-53 absolute); other faces use evaluate().
+  //! \throw EvalError as evaluate(), or for a face that is not a quad.
+  LimitPoint evaluate_near_corner(int face, int corner, double x, double y) const;
   //! \brief Batch form for many points of one face.
   //! \param uv n (u, v) pairs. \param out n results.
   //! \throw EvalError as evaluate(); points before the offending one are written.

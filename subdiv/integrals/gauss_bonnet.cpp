@@ -1,8 +1,10 @@
 #include "subdiv/integrals/gauss_bonnet.h"
 
 #include "subdiv/eval/differential.h"
+#include "subdiv/eval/internal/sector_eigen.h"
 #include "subdiv/eval/limit_eval.h"
 #include "subdiv/integrals/integrate.h"
+#include "subdiv/integrals/internal/series_tail.h"
 #include "subdiv/refine/topology.h"
 
 #include <Eigen/Dense>
@@ -36,6 +38,9 @@ struct EdgeSide {
 
 struct Topology {
   Level L;
+  SchemeOptions options;
+  VertexFaces vf;
+  std::vector<Vec3> P;
   std::vector<int> nf;           // non-hole faces on each edge
   std::vector<char> in_g;        // edge of the crease graph G
   std::vector<int> first_patch;  // by face; -1 for holes
@@ -76,27 +81,65 @@ class EdgeQuadrature {
   EdgeQuadrature(const PatchSurface& s, const GaussBonnetOptions& o)
       : s_(s), o_(o), r8_(gauss_legendre(8)), r16_(gauss_legendre(16)) {}
 
-  // [t0, 1 - t0] by adaptive quadrature, the two end pieces of length t0 = 2^-26 by the
-  // value at their inner end (the integrand is bounded and converges at the corners, but
-  // closer to an irregular vertex than about 1e-9 its evaluation loses digits: at 1e-12 from
-  // a crease vertex it is off by 10 %). Their error: t0 |f(t0) - f(2 t0)|.
+  // Each half of the edge as dyadic pieces towards its end (half()).
   EdgeResult integrate(int patch, int j, double tol) const {
     EdgeResult r;
-    const double t0 = 1.0 / (1 << 26);
-    r.value = interval(patch, j, t0, 1 - t0, tol, 0, r);
-    for (double end : {t0, 1 - t0}) {
-      bool bad = false;
-      const double f0 = kg_integrand(s_, patch, j, end, bad);
-      const double f1 = kg_integrand(s_, patch, j, end < 0.5 ? 2 * t0 : 1 - 2 * t0, bad);
-      r.evaluations += 2;
-      r.bad_point = r.bad_point || bad;
-      r.value += t0 * f0;
-      r.error += t0 * std::abs(f1 - f0);
-    }
+    for (int end = 0; end < 2; ++end) r.value += half(patch, j, end, tol / 2, r);
     return r;
   }
 
  private:
+  // The half of the edge at t = 0 (end 0) or t = 1 (end 1), as the pieces at distance x in
+  // [2^-(k+1), 2^-k] from the end, k = 1, 2, ..., each by adaptive quadrature. The integrand is
+  // smooth inside each piece (the edge's sub-patches next to an irregular vertex are exactly
+  // these; within a regular sub-patch it is one rational function), so bisection at midpoints
+  // never straddles a knot; intervals that did (the pieces used to start at 2^-26 from the
+  // ends) carried kinks that G8 and G16 both missed by up to 1e-9 next to a dart. The pieces
+  // decay like 2^-k at a regular end and like 2^-k(1 - beta) where the integrand grows like
+  // x^-beta (beta = 0.29 next to catmark_inf_crease1's dart, where a value t0 f(t0) for the
+  // last 2^-26 missed 1.3e-6): the rest of the half is Shanks' e_2 of the partial sums once it
+  // settles (its error the change since a piece earlier), at most 44 pieces deep (nodes
+  // 1 - x of end 1 keep about 53 - k bits of x). Beyond 2^-26 each piece is one 16-point rule:
+  // closer than about 1e-9 to an irregular vertex the evaluations lose digits (10 % at 1e-12
+  // from a crease vertex of catmark_fvar_project0), which bisection would chase; there the
+  // partial sums' limit is taken where it agrees best.
+  double half(int patch, int j, int end, double tol, EdgeResult& r) const {
+    constexpr int kMaxPieces = 44, kAdaptivePieces = 26;
+    double partial[kMaxPieces], sum = 0, piece = 0, best = NAN, best_error = INFINITY;
+    for (int k = 1; k <= kMaxPieces; ++k) {
+      const double hi = std::ldexp(1.0, -k), lo = hi / 2, previous = piece;
+      const double a = end == 0 ? lo : 1 - hi, b = end == 0 ? hi : 1 - lo;
+      // Nodes 1 - x hold x to 2^-53: a relative error 2^-53 / lo in x, and about that in f.
+      const double floor = end == 0 ? 1e-13 : std::max(1e-13, 64 * std::ldexp(1.0, -53) / lo);
+      piece = k <= kAdaptivePieces ? interval(patch, j, a, b, tol, 0, r, floor) : fixed_rule(patch, j, a, b, r);
+      sum += piece;
+      partial[k - 1] = sum;
+      if (!std::isfinite(sum)) return sum;
+      // Shrinking pieces, ratio at most 0.9: the rest is below 9 times the last one.
+      if (k >= 3 && std::abs(piece) <= std::abs(previous) && 9 * std::abs(piece) < best_error)
+        best = sum, best_error = 9 * std::abs(piece);
+      if (k >= 7) {
+        const double now = internal::shanks2(&partial[k - 5]), before = internal::shanks2(&partial[k - 6]);
+        const double err = std::abs(now - before);
+        if (std::isfinite(now) && std::isfinite(err) && err < best_error) best = now, best_error = err;
+      }
+      if (best_error <= tol / 4) break;
+    }
+    if (!std::isfinite(best)) {  // the pieces do not settle
+      r.ok = false;
+      r.error += 10 * std::abs(piece);
+      return sum;
+    }
+    r.error += best_error;
+    if (best_error > 100 * tol) r.ok = false;
+    return best;
+  }
+
+  double fixed_rule(int patch, int j, double a, double b, EdgeResult& r) const {
+    double absval = 0;
+    return rule(patch, j, a, b, r16_, absval, r);
+  }
+
   double rule(int patch, int j, double a, double b, const QuadratureRule& q, double& absval, EdgeResult& r) const {
     double sum = 0;
     absval = 0;
@@ -114,7 +157,9 @@ class EdgeQuadrature {
   }
 
   // Orders 8 and 16 compared; bisection where they differ by more than tol * (b - a).
-  double interval(int patch, int j, double a, double b, double tol, int depth, EdgeResult& r) const {
+  // `floor`: the relative rounding floor of the integrand there.
+  double interval(int patch, int j, double a, double b, double tol, int depth, EdgeResult& r,
+                  double floor = 1e-13) const {
     double abs8, abs16;
     const double i8 = rule(patch, j, a, b, r8_, abs8, r), i16 = rule(patch, j, a, b, r16_, abs16, r);
     const double diff = std::abs(i16 - i8);
@@ -123,11 +168,11 @@ class EdgeQuadrature {
       r.error = INFINITY;
       return i16;
     }
-    // Accepted: within tol per unit length; at the rounding floor (1e-13 of int |f|); or below
+    // Accepted: within tol per unit length; at the rounding floor (`floor` of int |f|); or below
     // tol / 1000 in absolute terms (next to a folding corner the normal, from du x dv with du
     // and dv nearly parallel, carries a rounding error ~ eps / t that no bisection removes;
     // at most 2 max_split such intervals per edge, so their sum stays below the tolerance).
-    if (diff <= std::max({tol * (b - a), 1e-13 * abs16 * (b - a), 1e-3 * tol})) {
+    if (diff <= std::max({tol * (b - a), floor * abs16 * (b - a), 1e-3 * tol})) {
       r.error += diff;
       return i16;
     }
@@ -137,7 +182,7 @@ class EdgeQuadrature {
       return i16;
     }
     const double m = 0.5 * (a + b);
-    return interval(patch, j, a, m, tol, depth + 1, r) + interval(patch, j, m, b, tol, depth + 1, r);
+    return interval(patch, j, a, m, tol, depth + 1, r, floor) + interval(patch, j, m, b, tol, depth + 1, r, floor);
   }
 
   const PatchSurface& s_;
@@ -147,7 +192,9 @@ class EdgeQuadrature {
 
 Topology build_topology(const Mesh& mesh, const LimitEvaluator& eval, const std::vector<LimitPatch>& patches) {
   Topology t;
-  t.L = level_from_mesh(mesh);
+  t.L = level_from_mesh(mesh, &t.options);
+  t.vf.build(t.L);
+  t.P = mesh_points(mesh);
   const Level& L = t.L;
   t.nf.assign(L.n_edges(), 0);
   for (int f = 0; f < L.n_faces(); ++f) {
@@ -289,27 +336,44 @@ double face_corner_angle(const Topology& t, const PatchSurface& s, int f, int i,
 // angles. (Not the angle between the wedge's two crease tangents: at a corner vertex a wedge of
 // several faces need not have one tangent plane; on catmark_inf_crease1 that angle misses the
 // identity by 0.17 where the face sum closes it.)
-void wedge_terms(const Topology& t, const std::vector<int>& corners, const std::vector<double>& angle,
-                 const std::vector<double>& error, std::vector<int>& parent, const std::vector<int>& n_g,
-                 const GaussBonnetOptions& o, GaussBonnetTerms& out) {
+void wedge_terms(const Topology& t, const std::vector<int>& corners, const std::vector<int>& corner_face,
+                 const std::vector<double>& angle, const std::vector<double>& error, std::vector<int>& parent,
+                 const std::vector<int>& n_g, const GaussBonnetOptions& o, GaussBonnetTerms& out) {
   const Level& L = t.L;
   struct Wedge {
     double sum = 0, error = 0;
-    int faces = 0;
+    int faces = 0, face = -1;
   };
   std::vector<Wedge> w(L.face_verts.size());
   std::vector<int> roots;
   for (size_t k = 0; k < corners.size(); ++k) {
     const int r = find(parent, corners[k]);
     Wedge& x = w[r];
-    if (x.faces++ == 0) roots.push_back(r);
+    if (x.faces++ == 0) roots.push_back(r), x.face = corner_face[k];
     x.sum += angle[k];
     x.error += error[k];
   }
   for (int r : roots) {
     Wedge& x = w[r];
     const int v = L.face_verts[r];
-    const double wedge_angle = x.sum, wedge_error = x.error;
+    double wedge_angle = x.sum, wedge_error = x.error, exact = 0;
+    // The sector's eigen-analysis gives the angle exactly where it applies; the extrapolated
+    // face angles must agree with it to their accuracy (a safeguard against a wrong branch).
+    if (sector_wedge_angle(L, t.vf, t.options, t.P.data(), v, x.face, exact)) {
+      if (std::abs(exact - wedge_angle) <= 1e-3 + 10 * wedge_error) {
+        wedge_angle = exact;
+        wedge_error = 1e-15 * (x.faces + 1);
+        ++out.sector_wedges;
+      } else {
+        out.converged = false;
+        char buf[240];
+        std::snprintf(buf, sizeof buf,
+                      "vertex %d: the sector eigen-analysis gives corner angle %.12g, the extrapolated face angles "
+                      "%.12g (error estimate %.2g); kept the latter",
+                      v, exact, wedge_angle, wedge_error);
+        out.unconverged.push_back(buf);
+      }
+    }
     out.corner_angles += (n_g[v] == 0 ? 2 * M_PI : M_PI) - wedge_angle;
     out.corner_error += wedge_error;
     if (!(wedge_error <= 100 * o.tol) || !std::isfinite(wedge_angle)) {
@@ -393,7 +457,7 @@ void corner_terms(const Topology& t, const PatchSurface& s, const GaussBonnetOpt
     tbb::parallel_for(size_t(0), corners.size(), body);
   else
     for (size_t k = 0; k < corners.size(); ++k) body(k);
-  wedge_terms(t, corners, angle, error, parent, n_g, o, out);
+  wedge_terms(t, corners, corner_face, angle, error, parent, n_g, o, out);
   for (long e : evals) out.evaluations += e;
 }
 

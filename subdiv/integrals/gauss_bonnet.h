@@ -65,6 +65,7 @@ struct GaussBonnetTerms {
   int corner_vertices = 0;     //!< vertices whose piece corners are measured (corner rule, holes)
   int dart_vertices = 0;       //!< crease ends inside a smooth region (term -pi each)
   int cone_vertices = 0;       //!< infinitely sharp corners with no sharp edge
+  int sector_wedges = 0;       //!< piece corners whose angle came from the sector eigen-analysis
   double kg_creases = 0;       //!< int kg ds along both sides of every crease curve
   double kg_boundary = 0;      //!< int kg ds along the boundary curves
   double corner_angles = 0;    //!< sum of (pi - interior angle) and cone terms

@@ -4,6 +4,7 @@
 #include "subdiv/eval/limit_eval.h"
 #include "subdiv/eval/internal/sector_eigen.h"
 #include "subdiv/eval/internal/stam_eigen.h"
+#include "subdiv/integrals/internal/series_tail.h"
 #include "subdiv/refine/topology.h"
 
 #include <Eigen/Eigenvalues>
@@ -68,6 +69,7 @@ std::string patch_issue_text(unsigned char issue) {
   if (issue & kIssueNotFinite) add("an integrand is not finite");
   if (issue & kIssueOrderLimit) add("Gauss orders disagree at the order and split limits");
   if (issue & kIssueRingLimit) add("EV rings above the tolerance at the ring depth limit");
+  if (issue & kIssueDiverging) add("EV rings that do not shrink (the integral diverges at the vertex)");
   return s;
 }
 
@@ -84,7 +86,8 @@ struct Accum {
   long evaluations = 0;
   int deepest_ring = 0;
   bool converged = true;
-  unsigned char issue = 0;  // PatchIssue bits
+  unsigned char issue = 0;                            // PatchIssue bits
+  std::array<bool, kIntegrandCount> unresolved{};     // orders still disagree at the limits
   void add(const IntegralValues& v, const IntegralValues& e) {
     for (int i = 0; i < kIntegrandCount; ++i) value[i] += v[i], error[i] += e[i];
   }
@@ -116,21 +119,32 @@ IntegralValues scaled(const IntegralValues& v, double f) {
   return out;
 }
 
+// Where a square's coordinates are measured: patch (u, v) (corner < 0), or offsets from patch
+// corner `corner` (PatchSurface::near_corner), `exact` if those keep full precision.
+struct Frame {
+  int corner = -1;
+  bool exact = false;
+};
+
 class PatchIntegrator {
  public:
   PatchIntegrator(const PatchSurface& s, const IntegrateOptions& o, const std::vector<QuadratureRule>& rules)
       : surface_(s), opts_(o), rules_(rules) {}
 
+  LimitPoint point(int patch, double u, double v, const Frame& f) const {
+    return f.corner < 0 ? surface_.evaluate(patch, u, v) : surface_.near_corner(patch, f.corner, u, v);
+  }
+
   // Tensor Gauss rule on [u0, u0+s] x [v0, v0+s]; `absval` receives int |f|.
   IntegralValues quad(int patch, double u0, double v0, double s, const QuadratureRule& r, IntegralValues& absval,
-                      Accum& acc) const {
+                      Accum& acc, const Frame& frame) const {
     IntegralValues sum{};
     absval = {};
     const size_t n = r.nodes.size();
     for (size_t i = 0; i < n; ++i) {
       for (size_t j = 0; j < n; ++j) {
         const double w = r.weights[i] * r.weights[j] * s * s;
-        IntegralValues f = integrands(surface_.evaluate(patch, u0 + s * r.nodes[i], v0 + s * r.nodes[j]));
+        IntegralValues f = integrands(point(patch, u0 + s * r.nodes[i], v0 + s * r.nodes[j], frame));
         for (int k = 0; k < kIntegrandCount; ++k) sum[k] += w * f[k], absval[k] += w * std::abs(f[k]);
       }
     }
@@ -138,21 +152,22 @@ class PatchIntegrator {
     return sum;
   }
 
-  // p-adaptive, then h-adaptive integration of a square with no EV on it. `near_ev`: the
-  // square is a ring tile (or part of one) next to an EV; see kParamResolution.
+  // p-adaptive, then h-adaptive integration of a square with no EV on it. A `frame` with a
+  // corner: the square is a ring tile (or part of one) next to an EV; see kParamResolution.
   void regular_square(int patch, double u0, double v0, double s, const IntegralValues& budget, int split, Accum& acc,
-                      bool near_ev = false) const {
+                      const Frame& frame = {}) const {
     // Parameter rounding: the quadrature nodes are only placed to within kParamResolution
     // (absolute, in patch coordinates), i.e. to a relative kParamResolution / s of the
     // square, and the integrand is off by about that much relative to int |f|. Near an EV
     // at a patch corner other than (0,0) (or an n-gon centre, at face coordinates 0.5,
     // 1, 1.5, ...) the nodes are 1 - delta, and deep rings have s ~ 1e-7: the orders then
     // disagree by ~1e-9 relative however often the square is split. Such differences are
-    // rounding, not quadrature error: accept them (and count them in the error).
-    const double noise = near_ev ? kParamResolution / s : 0.0;
-    IntegralValues absval, prev = quad(patch, u0, v0, s, rules_[0], absval, acc);
+    // rounding, not quadrature error: accept them (and count them in the error). Not where
+    // the surface keeps offsets from the corner exact (faces evaluated by local iteration).
+    const double noise = frame.corner >= 0 && !frame.exact ? kParamResolution / s : 0.0;
+    IntegralValues absval, prev = quad(patch, u0, v0, s, rules_[0], absval, acc, frame);
     for (size_t k = 1; k < rules_.size(); ++k) {
-      IntegralValues cur = quad(patch, u0, v0, s, rules_[k], absval, acc), err;
+      IntegralValues cur = quad(patch, u0, v0, s, rules_[k], absval, acc, frame), err;
       bool finite = true;
       for (double x : cur) finite = finite && std::isfinite(x);
       if (!finite) {  // non-integrable or broken input: refining would not help
@@ -162,19 +177,26 @@ class PatchIntegrator {
         return;
       }
       bool ok = true;
+      std::array<bool, kIntegrandCount> within{};
       for (int i = 0; i < kIntegrandCount; ++i) {
         err[i] = std::abs(cur[i] - prev[i]);
         // Rounding floor: differences at the level of eps * int |f| are noise.
-        ok = ok && err[i] <= std::max({budget[i], 1e-14 * absval[i], noise * absval[i]});
+        within[i] = err[i] <= std::max({budget[i], 1e-14 * absval[i], noise * absval[i]});
+        ok = ok && within[i];
       }
       if (ok) {
         acc.add(cur, err);
         return;
       }
-      if (static_cast<int>(k) + 1 == static_cast<int>(rules_.size()) && split >= opts_.max_split) {
+      // Ring tiles split at most once: they are alike from ring to ring, and what the largest
+      // order does not resolve in one is the rounding of curvature next to the vertex (its
+      // normal part shrinks like (mu / lambda)^n), which splitting cannot remove.
+      const int max_split = frame.corner >= 0 ? std::min(opts_.max_split, 1) : opts_.max_split;
+      if (static_cast<int>(k) + 1 == static_cast<int>(rules_.size()) && split >= max_split) {
         acc.add(cur, err);
         acc.converged = false;
         acc.issue |= kIssueOrderLimit;
+        for (int i = 0; i < kIntegrandCount; ++i) acc.unresolved[i] = acc.unresolved[i] || !within[i];
         return;
       }
       prev = cur;
@@ -182,31 +204,15 @@ class PatchIntegrator {
     const double h = s / 2;
     const IntegralValues child = scaled(budget, 0.25);
     for (int q = 0; q < 4; ++q)
-      regular_square(patch, u0 + h * (q & 1), v0 + h * (q >> 1), h, child, split + 1, acc, near_ev);
+      regular_square(patch, u0 + h * (q & 1), v0 + h * (q >> 1), h, child, split + 1, acc, frame);
   }
 
-  // Wynn's epsilon algorithm on the partial sums sums[k..k+4] of integrand i: the Shanks
-  // transform e_2, the limit of a sum of two geometric sequences; NaN where it breaks down.
-  static double shanks2(const std::vector<IntegralValues>& sums, int k, int i) {
-    double e[5], prev[5] = {0, 0, 0, 0, 0};
-    for (int j = 0; j < 5; ++j) e[j] = sums[size_t(k + j)][i];
-    for (int col = 1; col <= 4; ++col) {
-      double next[5];
-      for (int j = 0; j + col < 5; ++j) {
-        const double d = e[j + 1] - e[j];
-        if (!(std::abs(d) > 1e-300)) return std::numeric_limits<double>::quiet_NaN();
-        next[j] = prev[j + 1] + 1.0 / d;
-      }
-      for (int j = 0; j + col < 5; ++j) prev[j] = e[j], e[j] = next[j];
-    }
-    return e[0];
-  }
-
-  // A square with the EV at its corner `corner` (0: (u0,v0), 1: (u0+s,v0), 2: (u0+s,v0+s),
-  // 3: (u0,v0+s)): Stam's rings plus the geometric tail.
-  void ev_square(int patch, double u0, double v0, double s, const EvCorner& ev, int corner,
+  // The square of side s at patch corner `corner`, an EV: rings of tiles [0,2h]^2 minus [0,h]^2
+  // (h = s 2^-n, in offsets from the corner) plus their tail.
+  void ev_square(int patch, double s, const EvCorner& ev, int corner,
                  const IntegralValues& budget, Accum& acc) const {
-    const bool flip_u = corner == 1 || corner == 2, flip_v = corner == 2 || corner == 3;
+    // The tiles in offsets from the corner (the square's EV corner is the patch's).
+    const Frame frame{corner, surface_.near_exact && surface_.near_exact(patch, corner)};
     const double lam = ev.lambda, mu = ev.mu;
     const double r0 = lam * lam, r1 = std::max(mu, r0), r2 = std::max({mu * mu / r0, mu, r0});
     IntegralValues ratio;
@@ -215,80 +221,74 @@ class PatchIntegrator {
       double r = which == Integrand::Area || which == Integrand::Volume ? r0 : which == Integrand::H ? r1 : r2;
       ratio[i] = std::clamp(r, 0.0, 0.9999);
     }
-    IntegralValues total_abs{}, previous{}, before{}, partial{};
-    std::vector<IntegralValues> sums;  // partial sums of the rings, for the Shanks transform
+    // Each integrand's series stops on its own once its tail is within its budget (later rings
+    // would only add the rounding noise of evaluations ever closer to the vertex).
+    std::array<internal::RingSeries, kIntegrandCount> series;
+    for (int i = 0; i < kIntegrandCount; ++i) series[size_t(i)].ratio = ratio[i];
+    std::array<bool, kIntegrandCount> open;
+    open.fill(true);
+    std::array<int, kIntegrandCount> unresolved_rings{};  // consecutive rings the tiles did not resolve
     for (int n = 1; n <= opts_.max_ring_depth; ++n) {
       const double h = std::ldexp(s, -n);
       Accum ring;
+      // Half the budget for the rings (ring n gets 2^-n of it), half for the tail; none for the
+      // integrands already summed (they must not hold the tiles' orders back).
+      IntegralValues ring_budget = scaled(budget, std::ldexp(1.0, -n - 1) / 3);
+      for (int i = 0; i < kIntegrandCount; ++i)
+        if (!open[size_t(i)] || unresolved_rings[size_t(i)] >= 8) ring_budget[i] = INFINITY;
       // Tiles of [0,2h]^2 minus [0,h]^2 in coordinates with the EV at the origin.
       const double tiles[3][2] = {{h, 0}, {h, h}, {0, h}};
       for (const auto& t : tiles) {
-        const double tu = flip_u ? u0 + s - t[0] - h : u0 + t[0];
-        const double tv = flip_v ? v0 + s - t[1] - h : v0 + t[1];
-        // Half the budget for the rings (ring n gets 2^-n of it), half for the tail.
-        regular_square(patch, tu, tv, h, scaled(budget, std::ldexp(1.0, -n - 1) / 3), 0, ring, true);
+        regular_square(patch, t[0], t[1], h, ring_budget, 0, ring, frame);
       }
       acc.evaluations += ring.evaluations;
       acc.converged = acc.converged && ring.converged;
       acc.issue |= ring.issue;
-      acc.add(ring.value, ring.error);
       acc.deepest_ring = std::max(acc.deepest_ring, n);
-      bool finite = true;
-      for (double x : ring.value) finite = finite && std::isfinite(x);
+      bool finite = true, any_open = false;
+      for (int i = 0; i < kIntegrandCount; ++i) {
+        if (!open[size_t(i)]) continue;
+        acc.value[i] += ring.value[i];
+        acc.error[i] += ring.error[i];
+        finite = finite && std::isfinite(ring.value[i]);
+      }
       if (!finite) {
         acc.converged = false;
         acc.issue |= kIssueNotFinite;
         return;
       }
-      // Tail sum_{m>n} c_m = c_n r/(1-r) for a geometric sequence. Its error: the tail
-      // itself, or, once the measured ratios c_n/c_(n-1) of the last two rings agree with
-      // r, the difference between the tails from the measured and the eigenvalue ratio.
-      bool done = n >= 3;
-      IntegralValues tail, tail_err;
-      for (int i = 0; i < kIntegrandCount; ++i) partial[i] += ring.value[i];
-      sums.push_back(partial);
       for (int i = 0; i < kIntegrandCount; ++i) {
-        const double c = ring.value[i], r = ratio[i];
-        total_abs[i] += std::abs(c);
-        tail[i] = c * r / (1 - r);
-        tail_err[i] = std::abs(tail[i]);
-        if (n >= 4 && previous[i] != 0 && before[i] != 0) {
-          double worst = 0;
-          for (double rho : {c / previous[i], previous[i] / before[i]})
-            worst = std::max(worst, rho < 1 ? std::abs(c * (rho / (1 - rho) - r / (1 - r))) : INFINITY);
-          tail_err[i] = std::min(tail_err[i], worst);
+        if (!open[size_t(i)]) continue;
+        internal::RingSeries& x = series[size_t(i)];
+        x.add(ring.value[i]);
+        double tail = 0, tail_err = 0;
+        x.tail(tail, tail_err);
+        const bool done = n >= 3 && tail_err <= std::max(budget[i] / 2, 1e-15 * x.total_abs);
+        // Rings that stop shrinking (H^2 next to an infinitely sharp corner grows like log 1/r):
+        // the integral diverges there, and more rings would only cost time.
+        // 8 rings in a row that the tiles do not resolve: from then on this integrand no longer
+        // holds the tiles' orders back (its differences still count in its error); abandoned
+        // where they are not even within 1e-6 of the ring.
+        if (unresolved_rings[size_t(i)] < 8)
+          unresolved_rings[size_t(i)] = ring.unresolved[i] ? unresolved_rings[size_t(i)] + 1 : 0;
+        const bool lost = unresolved_rings[size_t(i)] >= 8 && !(ring.error[i] <= 1e-6 * std::abs(ring.value[i]));
+        if (!done && (x.diverging() || lost)) {
+          acc.value[i] += tail;
+          acc.error[i] = INFINITY;
+          open[size_t(i)] = false;
+          acc.converged = false;
+          acc.issue |= x.diverging() ? kIssueDiverging : kIssueOrderLimit;
+          continue;
         }
-        // Rings that are a sum of two geometric sequences (at corners between creases the sectors
-        // have different eigenvalues): the measured ratio drifts, and the Shanks transform e_2 of
-        // the last five partial sums (exact for two ratios) is the better limit when it agrees
-        // with the one a ring earlier.
-        // Only for rings of one sign whose ratios stay in (0, 1), and a tail no larger than the
-        // geometric one at the largest measured ratio (elsewhere the transform can be garbage).
-        if (n >= 8) {
-          double rho_max = 0;
-          bool monotone = true;
-          for (int j = n - 4; j < n && monotone; ++j) {
-            const double cur = sums[size_t(j)][i] - sums[size_t(j - 1)][i];
-            const double prev = sums[size_t(j - 1)][i] - (j >= 2 ? sums[size_t(j - 2)][i] : 0.0);
-            const double rho = prev != 0 ? cur / prev : -1;
-            monotone = rho > 0 && rho < 1;
-            rho_max = std::max(rho_max, rho);
-          }
-          const double now = shanks2(sums, n - 5, i), before_now = shanks2(sums, n - 6, i);
-          const double err = std::abs(now - before_now), bound = std::abs(c) * rho_max / (1 - rho_max);
-          if (monotone && std::isfinite(now) && std::isfinite(err) && err < tail_err[i] &&
-              std::abs(now - partial[i]) <= 2 * bound)
-            tail[i] = now - partial[i], tail_err[i] = err;
+        if (done || n == opts_.max_ring_depth) {
+          acc.value[i] += tail;
+          acc.error[i] += tail_err;
+          open[size_t(i)] = false;
+          if (!done) acc.converged = false, acc.issue |= kIssueRingLimit;
         }
-        done = done && tail_err[i] <= std::max(budget[i] / 2, 1e-15 * total_abs[i]);
+        any_open = any_open || open[size_t(i)];
       }
-      if (done || n == opts_.max_ring_depth) {
-        acc.add(tail, tail_err);
-        if (!done) acc.converged = false, acc.issue |= kIssueRingLimit;
-        return;
-      }
-      before = previous;
-      previous = ring.value;
+      if (!any_open) return;
     }
   }
 
@@ -305,7 +305,7 @@ class PatchIntegrator {
     const double quad_origin[4][2] = {{0, 0}, {0.5, 0}, {0.5, 0.5}, {0, 0.5}};
     for (int c = 0; c < 4; ++c) {
       if (corners[c].is_ev)
-        ev_square(p, quad_origin[c][0], quad_origin[c][1], 0.5, corners[c], c, scaled(budget, 0.25), acc);
+        ev_square(p, 0.5, corners[c], c, scaled(budget, 0.25), acc);
       else
         regular_square(p, quad_origin[c][0], quad_origin[c][1], 0.5, scaled(budget, 0.25), 1, acc);
     }
@@ -335,7 +335,7 @@ SurfaceIntegrals integrate_surface(const PatchSurface& surface, const IntegrateO
   ProgressStage main_stage(progress, 100, 900, size_t(std::max(np, 0)));
   auto coarse_body = [&](int p) {
     Accum ignored;
-    integrator.quad(p, 0, 0, 1, rules[0], coarse[p], ignored);
+    integrator.quad(p, 0, 0, 1, rules[0], coarse[p], ignored, Frame{});
     if (opts.progress) coarse_stage.item();
   };
   if (opts.parallel)
@@ -477,6 +477,20 @@ PatchSurface limit_patch_surface(const Mesh& mesh, const LimitEvaluator& eval) {
     return lp;
   };
   s.corners = [patches](int i) { return (*patches)[i].corners; };
+  s.near_exact = [patches, &eval](int i, int corner) {
+    const LimitPatch& p = (*patches)[i];
+    if (p.sub < 0) return corner == 0 || eval.face_method(p.face) == FaceMethod::Iterated;
+    return corner == 0 && p.u0 == 0 && p.v0 == 0;
+  };
+  s.evaluate_near = [patches, &eval](int i, int corner, double x, double y) {
+    const LimitPatch& p = (*patches)[i];
+    if (p.sub < 0) return eval.evaluate_near_corner(p.face, corner, x, y);
+    const double u = corner == 1 || corner == 2 ? 1 - x : x, v = corner >= 2 ? 1 - y : y;
+    LimitPoint lp = eval.evaluate(p.face, p.u0 + 0.5 * u, p.v0 + 0.5 * v);  // as evaluate
+    lp.Du *= 0.5, lp.Dv *= 0.5, lp.Duu *= 0.25, lp.Duv *= 0.25, lp.Dvv *= 0.25;
+    lp.depth -= 1;
+    return lp;
+  };
   return s;
 }
 

@@ -57,6 +57,17 @@ struct PatchSurface {
   int n_patches = 0;
   std::function<LimitPoint(int patch, double u, double v)> evaluate;
   std::function<std::array<EvCorner, 4>(int patch)> corners;  // empty: no EV anywhere
+  //! The point at offsets (x, y) >= 0 from patch corner `corner` along u and v, with x and y
+  //! kept exact however small (rings around an EV at corners 1-3 reach 2^-400). Empty:
+  //! evaluate(patch, corner's u -/+ x, v -/+ y).
+  std::function<LimitPoint(int patch, int corner, double x, double y)> evaluate_near;
+  //! Whether evaluate_near keeps the offsets from that corner exact (empty: no).
+  std::function<bool(int patch, int corner)> near_exact;
+  //! evaluate_near, or evaluate() at the rounded (u, v) where it is empty.
+  LimitPoint near_corner(int patch, int corner, double x, double y) const {
+    if (evaluate_near) return evaluate_near(patch, corner, x, y);
+    return evaluate(patch, corner == 1 || corner == 2 ? 1 - x : x, corner >= 2 ? 1 - y : y);
+  }
 };
 
 struct IntegrateOptions {
@@ -75,6 +86,7 @@ enum PatchIssue : unsigned char {
   kIssueNotFinite = 1,   // an integrand is not finite there (non-integrable or broken input)
   kIssueOrderLimit = 2,  // Gauss orders still disagree at max_order after max_split splits
   kIssueRingLimit = 4,   // EV rings still above the tolerance at max_ring_depth
+  kIssueDiverging = 8,   // EV rings that stop shrinking: the integral diverges at the vertex
 };
 //! One line naming the causes in `issue` ("order and split limits reached, ...").
 std::string patch_issue_text(unsigned char issue);

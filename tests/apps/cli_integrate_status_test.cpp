@@ -28,17 +28,20 @@ TEST(CliIntegrateStatus, SharpFeaturesAndConvergence) {
               gb["int_K_dA"].get<double>() + gb["int_kg_ds_creases"].get<double>() +
                   gb["int_kg_ds_boundary"].get<double>() + gb["corner_angles"].get<double>(),
               1e-12);
-  EXPECT_FALSE(gb["converged"].get<bool>()) << r.out;
-  EXPECT_NE(gb["unconverged"][0].get<std::string>().find("vertex 0: corner angle"), std::string::npos) << r.out;
-  // The sharpness-10 corner makes H^2 and k1^2+k2^2 diverge (about 6e29 with an error estimate of
-  // 20 %): before, this printed "converged: no" and exited 0.
+  // The corner's angle comes from the sector eigen-analysis (one piece corner): the terms
+  // converge. The surface integrals do not: H^2 and k1^2+k2^2 diverge at the sharpness-10 corner
+  // (before, this printed "converged: no" and exited 0), and int K dA is not resolved in the
+  // corner's middle face (its ring tiles fold): both said, with where.
+  EXPECT_TRUE(gb["converged"].get<bool>()) << r.out;
+  EXPECT_EQ(gb["sector_wedges"].get<int>(), 1) << r.out;
   EXPECT_FALSE(j["converged"].get<bool>()) << r.out;
   EXPECT_EQ(r.status, 3) << r.err;
   EXPECT_NE(r.err.find("not converged"), std::string::npos) << r.err;
   const std::string why = j["unconverged_reason"].get<std::string>();
   EXPECT_NE(why.find("H2 has error estimate"), std::string::npos) << r.out;
+  EXPECT_NE(why.find("K has error estimate"), std::string::npos) << r.out;
   EXPECT_NE(why.find("largest at face 0"), std::string::npos) << why;  // where: a face at the corner
-  EXPECT_NE(why.find("gauss-bonnet vertex 0"), std::string::npos) << why;
+  EXPECT_NE(why.find("do not shrink (the integral diverges at the vertex)"), std::string::npos) << why;
   EXPECT_EQ(test::run_subdiv("integrate " + cube + " --tol 1e-6 --json --allow-unconverged").status, 0);
   const test::CliRun text = test::run_subdiv("integrate " + cube + " --tol 1e-6 --allow-unconverged");
   EXPECT_EQ(text.status, 0);

@@ -137,43 +137,64 @@ void print_terms(const std::string& path, const LimitIntegrals& r) {
               r.integrals[Integrand::K], t.kg_creases, t.kg_boundary, t.corner_angles, r.gauss_bonnet_residual);
 }
 
-}  // namespace
-
-// The shapes of ../shared/models/opensubdiv with infinitely sharp tags (sharpness >= 10, Sdc's
-// SHARPNESS_INFINITE; INDEX.md) whose limit the quadrature resolves: the identity closes to
-// 1e-9 of 2 pi chi(pieces). fvar_project0: a closed crease loop (one-face piece inside, its
-// corners interior angle pi); edgeonly: infinitely sharp boundary corners and semi-sharp ones;
-// edgenone: interpolateboundary none (the boundary faces are holes) with a crease path and a corner.
-// 35 s on a quiet machine (2 minutes on a loaded one, several under the sanitizers): CTest label
-// `long` (ctest -L long), out of CI.
-TEST(GaussBonnetTermsLong, SharpOpenSubdivShapesClose) {
-  SUBDIV_REQUIRE_SHARED();
-  const std::string dir = subdiv::test::shared_dir() + "/models/opensubdiv/";
-  const std::pair<const char*, int> shapes[] = {
-      {"catmark_fvar_project0.obj", 1}, {"catmark_edgeonly.obj", 4}, {"catmark_edgenone.obj", 4}};
-  for (const auto& [name, chi_pieces] : shapes) {
-    const LimitIntegrals r = shape(dir + name);
-    const subdiv::GaussBonnetTerms& t = r.gauss_bonnet;
-    ASSERT_TRUE(t.applicable) << name;
-    EXPECT_EQ(t.chi_pieces, chi_pieces) << name;
-    EXPECT_TRUE(t.converged) << name << ": " << (t.unconverged.empty() ? "" : t.unconverged[0]);
-    EXPECT_LE(relative_residual(r), 1e-9) << name << ": total " << r.gauss_bonnet_total;
-    print_terms(name, r);
+// The identity on shapes of ../shared/models/opensubdiv with infinitely sharp tags (sharpness
+// >= 10, Sdc's SHARPNESS_INFINITE; INDEX.md): closes to 1e-9 of 2 pi max(1, |chi(pieces)|), every
+// term converged. `sector_wedges`: the piece corners whose angle the sector eigen-analysis gave.
+void expect_closes(const std::string& name, int chi_pieces, bool sector_corners) {
+  const LimitIntegrals r = shape(subdiv::test::shared_dir() + "/models/opensubdiv/" + name);
+  const subdiv::GaussBonnetTerms& t = r.gauss_bonnet;
+  print_terms(name, r);
+  ASSERT_TRUE(t.applicable) << name;
+  EXPECT_EQ(t.chi_pieces, chi_pieces) << name;
+  EXPECT_TRUE(t.converged) << name << ": " << (t.unconverged.empty() ? "" : t.unconverged[0]);
+  EXPECT_LE(relative_residual(r), 1e-9) << name << ": total " << r.gauss_bonnet_total;
+  EXPECT_LE(r.integrals.error[static_cast<int>(Integrand::K)], 1e-9) << name;
+  if (sector_corners) {
+    EXPECT_GT(t.sector_wedges, 0) << name;
   }
 }
 
-// The others do not close yet (docs/ROBUSTNESS.md): an infinitely sharp corner without sharp
-// edges is a cusp (cube_corner4, cubes_infsharp: int K dA is not resolved there), and at corner
-// vertices with several faces between crease edges (inf_crease0/1, creased_cube) neither the
-// face angles nor int K dA converge to 1e-9. Each must say so rather than print a number as if
-// it were right: the terms' own verdict or the surface integrals' is "not converged", with where.
-// 13 s on a quiet machine (45 s loaded): CTest label `long`.
+}  // namespace
+
+// fvar_project0: a closed crease loop (one-face piece inside, its corners interior angle pi);
+// edgeonly: infinitely sharp boundary corners and semi-sharp ones; edgenone: interpolateboundary
+// none (the boundary faces are holes) with a crease path and a corner; cube_corner4 and
+// cubes_infsharp: an infinitely sharp corner with no sharp edge (a cusp: its faces' angles go to
+// 0, the cone term is 2 pi; int K dA converges there once H^2, which diverges like log 1/r, no
+// longer holds the rings back). 1.5 s together.
+TEST(GaussBonnetTerms, SharpOpenSubdivShapesClose) {
+  SUBDIV_REQUIRE_SHARED();
+  expect_closes("catmark_fvar_project0.obj", 1, false);
+  expect_closes("catmark_edgeonly.obj", 4, false);
+  expect_closes("catmark_edgenone.obj", 4, false);
+  expect_closes("catmark_cube_corner4.obj", 2, true);
+  expect_closes("catmark_cubes_infsharp.obj", 10, true);
+}
+
+// Corner vertices with several faces between crease edges. catmark_inf_crease1 vertex 26: a
+// three-face sector (leading interior eigenvalue 0.5797 > 1/2: every smooth edge ends along one
+// direction, the face angles converged like 0.86^m) and a two-face one (eigenvalue 1/2, a Jordan
+// block with the crease modes: the angles converged like 1/m and the rings of int K dA decay like
+// m^-3); a dart whose geodesic curvature grows like x^-0.29. catmark_inf_crease0 vertex 6: a
+// two-face sector in a curved surface. Before the sector eigen-analysis, the power-law ring tails
+// and the dyadic edge pieces: residuals 3.6e-6 and 0.10. 6 s together (skipped under the
+// sanitizers: the other tests here run the same code instrumented).
+TEST(GaussBonnetTerms, CornerSectorShapesClose) {
+  SUBDIV_REQUIRE_SHARED();
+  SUBDIV_SKIP_UNDER_SANITIZERS("6 s of integration; GaussBonnetTerms' other tests run the same code instrumented");
+  expect_closes("catmark_inf_crease1.obj", 8, true);
+  expect_closes("catmark_inf_crease0.obj", 5, true);
+}
+
+// What does not close says so rather than print a number as if it were right (docs/ROBUSTNESS.md):
+// creased_cube's corner (a three-face sector around one crease whose middle face folds: its ring
+// tiles' K is a spike of width 0.86^n that Gauss orders do not resolve) and catmark_val2_interior
+// (int K dA at an interior valence-2 vertex): the terms' own verdict or the surface integrals' is
+// "not converged", with where. 6 s: CTest label `long`.
 TEST(GaussBonnetTermsLong, UnresolvedSharpShapesSayWhy) {
   std::vector<std::string> paths = {subdiv::test::model("creased_cube.obj")};
   if (!subdiv::test::shared_dir().empty())
-    for (const char* n : {"catmark_cube_corner4.obj", "catmark_cubes_infsharp.obj", "catmark_inf_crease0.obj",
-                          "catmark_inf_crease1.obj"})
-      paths.push_back(subdiv::test::shared_dir() + "/models/opensubdiv/" + n);
+    paths.push_back(subdiv::test::shared_dir() + "/models/opensubdiv/catmark_val2_interior.obj");
   for (const std::string& path : paths) {
     const LimitIntegrals r = shape(path);
     print_terms(path, r);
@@ -189,19 +210,4 @@ TEST(GaussBonnetTermsLong, UnresolvedSharpShapesSayWhy) {
       EXPECT_TRUE(w.find("vertex ") == 0 || w.find("face ") == 0) << w;  // says where
     }
   }
-}
-
-// The corners between three creases of catmark_inf_crease1 (vertex 26: a Jordan block of the
-// sector matrix): the face angles converge like 1/m in the depth m and int K dA's rings like a
-// sum of two geometric sequences. With the 1/(m + m0) fit or the deep Aitken of the angles and
-// the Shanks tail of the rings the residual is 3.6e-6 (it was 1.2e-3 with Aitken at 2^-20..2^-25
-// and the geometric tail alone), and int K dA meets 1e-6; still not the tolerance, and said so.
-TEST(GaussBonnetTerms, ThreeCreaseCornerCloses) {
-  SUBDIV_REQUIRE_SHARED();
-  SUBDIV_SKIP_UNDER_SANITIZERS("a 3 s integration; GaussBonnetTerms' other tests run the same code instrumented");
-  const LimitIntegrals r = shape(subdiv::test::shared_dir() + "/models/opensubdiv/catmark_inf_crease1.obj");
-  print_terms("catmark_inf_crease1", r);
-  EXPECT_LT(r.gauss_bonnet_residual, 2e-5);
-  EXPECT_LT(r.integrals.error[static_cast<int>(Integrand::K)], 1e-6);
-  EXPECT_FALSE(r.gauss_bonnet.converged);  // the angles at vertex 26: error estimates 1e-6
 }

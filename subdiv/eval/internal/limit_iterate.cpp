@@ -112,6 +112,7 @@ struct IteratedEvaluator::Impl {
   void at_vertex(const Node& n, int corner, LimitPoint& p) const;
   void estimate(const Node& n, double a, double b, LimitPoint& p) const;
   void descend(const Node* node, double a, double b, LimitPoint& p) const;
+  const Node* root_of(int face) const;  // made on first use
 };
 
 void IteratedEvaluator::Impl::finish_patch(const State& s, const PatchValue& pv, LimitPoint& p) const {
@@ -405,21 +406,45 @@ IteratedEvaluator::IteratedEvaluator(const Mesh& mesh, int max_depth) : impl_(st
 }
 IteratedEvaluator::~IteratedEvaluator() = default;
 
-void IteratedEvaluator::evaluate(int face, double u, double v, LimitPoint& p) const {
-  const Impl& I = *impl_;
-  auto& slot = const_cast<Impl&>(I).roots[face];
+const Node* IteratedEvaluator::Impl::root_of(int face) const {
+  auto& slot = const_cast<Impl&>(*this).roots[face];
   Node* root = slot.load(std::memory_order_acquire);
   if (!root) {
-    std::unique_ptr<Node> made = I.make_root(face);
-    std::lock_guard<std::mutex> lock(I.mutex);
+    std::unique_ptr<Node> made = make_root(face);
+    std::lock_guard<std::mutex> lock(mutex);
     root = slot.load(std::memory_order_acquire);
     if (!root) {
       root = made.get();
-      I.owned.push_back(std::move(made));
+      owned.push_back(std::move(made));
       slot.store(root, std::memory_order_release);
     }
   }
-  I.descend(root, u, v, p);
+  return root;
+}
+
+void IteratedEvaluator::evaluate(int face, double u, double v, LimitPoint& p) const {
+  impl_->descend(impl_->root_of(face), u, v, p);
+}
+
+void IteratedEvaluator::evaluate_near_corner(int face, int corner, double x, double y, LimitPoint& p) const {
+  const Impl& I = *impl_;
+  const Node* node = I.root_of(face);
+  std::unique_ptr<Node> keep[2];
+  // Down the chain of sub-faces at the corner (quad child k holds corner k) while the point
+  // stays in it, doubling the offsets (exact); then the aligned coordinates of the sub-face,
+  // where 1 - x loses nothing that matters (x >= 1/2, or the point is the corner itself).
+  for (int flip = 0;; flip ^= 1) {
+    const Node& n = *node;
+    const bool stop = std::max(x, y) >= 0.5 || (x == 0 && y == 0) || n.kind != Node::Inner ||
+                      n.s.L.face_size(0) != 4 || n.s.level >= I.max_depth;
+    if (stop) {
+      I.descend(node, corner == 1 || corner == 2 ? 1 - x : x, corner >= 2 ? 1 - y : y, p);
+      return;
+    }
+    node = I.child_of(n, corner, keep[flip]);
+    x *= 2;
+    y *= 2;
+  }
 }
 
 }  // namespace subdiv

@@ -38,6 +38,10 @@ class IteratedEvaluator {
   ~IteratedEvaluator();
   // (u, v) in the face's Bfr domain.
   void evaluate(int face, double u, double v, LimitPoint& p) const;
+  // The point at offsets (x, y) >= 0 from corner `corner` of quad `face` along u and v
+  // (u = x or 1 - x, v = y or 1 - y), with x and y kept exact however small (evaluate() at
+  // 1 - x keeps x only to 2^-53 absolute).
+  void evaluate_near_corner(int face, int corner, double x, double y, LimitPoint& p) const;
 
  private:
   struct Impl;

@@ -35,6 +35,19 @@ bool sector_eigen(const Level& L, const VertexFaces& vf, const SchemeOptions& op
 bool sector_normal(const Level& L, const VertexFaces& vf, const SchemeOptions& options, const Vec3* P, int v, int f,
                    const Vec3& reference, Vec3& normal);
 
+// Interior angle at v of the piece corner (wedge) holding face f: the faces around v between
+// two infinitely sharp or boundary edges (all of them at a cone point), for Gauss-Bonnet. For
+// a vertex its rule keeps fixed (corner rule) the crease neighbours' limit tangents are their
+// control edges; with one face the angle is theirs. Several faces: the interior points move
+// like mu^m (mu > 1/2, T's leading eigenvalue) or m 2^-m (mu = 1/2: a Jordan block with the
+// crease modes), so every smooth edge ends along one direction w from the leading left
+// eigenvector, and the face angles are angle(c1, w), 0, ..., 0, angle(w, c2). Exact up to
+// rounding, where the angles extrapolated from evaluations converge like 0.86^m or 1/m.
+// False where this does not apply: semi-sharp tags at v, holes, v not fixed by its rule, a
+// leading eigenvalue below 1/2 with several faces, ties, or an eigen-solver failure.
+bool sector_wedge_angle(const Level& L, const VertexFaces& vf, const SchemeOptions& options, const Vec3* P, int v,
+                        int f, double& angle);
+
 // Corner k of face f of L for integration (integrate.h's EvCorner): Regular; Irregular with
 // ring ratios lambda = sqrt(lambda1 lambda2) (ring areas shrink like lambda1 lambda2) and mu
 // = the third eigenvalue; or Decaying (semi-sharp tags still changing the rules). Refines
