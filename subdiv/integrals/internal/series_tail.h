@@ -17,7 +17,8 @@ namespace subdiv::internal {
 //! limit of a sum of two geometric sequences. NaN where the algorithm breaks down.
 double shanks2(const double s[5]);
 
-//! \brief sum_{m >= N} m^-s for s > 1 and N >= 16 (Euler-Maclaurin, relative error below 1e-16).
+//! \brief sum_{m >= N} m^-s for s > 1 (Euler-Maclaurin to B_8: relative error below 1e-14 for
+//! N >= 48 and s <= 7, about 1e-12 at N = 16).
 double power_tail(double s, double N);
 
 //! \brief The tail sum_{m > n} c_m of a series whose terms c_1..c_n (c[m - 1]) decay like a power.
