@@ -61,17 +61,24 @@ namespace {
 
 }  // namespace
 
-LimitPoint LimitEvaluator::evaluate_near_corner(int f, int corner, double x, double y) const {
+LimitPoint LimitEvaluator::evaluate_near_corner(int f, int corner, double x, double y, int subface) const {
   if (f < 0 || f >= n_faces()) return evaluate(f, 0, 0);  // throws the range error
-  if (face_size(f) != 4 || corner < 0 || corner > 3)
-    throw EvalError("face " + std::to_string(f) + ": corner " + std::to_string(corner) + " of a quad expected");
+  const int n = face_size(f);
+  if ((subface < 0 ? n != 4 : subface >= n || n == 4) || corner < 0 || corner > 3)
+    throw EvalError("face " + std::to_string(f) + ": corner " + std::to_string(corner) +
+                    (subface < 0 ? " of a quad" : " of sub-face " + std::to_string(subface) + " of an n-gon") +
+                    " expected");
   if (!(x >= 0 && y >= 0)) throw_outside(f, x, y);
   const Impl& I = *impl_;
-  const double u = corner == 1 || corner == 2 ? 1 - x : x, v = corner >= 2 ? 1 - y : y;
-  if (I.faces[f].kind != FaceKind::Iterate || !I.iterated) return evaluate(f, u, v);
-  if (!(x <= 1 && y <= 1)) return evaluate(f, u, v);  // outside: evaluate() says so
+  double u = corner == 1 || corner == 2 ? 1 - x : x, v = corner >= 2 ? 1 - y : y;
+  if (subface >= 0) {  // the sub-face's square in face coordinates
+    const int udim = subface_udim(n);
+    u = subface % udim + 0.5 * u;
+    v = subface / udim + 0.5 * v;
+  }
+  if (I.faces[f].kind != FaceKind::Iterate || !I.iterated || !(x <= 1 && y <= 1)) return evaluate(f, u, v);
   LimitPoint p;
-  I.iterated->evaluate_near_corner(f, corner, x, y, p);
+  I.iterated->evaluate_near_corner(f, corner, x, y, p, subface);
   return p;
 }
 

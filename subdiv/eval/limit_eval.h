@@ -97,8 +97,12 @@ class LimitEvaluator {
   //! (u, v) as evaluate() gives them. For faces evaluated by local iteration x and y stay
   //! exact however small (integrals around irregular corners sample them down to 2^-400;
   //! evaluate(face, 1 - x, v) keeps x only to 2^-53 absolute); other faces use evaluate().
-  //! \throw EvalError as evaluate(), or for a face that is not a quad.
-  LimitPoint evaluate_near_corner(int face, int corner, double x, double y) const;
+  //! `subface` >= 0: corner `corner` of that quad sub-face of an n-gon (Bfr's sub-face k, the
+  //! square [k % udim, +1/2] x [k / udim, +1/2] of face coordinates), offsets in the sub-face's
+  //! own unit square, derivatives in the face's coordinates as evaluate() gives them.
+  //! \throw EvalError as evaluate(), or for a face that is not a quad (n-gon: a sub-face out
+  //! of range).
+  LimitPoint evaluate_near_corner(int face, int corner, double x, double y, int subface = -1) const;
   //! \brief Batch form for many points of one face.
   //! \param uv n (u, v) pairs. \param out n results.
   //! \throw EvalError as evaluate(); points before the offending one are written.

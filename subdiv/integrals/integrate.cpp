@@ -479,14 +479,13 @@ PatchSurface limit_patch_surface(const Mesh& mesh, const LimitEvaluator& eval) {
   s.corners = [patches](int i) { return (*patches)[i].corners; };
   s.near_exact = [patches, &eval](int i, int corner) {
     const LimitPatch& p = (*patches)[i];
-    if (p.sub < 0) return corner == 0 || eval.face_method(p.face) == FaceMethod::Iterated;
+    if (eval.face_method(p.face) == FaceMethod::Iterated) return true;
     return corner == 0 && p.u0 == 0 && p.v0 == 0;
   };
   s.evaluate_near = [patches, &eval](int i, int corner, double x, double y) {
     const LimitPatch& p = (*patches)[i];
     if (p.sub < 0) return eval.evaluate_near_corner(p.face, corner, x, y);
-    const double u = corner == 1 || corner == 2 ? 1 - x : x, v = corner >= 2 ? 1 - y : y;
-    LimitPoint lp = eval.evaluate(p.face, p.u0 + 0.5 * u, p.v0 + 0.5 * v);  // as evaluate
+    LimitPoint lp = eval.evaluate_near_corner(p.face, corner, x, y, p.sub);  // then as evaluate
     lp.Du *= 0.5, lp.Dv *= 0.5, lp.Duu *= 0.25, lp.Duv *= 0.25, lp.Dvv *= 0.25;
     lp.depth -= 1;
     return lp;

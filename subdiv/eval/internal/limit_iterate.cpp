@@ -426,10 +426,12 @@ void IteratedEvaluator::evaluate(int face, double u, double v, LimitPoint& p) co
   impl_->descend(impl_->root_of(face), u, v, p);
 }
 
-void IteratedEvaluator::evaluate_near_corner(int face, int corner, double x, double y, LimitPoint& p) const {
+void IteratedEvaluator::evaluate_near_corner(int face, int corner, double x, double y, LimitPoint& p,
+                                             int subface) const {
   const Impl& I = *impl_;
   const Node* node = I.root_of(face);
-  std::unique_ptr<Node> keep[2];
+  std::unique_ptr<Node> keep[2], sub_keep;
+  if (subface >= 0) node = I.child_of(*node, subface, sub_keep);  // Bfr's sub-face k is child k
   // Down the chain of sub-faces at the corner (quad child k holds corner k) while the point
   // stays in it, doubling the offsets (exact); then the aligned coordinates of the sub-face,
   // where 1 - x loses nothing that matters (x >= 1/2, or the point is the corner itself).

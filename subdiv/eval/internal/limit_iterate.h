@@ -40,8 +40,9 @@ class IteratedEvaluator {
   void evaluate(int face, double u, double v, LimitPoint& p) const;
   // The point at offsets (x, y) >= 0 from corner `corner` of quad `face` along u and v
   // (u = x or 1 - x, v = y or 1 - y), with x and y kept exact however small (evaluate() at
-  // 1 - x keeps x only to 2^-53 absolute).
-  void evaluate_near_corner(int face, int corner, double x, double y, LimitPoint& p) const;
+  // 1 - x keeps x only to 2^-53 absolute). `subface` >= 0: of that sub-face of an n-gon (its
+  // own [0,1]^2, derivatives still in the face's coordinates).
+  void evaluate_near_corner(int face, int corner, double x, double y, LimitPoint& p, int subface = -1) const;
 
  private:
   struct Impl;
