@@ -188,10 +188,10 @@ class PatchIntegrator {
         acc.add(cur, err);
         return;
       }
-      // Ring tiles split at most once: they are alike from ring to ring, and what the largest
-      // order does not resolve in one is the rounding of curvature next to the vertex (its
-      // normal part shrinks like (mu / lambda)^n), which splitting cannot remove.
-      const int max_split = frame.corner >= 0 ? std::min(opts_.max_split, 1) : opts_.max_split;
+      // Ring tiles of iterated faces split at most once: they are alike from ring to ring, and
+      // what the largest order does not resolve in one is the rounding of curvature next to the
+      // vertex (its normal part shrinks like (mu / lambda)^n), which splitting cannot remove.
+      const int max_split = frame.exact ? std::min(opts_.max_split, 1) : opts_.max_split;
       if (static_cast<int>(k) + 1 == static_cast<int>(rules_.size()) && split >= max_split) {
         acc.add(cur, err);
         acc.converged = false;
@@ -477,10 +477,8 @@ PatchSurface limit_patch_surface(const Mesh& mesh, const LimitEvaluator& eval) {
     return lp;
   };
   s.corners = [patches](int i) { return (*patches)[i].corners; };
-  s.near_exact = [patches, &eval](int i, int corner) {
-    const LimitPatch& p = (*patches)[i];
-    if (eval.face_method(p.face) == FaceMethod::Iterated) return true;
-    return corner == 0 && p.u0 == 0 && p.v0 == 0;
+  s.near_exact = [patches, &eval](int i, int) {
+    return eval.face_method((*patches)[i].face) == FaceMethod::Iterated;
   };
   s.evaluate_near = [patches, &eval](int i, int corner, double x, double y) {
     const LimitPatch& p = (*patches)[i];
