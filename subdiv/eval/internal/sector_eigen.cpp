@@ -77,6 +77,44 @@ double angle_between(const Eigen::RowVector3d& a, const Eigen::RowVector3d& b) {
   return std::atan2(a.cross(b).norm(), a.dot(b));
 }
 
+// T is non-negative: its leading eigenvalue mu is real with a positive eigenvector r
+// (Perron-Frobenius), so every interior point moves like mu^m r_i (l . data) where mu > 1/2, and
+// like m 2^-(m-1) r_i (l c Y_C) where mu = 1/2 (a Jordan block with the crease modes): all
+// interior edges share the direction w. False where mu is not simple and real, r not positive,
+// mu below 1/2, or w vanishes.
+bool interior_direction(const Eigen::MatrixXd& T, const Eigen::MatrixXd& c, const Eigen::MatrixXd& YI,
+                        const Eigen::MatrixXd& YC, Eigen::RowVector3d& w) {
+  const int ni = static_cast<int>(T.rows()), nc = static_cast<int>(c.cols());
+  if (ni == 0) return false;
+  Eigen::EigenSolver<Eigen::MatrixXd> right(T), left(T.transpose());
+  if (right.info() != Eigen::Success || left.info() != Eigen::Success) return false;
+  int ir = 0, il = 0;
+  for (int i = 1; i < ni; ++i)
+    if (right.eigenvalues()[i].real() > right.eigenvalues()[ir].real()) ir = i;
+  const double mu = right.eigenvalues()[ir].real();
+  for (int i = 1; i < ni; ++i)
+    if (std::abs(left.eigenvalues()[i] - mu) < std::abs(left.eigenvalues()[il] - mu)) il = i;
+  for (int i = 0; i < ni; ++i)  // simple and real
+    if (i != ir && std::abs(right.eigenvalues()[i] - mu) < 1e-6) return false;
+  if (std::abs(right.eigenvalues()[ir].imag()) > 1e-12 || std::abs(left.eigenvalues()[il] - mu) > 1e-9) return false;
+  Eigen::VectorXd r = right.eigenvectors().col(ir).real(), l = left.eigenvectors().col(il).real();
+  if (r.sum() < 0) r = -r;
+  if (r.minCoeff() <= 1e-12 * r.maxCoeff()) return false;
+  const double lr = l.dot(r);
+  if (!(std::abs(lr) > 1e-12)) return false;
+  l /= lr;
+  if (mu > 0.5 + 1e-7)
+    w = l.transpose() * YI + (l.transpose() * c * YC) / (mu - 0.5);
+  else if (std::abs(mu - 0.5) <= 1e-10 && nc > 0)
+    w = l.transpose() * c * YC;
+  else
+    return false;
+  double scale = 0;
+  for (int i = 0; i < ni; ++i) scale = std::max(scale, YI.row(i).norm());
+  for (int i = 0; i < nc; ++i) scale = std::max(scale, YC.row(i).norm());
+  return w.norm() > 1e-9 * scale;
+}
+
 }  // namespace
 
 bool sector_eigen(const Level& L, const VertexFaces& vf, const SchemeOptions& options, const Vec3* P, int v, int f,
@@ -161,42 +199,10 @@ bool sector_wedge_angle(const Level& L, const VertexFaces& vf, const SchemeOptio
     for (int b = 0; b < nc; ++b) c(a, b) = S(interior[a], crease[b]);
   }
   // The limit direction of each edge neighbour: its crease tangent, or the interior's common
-  // direction w (below).
+  // direction w.
   Eigen::RowVector3d w(0, 0, 0);
   const bool one_face = sector.size() == 1 && nc == 2;
-  if (!one_face) {
-    // T is non-negative: its leading eigenvalue mu is real with a positive eigenvector r
-    // (Perron-Frobenius), so every interior point moves like mu^m r_i (l . data) where
-    // mu > 1/2, and like m 2^-(m-1) r_i (l c Y_C) where mu = 1/2 (a Jordan block with the
-    // crease modes): all interior edges share the direction w.
-    Eigen::EigenSolver<Eigen::MatrixXd> right(T), left(T.transpose());
-    if (right.info() != Eigen::Success || left.info() != Eigen::Success) return false;
-    int ir = 0, il = 0;
-    for (int i = 1; i < ni; ++i)
-      if (right.eigenvalues()[i].real() > right.eigenvalues()[ir].real()) ir = i;
-    const double mu = right.eigenvalues()[ir].real();
-    for (int i = 1; i < ni; ++i)
-      if (std::abs(left.eigenvalues()[i] - mu) < std::abs(left.eigenvalues()[il] - mu)) il = i;
-    for (int i = 0; i < ni; ++i)  // simple and real
-      if (i != ir && std::abs(right.eigenvalues()[i] - mu) < 1e-6) return false;
-    if (std::abs(right.eigenvalues()[ir].imag()) > 1e-12 || std::abs(left.eigenvalues()[il] - mu) > 1e-9) return false;
-    Eigen::VectorXd r = right.eigenvectors().col(ir).real(), l = left.eigenvectors().col(il).real();
-    if (r.sum() < 0) r = -r;
-    if (r.minCoeff() <= 1e-12 * r.maxCoeff()) return false;
-    const double lr = l.dot(r);
-    if (!(std::abs(lr) > 1e-12)) return false;
-    l /= lr;
-    if (mu > 0.5 + 1e-7)
-      w = l.transpose() * YI + (l.transpose() * c * YC) / (mu - 0.5);
-    else if (std::abs(mu - 0.5) <= 1e-10 && nc > 0)
-      w = l.transpose() * c * YC;
-    else
-      return false;
-    double scale = 0;
-    for (int i = 0; i < ni; ++i) scale = std::max(scale, YI.row(i).norm());
-    for (int i = 0; i < nc; ++i) scale = std::max(scale, YC.row(i).norm());
-    if (!(w.norm() > 1e-9 * scale)) return false;
-  }
+  if (!one_face && !interior_direction(T, c, YI, YC, w)) return false;
   angle = 0;
   for (int g : sector) {
     const int b = L.face_begin(g);
