@@ -106,6 +106,11 @@ class EdgeQuadrature {
   double half(int patch, int j, int end, double tol, EdgeResult& r) const {
     constexpr int kMaxPieces = 44, kAdaptivePieces = 26;
     double partial[kMaxPieces], sum = 0, piece = 0, best = NAN, best_error = INFINITY;
+    // A piece whose bisection stops at its limit is not a failure by itself: the half is judged
+    // by its total error (the pieces' differences plus the tail's), so that the digits lost
+    // next to an irregular vertex count where they matter only.
+    const bool ok_before = r.ok;
+    const double error_before = r.error;
     for (int k = 1; k <= kMaxPieces; ++k) {
       const double hi = std::ldexp(1.0, -k), lo = hi / 2, previous = piece;
       const double a = end == 0 ? lo : 1 - hi, b = end == 0 ? hi : 1 - lo;
@@ -131,7 +136,7 @@ class EdgeQuadrature {
       return sum;
     }
     r.error += best_error;
-    if (best_error > 100 * tol) r.ok = false;
+    r.ok = ok_before && std::isfinite(r.error) && r.error - error_before <= 100 * tol;
     return best;
   }
 
