@@ -466,6 +466,30 @@ void corner_terms(const Topology& t, const PatchSurface& s, const GaussBonnetOpt
   for (long e : evals) out.evaluations += e;
 }
 
+// Interior smooth vertices of valence 2: the limit surface is not regular there (docs/ACCURACY.md:
+// the K dA of each ring is about the same, int K dA diverges like log 1/r), so the identity does
+// not hold whatever the quadrature does; said once per vertex.
+void interior_valence2_notes(const Topology& t, GaussBonnetTerms& out) {
+  const Level& L = t.L;
+  std::vector<int> edges(L.n_vertices, 0), smooth(L.n_vertices, 0);
+  for (int e = 0; e < L.n_edges(); ++e)
+    for (int k = 0; k < 2; ++k) {
+      const int v = L.edge_verts[2 * e + k];
+      ++edges[v];
+      smooth[v] += t.nf[e] == 2 && !(L.edge_sharp(e) > 0);
+    }
+  for (int v = 0; v < L.n_vertices; ++v) {
+    if (edges[v] != 2 || smooth[v] != 2 || L.vertex_sharp(v) > 0) continue;
+    out.converged = false;
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "vertex %d: interior valence 2, where the limit surface is not regular (int K dA diverges like "
+                  "log 1/r): the identity does not apply",
+                  v);
+    out.unconverged.push_back(buf);
+  }
+}
+
 }  // namespace
 
 GaussBonnetTerms gauss_bonnet_terms(const Mesh& mesh, const LimitEvaluator& eval, const GaussBonnetOptions& opts) {
@@ -498,6 +522,7 @@ GaussBonnetTerms gauss_bonnet_terms(const Mesh& mesh, const LimitEvaluator& eval
   integrate_edges(t, s, opts, out);
   corner_terms(t, s, opts, out);
   out.chi_pieces = out.chi_surface - out.chi_crease_graph;
+  interior_valence2_notes(t, out);
   return out;
 }
 

@@ -189,8 +189,9 @@ TEST(GaussBonnetTerms, CornerSectorShapesClose) {
 // What does not close says so rather than print a number as if it were right (docs/ROBUSTNESS.md):
 // creased_cube's corner (a three-face sector around one crease whose middle face folds: its ring
 // tiles' K is a spike of width 0.86^n that Gauss orders do not resolve) and catmark_val2_interior
-// (int K dA at an interior valence-2 vertex): the terms' own verdict or the surface integrals' is
-// "not converged", with where. 6 s: CTest label `long`.
+// (interior valence-2 vertices, where the limit is not a regular surface and int K dA diverges:
+// the identity does not apply, and the terms say so by vertex): the terms' own verdict or the
+// surface integrals' is "not converged", with where. 20 s: CTest label `long`.
 TEST(GaussBonnetTermsLong, UnresolvedSharpShapesSayWhy) {
   std::vector<std::string> paths = {subdiv::test::model("creased_cube.obj")};
   if (!subdiv::test::shared_dir().empty())
@@ -208,6 +209,12 @@ TEST(GaussBonnetTermsLong, UnresolvedSharpShapesSayWhy) {
     if (gb_said) {
       const std::string& w = r.gauss_bonnet.unconverged[0];
       EXPECT_TRUE(w.find("vertex ") == 0 || w.find("face ") == 0) << w;  // says where
+    }
+    if (path.find("val2_interior") != std::string::npos) {  // outside the identity's reach, and said
+      bool said = false;
+      for (const std::string& w : r.gauss_bonnet.unconverged)
+        said = said || w.find("interior valence 2") != std::string::npos;
+      EXPECT_TRUE(said) << path;
     }
   }
 }
