@@ -30,7 +30,8 @@ def main():
         seconds = time.time() - t0
         gb = json.loads(r.stdout)["gauss_bonnet"]
         scale = 2 * math.pi * max(1, abs(gb["chi_pieces"]))
-        rows.append(dict(shape=name, chi_pieces=gb["chi_pieces"], residual_before=before if before is not None else math.inf,
+        applies = not any("does not apply" in w for w in gb["unconverged"])
+        rows.append(dict(shape=name, applies=applies, chi_pieces=gb["chi_pieces"], residual_before=before if before is not None else math.inf,
                          residual_after=gb["residual"], relative_before=(before / scale) if before is not None else math.inf,
                          relative_after=gb["relative_residual"], seconds=round(seconds, 2)))
     if len(sys.argv) > 3:
@@ -54,7 +55,8 @@ def main():
     ax.set_yscale("log")
     ax.set_ylim(1e-17, 1e20)
     ax.set_xticks(list(x))
-    ax.set_xticklabels([r["shape"].replace("catmark_", "") for r in rows], rotation=25, ha="right", fontsize=8)
+    ax.set_xticklabels([r["shape"].replace("catmark_", "") + ("" if r["applies"] else "\n(identity n/a)") for r in rows],
+                       rotation=25, ha="right", fontsize=8)
     ax.set_ylabel("|sum - 2 pi chi| / (2 pi max(1, |chi|))")
     ax.set_title("Gauss-Bonnet on piecewise-smooth limits (subdiv integrate --tol 1e-10)", fontsize=9)
     ax.legend(fontsize=7, loc="upper left")
