@@ -70,7 +70,8 @@ LimitPoint LimitEvaluator::evaluate_near_corner(int f, int corner, double x, dou
                     " expected");
   if (!(x >= 0 && y >= 0)) throw_outside(f, x, y);
   const Impl& I = *impl_;
-  double u = corner == 1 || corner == 2 ? 1 - x : x, v = corner >= 2 ? 1 - y : y;
+  double u, v;
+  quad_corner_uv(corner, x, y, u, v);
   if (subface >= 0) {  // the sub-face's square in face coordinates
     const int udim = subface_udim(n);
     u = subface % udim + 0.5 * u;

@@ -48,4 +48,12 @@ struct LimitPoint {
   Vec3 normal_at_ev{0, 0, 0};  // when at_ev: unit normal from the limit tangent masks/eigenvectors
 };
 
+//! \brief (u, v) of the point at offsets (x, y) >= 0 from quad corner `corner` (0..3 at (0,0),
+//! (1,0), (1,1), (0,1)) along u and v. (1 - x keeps x only to 2^-53 absolute: where that matters
+//! see LimitEvaluator::evaluate_near_corner.)
+inline void quad_corner_uv(int corner, double x, double y, double& u, double& v) {
+  u = corner == 1 || corner == 2 ? 1 - x : x;
+  v = corner >= 2 ? 1 - y : y;
+}
+
 }  // namespace subdiv

@@ -471,15 +471,11 @@ void corner_terms(const Topology& t, const PatchSurface& s, const GaussBonnetOpt
 // not hold whatever the quadrature does; said once per vertex.
 void interior_valence2_notes(const Topology& t, GaussBonnetTerms& out) {
   const Level& L = t.L;
-  std::vector<int> edges(L.n_vertices, 0), smooth(L.n_vertices, 0);
+  std::vector<int> smooth(L.n_vertices, 0);  // edges with two non-hole faces and no sharpness
   for (int e = 0; e < L.n_edges(); ++e)
-    for (int k = 0; k < 2; ++k) {
-      const int v = L.edge_verts[2 * e + k];
-      ++edges[v];
-      smooth[v] += t.nf[e] == 2 && !(L.edge_sharp(e) > 0);
-    }
+    for (int k = 0; k < 2; ++k) smooth[L.edge_verts[2 * e + k]] += t.nf[e] == 2 && !(L.edge_sharp(e) > 0);
   for (int v = 0; v < L.n_vertices; ++v) {
-    if (edges[v] != 2 || smooth[v] != 2 || L.vertex_sharp(v) > 0) continue;
+    if (L.vertex_n_edges[v] != 2 || smooth[v] != 2 || L.vertex_sharp(v) > 0) continue;
     out.converged = false;
     char buf[200];
     std::snprintf(buf, sizeof buf,

@@ -212,7 +212,7 @@ class PatchIntegrator {
   void ev_square(int patch, double s, const EvCorner& ev, int corner,
                  const IntegralValues& budget, Accum& acc) const {
     // The tiles in offsets from the corner (the square's EV corner is the patch's).
-    const Frame frame{corner, surface_.near_exact && surface_.near_exact(patch, corner)};
+    const Frame frame{corner, surface_.near_exact && surface_.near_exact(patch)};
     const double lam = ev.lambda, mu = ev.mu;
     const double r0 = lam * lam, r1 = std::max(mu, r0), r2 = std::max({mu * mu / r0, mu, r0});
     IntegralValues ratio;
@@ -463,6 +463,18 @@ std::vector<LimitPatch> limit_patches(const Mesh& mesh, const LimitEvaluator& ev
   return patches;
 }
 
+namespace {
+
+// A point evaluated in an n-gon's face coordinates, re-expressed in its quad sub-face's own
+// parameter (u, v) in [0,1]^2, which is half the face's: D' = D/2, so depth - 1.
+LimitPoint in_subface_parameter(LimitPoint lp) {
+  lp.Du *= 0.5, lp.Dv *= 0.5, lp.Duu *= 0.25, lp.Duv *= 0.25, lp.Dvv *= 0.25;
+  lp.depth -= 1;
+  return lp;
+}
+
+}  // namespace
+
 PatchSurface limit_patch_surface(const Mesh& mesh, const LimitEvaluator& eval) {
   auto patches = std::make_shared<std::vector<LimitPatch>>(limit_patches(mesh, eval));
   PatchSurface s;
@@ -470,23 +482,14 @@ PatchSurface limit_patch_surface(const Mesh& mesh, const LimitEvaluator& eval) {
   s.evaluate = [patches, &eval](int i, double u, double v) {
     const LimitPatch& p = (*patches)[i];
     if (p.sub < 0) return eval.evaluate(p.face, u, v);
-    // Sub-face parameter (u, v) in [0,1]^2 is half the face's: D' = D/2, so depth - 1.
-    LimitPoint lp = eval.evaluate(p.face, p.u0 + 0.5 * u, p.v0 + 0.5 * v);
-    lp.Du *= 0.5, lp.Dv *= 0.5, lp.Duu *= 0.25, lp.Duv *= 0.25, lp.Dvv *= 0.25;
-    lp.depth -= 1;
-    return lp;
+    return in_subface_parameter(eval.evaluate(p.face, p.u0 + 0.5 * u, p.v0 + 0.5 * v));
   };
   s.corners = [patches](int i) { return (*patches)[i].corners; };
-  s.near_exact = [patches, &eval](int i, int) {
-    return eval.face_method((*patches)[i].face) == FaceMethod::Iterated;
-  };
+  s.near_exact = [patches, &eval](int i) { return eval.face_method((*patches)[i].face) == FaceMethod::Iterated; };
   s.evaluate_near = [patches, &eval](int i, int corner, double x, double y) {
     const LimitPatch& p = (*patches)[i];
     if (p.sub < 0) return eval.evaluate_near_corner(p.face, corner, x, y);
-    LimitPoint lp = eval.evaluate_near_corner(p.face, corner, x, y, p.sub);  // then as evaluate
-    lp.Du *= 0.5, lp.Dv *= 0.5, lp.Duu *= 0.25, lp.Duv *= 0.25, lp.Dvv *= 0.25;
-    lp.depth -= 1;
-    return lp;
+    return in_subface_parameter(eval.evaluate_near_corner(p.face, corner, x, y, p.sub));
   };
   return s;
 }

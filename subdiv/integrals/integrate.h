@@ -61,13 +61,15 @@ struct PatchSurface {
   //! kept exact however small (rings around an EV at corners 1-3 reach 2^-400). Empty:
   //! evaluate(patch, corner's u -/+ x, v -/+ y).
   std::function<LimitPoint(int patch, int corner, double x, double y)> evaluate_near;
-  //! Whether evaluate_near keeps the offsets from that corner exact (empty: no); the ring tiles
-  //! there get no allowance for parameter rounding and split at most once.
-  std::function<bool(int patch, int corner)> near_exact;
+  //! Whether evaluate_near keeps the offsets from the patch's corners exact (empty: no); the
+  //! ring tiles there get no allowance for parameter rounding and split at most once.
+  std::function<bool(int patch)> near_exact;
   //! evaluate_near, or evaluate() at the rounded (u, v) where it is empty.
   LimitPoint near_corner(int patch, int corner, double x, double y) const {
     if (evaluate_near) return evaluate_near(patch, corner, x, y);
-    return evaluate(patch, corner == 1 || corner == 2 ? 1 - x : x, corner >= 2 ? 1 - y : y);
+    double u, v;
+    quad_corner_uv(corner, x, y, u, v);
+    return evaluate(patch, u, v);
   }
 };
 

@@ -440,7 +440,9 @@ void IteratedEvaluator::evaluate_near_corner(int face, int corner, double x, dou
     const bool stop = std::max(x, y) >= 0.5 || (x == 0 && y == 0) || n.kind != Node::Inner ||
                       n.s.L.face_size(0) != 4 || n.s.level >= I.max_depth;
     if (stop) {
-      I.descend(node, corner == 1 || corner == 2 ? 1 - x : x, corner >= 2 ? 1 - y : y, p);
+      double a, b;
+      quad_corner_uv(corner, x, y, a, b);
+      I.descend(node, a, b, p);
       return;
     }
     node = I.child_of(n, corner, keep[flip]);

@@ -42,7 +42,7 @@ bool sector_normal(const Level& L, const VertexFaces& vf, const SchemeOptions& o
 // like mu^m (mu > 1/2, T's leading eigenvalue) or m 2^-m (mu = 1/2: a Jordan block with the
 // crease modes), so every smooth edge ends along one direction w from the leading left
 // eigenvector, and the face angles are angle(c1, w), 0, ..., 0, angle(w, c2). Exact up to
-// rounding, where the angles extrapolated from evaluations converge like 0.86^m or 1/m.
+// rounding, where the angles measured on the surface converge like 0.86^m or 1/m^2.
 // False where this does not apply: semi-sharp tags at v, holes, v not fixed by its rule, a
 // leading eigenvalue below 1/2 with several faces, ties, or an eigen-solver failure.
 bool sector_wedge_angle(const Level& L, const VertexFaces& vf, const SchemeOptions& options, const Vec3* P, int v,
