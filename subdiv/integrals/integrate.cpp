@@ -124,6 +124,7 @@ IntegralValues scaled(const IntegralValues& v, double f) {
 struct Frame {
   int corner = -1;
   bool exact = false;
+  int depth = 0;  // the patch's structure depth (PatchSurface::structure_depth)
 };
 
 class PatchIntegrator {
@@ -191,8 +192,13 @@ class PatchIntegrator {
       // Ring tiles of iterated faces split at most once: they are alike from ring to ring, and
       // what the largest order does not resolve in one is the rounding of curvature next to the
       // vertex (its normal part shrinks like (mu / lambda)^n), which splitting cannot remove.
+      // Semi-sharp tags: the square is one polynomial sub-patch only from level `depth` on
+      // (squares split on the same dyadic grid as the sub-patches), so splitting goes at least
+      // that deep (ring tiles one level more, other squares max_split more).
+      const int level = -std::ilogb(s);
+      const bool deep_enough = frame.depth == 0 || level >= frame.depth + (frame.exact ? 1 : opts_.max_split);
       const int max_split = frame.exact ? std::min(opts_.max_split, 1) : opts_.max_split;
-      if (static_cast<int>(k) + 1 == static_cast<int>(rules_.size()) && split >= max_split) {
+      if (static_cast<int>(k) + 1 == static_cast<int>(rules_.size()) && split >= max_split && deep_enough) {
         acc.add(cur, err);
         acc.converged = false;
         acc.issue |= kIssueOrderLimit;
@@ -212,7 +218,8 @@ class PatchIntegrator {
   void ev_square(int patch, double s, const EvCorner& ev, int corner,
                  const IntegralValues& budget, Accum& acc) const {
     // The tiles in offsets from the corner (the square's EV corner is the patch's).
-    const Frame frame{corner, surface_.near_exact && surface_.near_exact(patch)};
+    const Frame frame{corner, surface_.near_exact && surface_.near_exact(patch),
+                      surface_.structure_depth ? surface_.structure_depth(patch) : 0};
     const double lam = ev.lambda, mu = ev.mu;
     const double r0 = lam * lam, r1 = std::max(mu, r0), r2 = std::max({mu * mu / r0, mu, r0});
     IntegralValues ratio;
@@ -263,7 +270,10 @@ class PatchIntegrator {
         x.add(ring.value[i]);
         double tail = 0, tail_err = 0;
         x.tail(tail, tail_err);
-        const bool done = n >= 3 && tail_err <= std::max(budget[i] / 2, 1e-15 * x.total_abs);
+        // Not before three rings past the semi-sharp decay: the rings before it do not follow
+        // the vertex's eigenvalues (a cube corner of sharpness 5 is flat there, its curvature
+        // arrives at ring 5).
+        const bool done = n >= 3 + ev.decay_rings && tail_err <= std::max(budget[i] / 2, 1e-15 * x.total_abs);
         // Rings that stop shrinking (H^2 next to an infinitely sharp corner grows like log 1/r):
         // the integral diverges there, and more rings would only cost time.
         // 8 rings in a row that the tiles do not resolve: from then on this integrand no longer
@@ -297,8 +307,9 @@ class PatchIntegrator {
     if (surface_.corners) corners = surface_.corners(p);
     bool any_ev = false;
     for (const auto& c : corners) any_ev = any_ev || c.is_ev;
+    const Frame whole{-1, false, surface_.structure_depth ? surface_.structure_depth(p) : 0};
     if (!any_ev) {
-      regular_square(p, 0, 0, 1, budget, 0, acc);
+      regular_square(p, 0, 0, 1, budget, 0, acc, whole);
       return;
     }
     // Quadrants, each holding at most one EV corner.
@@ -307,7 +318,7 @@ class PatchIntegrator {
       if (corners[c].is_ev)
         ev_square(p, 0.5, corners[c], c, scaled(budget, 0.25), acc);
       else
-        regular_square(p, quad_origin[c][0], quad_origin[c][1], 0.5, scaled(budget, 0.25), 1, acc);
+        regular_square(p, quad_origin[c][0], quad_origin[c][1], 0.5, scaled(budget, 0.25), 1, acc, whole);
     }
   }
 
@@ -431,21 +442,42 @@ std::vector<LimitPatch> limit_patches(const Mesh& mesh, const LimitEvaluator& ev
     EvCorner c;
     if (eval.face_method(f) != FaceMethod::Iterated) return c;
     double lambda = 0.5, mu = 0.25;
-    const CornerKind kind = classify_corner(level, vf, scheme, f, k, lambda, mu);
-    if (kind == CornerKind::Regular) return c;
+    int decay = 0;
+    const CornerKind kind = classify_corner_after_decay(level, vf, scheme, f, k, lambda, mu, decay);
+    if (kind == CornerKind::Regular && decay == 0) return c;
     c.is_ev = true;
+    c.decay_rings = kind == CornerKind::Decaying ? 12 : decay;
     if (kind == CornerKind::Irregular) {
       c.lambda = lambda;
       c.mu = mu;
     }
     return c;
   };
+  // Levels of semi-sharp refinement that reach into face f: the tags at its corners and at the
+  // edges there decay by at least 1 a level (Chaikin averages never exceed the largest), and
+  // once they are spent every sub-face away from the corners is a polynomial patch. One more
+  // level for a fractional sharpness (blended at the last sharp level).
+  auto structure_depth = [&](int f) {
+    double s = 0;
+    for (int i = level.face_begin(f), e = i + level.face_size(f); i < e; ++i) {
+      const int v = level.face_verts[i];
+      if (is_semi_sharp(level.vertex_sharp(v))) s = std::max(s, double(level.vertex_sharp(v)));
+      for (int j = vf.begin(v); j < vf.end(v); ++j) {
+        const int g = vf.faces[j];
+        for (int a = level.face_begin(g), b = a + level.face_size(g); a < b; ++a) {
+          const Sharpness es = level.edge_sharp(level.face_edges[a]);
+          if (is_semi_sharp(es)) s = std::max(s, double(es));
+        }
+      }
+    }
+    return s > 0 ? static_cast<int>(std::ceil(s)) + 1 : 0;
+  };
   std::vector<LimitPatch> patches;
   for (int f = 0; f < level.n_faces(); ++f) {
     if (level.is_hole(f) || eval.face_method(f) == FaceMethod::Hole) continue;
     const int n = level.face_size(f);
     if (n == 4) {
-      LimitPatch p{f, -1, 0, 0, {}};
+      LimitPatch p{f, -1, 0, 0, {}, structure_depth(f)};
       for (int c = 0; c < 4; ++c) p.corners[c] = corner_of_face(f, c);
       patches.push_back(p);
       continue;
@@ -454,7 +486,8 @@ std::vector<LimitPatch> limit_patches(const Mesh& mesh, const LimitEvaluator& ev
     // valence n (Ptex / Bfr QUAD_SUBFACES), udim = 1 + isqrt(n - 1) sub-faces per row.
     const int udim = 1 + static_cast<int>(std::sqrt(static_cast<double>(n - 1)) + 1e-9);
     for (int k = 0; k < n; ++k) {
-      LimitPatch p{f, k, static_cast<double>(k % udim), static_cast<double>(k / udim), {}};
+      LimitPatch p{f, k, static_cast<double>(k % udim), static_cast<double>(k / udim), {},
+                   std::max(0, structure_depth(f) - 1)};  // the sub-face is the face's level 1
       p.corners[0] = corner_of_face(f, k);
       p.corners[2] = ev_corner(n, true);
       patches.push_back(p);
@@ -485,6 +518,7 @@ PatchSurface limit_patch_surface(const Mesh& mesh, const LimitEvaluator& eval) {
     return in_subface_parameter(eval.evaluate(p.face, p.u0 + 0.5 * u, p.v0 + 0.5 * v));
   };
   s.corners = [patches](int i) { return (*patches)[i].corners; };
+  s.structure_depth = [patches](int i) { return (*patches)[i].structure_depth; };
   s.near_exact = [patches, &eval](int i) { return eval.face_method((*patches)[i].face) == FaceMethod::Iterated; };
   s.evaluate_near = [patches, &eval](int i, int corner, double x, double y) {
     const LimitPatch& p = (*patches)[i];

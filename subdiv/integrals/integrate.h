@@ -49,6 +49,10 @@ struct EvCorner {
   bool is_ev = false;
   double lambda = 0.5;  // subdominant eigenvalue
   double mu = 0.25;     // largest eigenvalue after lambda (its own, not lambda^2)
+  //! Rings (from the patch corner) while semi-sharp tags at the vertex still change its rules:
+  //! the ring integrals follow lambda and mu only after them, so the series is not judged
+  //! converged before ring decay_rings + 3.
+  int decay_rings = 0;
 };
 
 //! \brief A surface given as patches over [0,1]^2. Corner c of a patch sits at (0,0), (1,0),
@@ -64,6 +68,10 @@ struct PatchSurface {
   //! Whether evaluate_near keeps the offsets from the patch's corners exact (empty: no); the
   //! ring tiles there get no allowance for parameter rounding and split at most once.
   std::function<bool(int patch)> near_exact;
+  //! Levels of semi-sharp refinement inside the patch (empty: 0): squares of side 2^-depth and
+  //! smaller away from the corners' rings are single polynomial sub-patches, and the h-adaptive
+  //! splitting may go that deep (plus IntegrateOptions::max_split beyond the sharp levels).
+  std::function<int(int patch)> structure_depth;
   //! evaluate_near, or evaluate() at the rounded (u, v) where it is empty.
   LimitPoint near_corner(int patch, int corner, double x, double y) const {
     if (evaluate_near) return evaluate_near(patch, corner, x, y);
@@ -123,6 +131,7 @@ struct LimitPatch {
   int face = 0, sub = -1;
   double u0 = 0, v0 = 0;
   std::array<EvCorner, 4> corners{};
+  int structure_depth = 0;  //!< see PatchSurface::structure_depth
 };
 //! \brief The patches of limit_patch_surface() below, with their EV corners.
 std::vector<LimitPatch> limit_patches(const Mesh& mesh, const LimitEvaluator& eval);

@@ -265,4 +265,30 @@ CornerKind classify_corner(const Level& L, const VertexFaces& vf, const SchemeOp
   return CornerKind::Irregular;
 }
 
+CornerKind classify_corner_after_decay(const Level& L, const VertexFaces& vf, const SchemeOptions& options, int f,
+                                       int k, double& lambda, double& mu, int& levels, int max_levels) {
+  levels = 0;
+  CornerKind kind = classify_corner(L, vf, options, f, k, lambda, mu);
+  Level cur = L;
+  VertexFaces cur_vf = vf;
+  std::vector<Vec3> none;
+  RefineScratch scratch;
+  while (kind == CornerKind::Decaying && levels < max_levels) {
+    // One local step: the crop keeps f as face 0 with its corner order; child face k holds
+    // corner k, at its own corner k for a quad (Far keeps quad children axis-aligned), at its
+    // corner 0 for an n-gon's sub-faces.
+    const bool quad = cur.face_size(f) == 4;
+    Level local, child;
+    crop_level(cur, cur_vf, none, f, 2, local, none);
+    refine_topology(local, options, child, scratch);
+    cur = std::move(child);
+    cur_vf.build(cur);
+    f = k;
+    if (!quad) k = 0;
+    ++levels;
+    kind = classify_corner(cur, cur_vf, options, f, k, lambda, mu);
+  }
+  return kind;
+}
+
 }  // namespace subdiv

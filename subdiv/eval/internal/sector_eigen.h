@@ -56,4 +56,12 @@ enum class CornerKind { Regular, Irregular, Decaying };
 CornerKind classify_corner(const Level& L, const VertexFaces& vf, const SchemeOptions& options, int f, int k,
                            double& lambda, double& mu);
 
+// Like classify_corner(), but a Decaying corner is refined locally (2 rings around the corner's
+// sub-face) until its semi-sharp tags are spent, at most `max_levels` steps: the kind it then
+// has (Regular or Irregular with its eigenvalue ratios; Decaying if still changing) and in
+// `levels` the steps that took (0 where the corner was not decaying). Rings around the corner
+// closer than 2^-levels follow the returned kind's ratios; the outer ones do not.
+CornerKind classify_corner_after_decay(const Level& L, const VertexFaces& vf, const SchemeOptions& options, int f,
+                                       int k, double& lambda, double& mu, int& levels, int max_levels = 12);
+
 }  // namespace subdiv

@@ -28,7 +28,8 @@ void crop_level(const Level& L, const VertexFaces& vf, const std::vector<Vec3>& 
   std::vector<int> old_corner;  // corner index in L of each new corner
   for (int f : faces) {
     for (int k = L.face_begin(f), e = k + L.face_size(f); k < e; ++k) {
-      auto [it, fresh] = vmap.emplace(L.face_verts[k], static_cast<int>(Q.size()));
+      // Numbered by first use (vmap's size: Q stays empty when P is, for topology alone).
+      auto [it, fresh] = vmap.emplace(L.face_verts[k], static_cast<int>(vmap.size()));
       if (fresh && !P.empty()) Q.push_back(P[L.face_verts[k]]);
       out.face_verts.push_back(it->second);
       old_corner.push_back(k);
