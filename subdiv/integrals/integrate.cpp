@@ -1,5 +1,7 @@
 #include "subdiv/integrals/integrate.h"
 
+#include <cstdio>
+
 #include "subdiv/eval/differential.h"
 #include "subdiv/eval/limit_eval.h"
 #include "subdiv/eval/internal/sector_eigen.h"
@@ -127,6 +129,13 @@ struct Frame {
   int depth = 0;  // the patch's structure depth (PatchSurface::structure_depth)
 };
 
+// The lower-left patch coordinate of a square given in a frame's coordinates (offsets from a
+// corner are mirrored for corners 1-3), for PatchSurface::must_split.
+inline double frame_u0(const Frame& f, double x0, double s) {
+  return f.corner == 1 || f.corner == 2 ? 1 - x0 - s : x0;
+}
+inline double frame_u0v(const Frame& f, double y0, double s) { return f.corner >= 2 ? 1 - y0 - s : y0; }
+
 class PatchIntegrator {
  public:
   PatchIntegrator(const PatchSurface& s, const IntegrateOptions& o, const std::vector<QuadratureRule>& rules)
@@ -166,6 +175,13 @@ class PatchIntegrator {
     // rounding, not quadrature error: accept them (and count them in the error). Not where
     // the surface keeps offsets from the corner exact (faces evaluated by local iteration).
     const double noise = frame.corner >= 0 && !frame.exact ? kParamResolution / s : 0.0;
+    if (surface_.must_split && split < 60 && surface_.must_split(patch, frame_u0(frame, u0, s), frame_u0v(frame, v0, s), s)) {
+      const double h = s / 2;
+      const IntegralValues child = scaled(budget, 0.25);
+      for (int q = 0; q < 4; ++q)
+        regular_square(patch, u0 + h * (q & 1), v0 + h * (q >> 1), h, child, split + 1, acc, frame);
+      return;
+    }
     IntegralValues absval, prev = quad(patch, u0, v0, s, rules_[0], absval, acc, frame);
     for (size_t k = 1; k < rules_.size(); ++k) {
       IntegralValues cur = quad(patch, u0, v0, s, rules_[k], absval, acc, frame), err;
@@ -472,13 +488,38 @@ std::vector<LimitPatch> limit_patches(const Mesh& mesh, const LimitEvaluator& ev
     }
     return s > 0 ? static_cast<int>(std::ceil(s)) + 1 : 0;
   };
+  // Levels a semi-sharp sharpness s shapes its neighbourhood: ceil(s) sharp levels, one more
+  // for a fractional blend, one for the ring of sub-faces whose stencil still holds the tag.
+  auto depth_of = [](double s) { return s > 0 ? static_cast<int>(std::ceil(s)) + 2 : 0; };
+  auto side_depth = [&](int f, int i) {
+    const Sharpness es = level.edge_sharp(level.face_edges[level.face_begin(f) + i]);
+    return is_semi_sharp(es) ? depth_of(es) : 0;
+  };
+  auto corner_depth = [&](int f, int i) {
+    const int v = level.face_verts[level.face_begin(f) + i];
+    double s = is_semi_sharp(level.vertex_sharp(v)) ? level.vertex_sharp(v) : 0.0;
+    for (int j = vf.begin(v); j < vf.end(v); ++j) {
+      const int g = vf.faces[j];
+      for (int a = level.face_begin(g), b = a + level.face_size(g); a < b; ++a) {
+        const int e = level.face_edges[a];
+        const Sharpness es = level.edge_sharp(e);
+        if (is_semi_sharp(es) && (level.edge_verts[2 * e] == v || level.edge_verts[2 * e + 1] == v))
+          s = std::max(s, double(es));
+      }
+    }
+    return depth_of(s);
+  };
   std::vector<LimitPatch> patches;
   for (int f = 0; f < level.n_faces(); ++f) {
     if (level.is_hole(f) || eval.face_method(f) == FaceMethod::Hole) continue;
     const int n = level.face_size(f);
     if (n == 4) {
       LimitPatch p{f, -1, 0, 0, {}, structure_depth(f)};
-      for (int c = 0; c < 4; ++c) p.corners[c] = corner_of_face(f, c);
+      for (int c = 0; c < 4; ++c) {
+        p.corners[c] = corner_of_face(f, c);
+        p.side_depth[c] = side_depth(f, c);
+        p.corner_depth[c] = corner_depth(f, c);
+      }
       patches.push_back(p);
       continue;
     }
@@ -490,6 +531,11 @@ std::vector<LimitPatch> limit_patches(const Mesh& mesh, const LimitEvaluator& ev
                    std::max(0, structure_depth(f) - 1)};  // the sub-face is the face's level 1
       p.corners[0] = corner_of_face(f, k);
       p.corners[2] = ev_corner(n, true);
+      // Sub-face k: side 0 is half of face edge k, side 3 half of edge k - 1, corner 0 vertex k
+      // (one level down already).
+      p.side_depth[0] = std::max(0, side_depth(f, k) - 1);
+      p.side_depth[3] = std::max(0, side_depth(f, (k + n - 1) % n) - 1);
+      p.corner_depth[0] = std::max(0, corner_depth(f, k) - 1);
       patches.push_back(p);
     }
   }
@@ -519,6 +565,22 @@ PatchSurface limit_patch_surface(const Mesh& mesh, const LimitEvaluator& eval) {
   };
   s.corners = [patches](int i) { return (*patches)[i].corners; };
   s.structure_depth = [patches](int i) { return (*patches)[i].structure_depth; };
+  s.must_split = [patches](int i, double u0, double v0, double sz) {
+    const LimitPatch& p = (*patches)[i];
+    const int level = -std::ilogb(sz);  // squares are dyadic: side 2^-level
+    const double near = sz * (1 + 1e-9);
+    const double lo[2] = {u0, v0}, hi[2] = {1 - (u0 + sz), 1 - (v0 + sz)};  // distances to the sides
+    // side i: 0 v = 0, 1 u = 1, 2 v = 1, 3 u = 0
+    const double side_dist[4] = {lo[1], hi[0], hi[1], lo[0]};
+    for (int k = 0; k < 4; ++k)
+      if (p.side_depth[k] > level && side_dist[k] <= near) return true;
+    // corner c at (0,0), (1,0), (1,1), (0,1): Chebyshev distance of the square
+    const double corner_dist[4] = {std::max(lo[0], lo[1]), std::max(hi[0], lo[1]), std::max(hi[0], hi[1]),
+                                   std::max(lo[0], hi[1])};
+    for (int c = 0; c < 4; ++c)
+      if (p.corner_depth[c] > level && corner_dist[c] <= near) return true;
+    return false;
+  };
   s.near_exact = [patches, &eval](int i) { return eval.face_method((*patches)[i].face) == FaceMethod::Iterated; };
   s.evaluate_near = [patches, &eval](int i, int corner, double x, double y) {
     const LimitPatch& p = (*patches)[i];
@@ -546,6 +608,23 @@ LimitIntegrals integrate_limit_surface(const Mesh& mesh, const IntegrateOptions&
   out.gauss_bonnet_total = out.integrals[Integrand::K] + t.boundary_sum();
   out.gauss_bonnet_residual = t.applicable ? std::abs(out.gauss_bonnet_total - 2 * M_PI * t.chi_pieces)
                                            : std::numeric_limits<double>::quiet_NaN();
+  // The identity checks the integrals: converged only when its residual is within the
+  // tolerance (relative to the size of its terms, as each integral's), whatever the terms'
+  // own estimates say.
+  if (t.applicable) {
+    const double scale = std::max({1.0, std::abs(out.integrals[Integrand::K]), 2 * M_PI * std::abs(t.chi_pieces)});
+    const double allowed = 10 * opts.tol * scale;
+    if (!(out.gauss_bonnet_residual <= allowed)) {
+      char buf[256];
+      std::snprintf(buf, sizeof buf,
+                    "residual %.3g is above the tolerance %.2g (10 tol max(1, |int K dA|, 2 pi |chi|)); the terms' "
+                    "error estimates sum to %.2g",
+                    out.gauss_bonnet_residual, allowed, out.integrals.error[static_cast<int>(Integrand::K)] +
+                    t.kg_creases_error + t.kg_boundary_error + t.corner_error);
+      out.gauss_bonnet.converged = false;
+      out.gauss_bonnet.unconverged.push_back(buf);
+    }
+  }
   return out;
 }
 

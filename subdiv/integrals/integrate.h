@@ -72,6 +72,12 @@ struct PatchSurface {
   //! smaller away from the corners' rings are single polynomial sub-patches, and the h-adaptive
   //! splitting may go that deep (plus IntegrateOptions::max_split beyond the sharp levels).
   std::function<int(int patch)> structure_depth;
+  //! Whether the square [u0, u0+s] x [v0, v0+s] of the patch is not yet one polynomial
+  //! sub-patch (empty: always one): it lies within s of a side or corner whose semi-sharp tags
+  //! still change the rules at the square's level. Such squares are split without trying a
+  //! Gauss rule: a band of width 2^-9 (sharpness 8) is thinner than the nodes of any order
+  //! tried, which would agree with each other and miss it.
+  std::function<bool(int patch, double u0, double v0, double s)> must_split;
   //! evaluate_near, or evaluate() at the rounded (u, v) where it is empty.
   LimitPoint near_corner(int patch, int corner, double x, double y) const {
     if (evaluate_near) return evaluate_near(patch, corner, x, y);
@@ -132,6 +138,9 @@ struct LimitPatch {
   double u0 = 0, v0 = 0;
   std::array<EvCorner, 4> corners{};
   int structure_depth = 0;  //!< see PatchSurface::structure_depth
+  //! Levels up to which semi-sharp tags shape the patch next to each side (side i from corner i
+  //! to i + 1: v = 0, u = 1, v = 1, u = 0) and each corner (0: none); see PatchSurface::must_split.
+  std::array<int, 4> side_depth{}, corner_depth{};
 };
 //! \brief The patches of limit_patch_surface() below, with their EV corners.
 std::vector<LimitPatch> limit_patches(const Mesh& mesh, const LimitEvaluator& eval);

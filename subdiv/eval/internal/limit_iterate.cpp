@@ -73,6 +73,18 @@ struct Node {
   std::array<std::atomic<LimitPoint*>, 4> at_vertex{};  // cached results at irregular corners
 };
 
+// Approximate heap and object size of a node (for the cache budget).
+size_t node_bytes(const Node& n) {
+  const Level& L = n.s.L;
+  size_t b = sizeof(Node) + n.s.P.capacity() * sizeof(Vec3) + n.children.size() * sizeof(void*);
+  b += (L.face_offsets.capacity() + L.face_verts.capacity() + L.face_edges.capacity() + L.edge_verts.capacity() +
+        L.vertex_n_edges.capacity() + L.vertex_n_faces.capacity()) * sizeof(int);
+  b += L.edge_n_faces.capacity() + (L.edge_sharpness.capacity() + L.vertex_sharpness.capacity()) * sizeof(float);
+  b += (n.vf.faces.capacity() + n.vf.offsets.capacity()) * sizeof(int);
+  if (n.stam) b += 4096;
+  return b;
+}
+
 // Chart for the results of a state: first derivatives 2^(m - scale) d, second 2^(2m - scale)
 // d (d computed on the offsets), so both stay representable; base derivatives are then
 // 2^(level - m) and 4^(level - m) times those.
@@ -96,7 +108,12 @@ struct IteratedEvaluator::Impl {
   std::vector<Vec3> points;
   int max_depth = 1100;
   // The cached trees: roots per face; nodes owned here, made under `mutex`.
-  static constexpr size_t kMaxCachedNodes = 40000;  // about 5 KB each
+  // Bytes of cached nodes at most: a face near semi-sharp tags of sharpness s holds about
+  // 4 * 2^(s+1) nodes per tagged side (inner ones ~5 KB with their neighbourhood, leaves
+  // ~0.7 KB), so OpenSubdiv's car (314 creases of sharpness 6) needs a few hundred MB. Past
+  // the budget, nodes are made per point and dropped (correct, much slower).
+  static constexpr size_t kMaxCachedBytes = size_t(1536) << 20;
+  mutable size_t cached_bytes = 0;
   std::vector<std::atomic<Node*>> roots;
   mutable std::mutex mutex;
   mutable std::deque<std::unique_ptr<Node>> owned;
@@ -243,11 +260,13 @@ const Node* IteratedEvaluator::Impl::child_of(const Node& parent, int child, std
   std::unique_ptr<Node> made = make_child(parent, child);
   std::lock_guard<std::mutex> lock(mutex);
   if (Node* c = slot.load(std::memory_order_acquire)) return c;  // made meanwhile
-  if (owned.size() >= kMaxCachedNodes) {
+  const size_t bytes = node_bytes(*made);
+  if (cached_bytes + bytes > kMaxCachedBytes) {
     scratch = std::move(made);
     return scratch.get();
   }
   Node* c = made.get();
+  cached_bytes += bytes;
   owned.push_back(std::move(made));
   slot.store(c, std::memory_order_release);
   return c;
