@@ -517,9 +517,13 @@ std::vector<LimitPatch> limit_patches(const Mesh& mesh, const LimitEvaluator& ev
       LimitPatch p{f, -1, 0, 0, {}, structure_depth(f)};
       for (int c = 0; c < 4; ++c) {
         p.corners[c] = corner_of_face(f, c);
-        p.side_depth[c] = side_depth(f, c);
         p.corner_depth[c] = corner_depth(f, c);
       }
+      // A semi-sharp side's sharpness follows its neighbours along the crease under Chaikin's
+      // rule: its band lasts as long as the longest-lived tag at either end.
+      for (int c = 0; c < 4; ++c)
+        if ((p.side_depth[c] = side_depth(f, c)) > 0)
+          p.side_depth[c] = std::max({p.side_depth[c], p.corner_depth[c], p.corner_depth[(c + 1) % 4]});
       patches.push_back(p);
       continue;
     }
