@@ -67,6 +67,14 @@ struct Builder {
   // `budget` (shared out by parameter area), at most `depth` times.
   void adaptive(const LimitPatch& p, double x0, double y0, double side, double budget, int depth, double fa = 1,
                 double fc = 1, int q = 0) {
+    // Semi-sharp bands: split down to the sub-patches (the same test as integrate's), so that
+    // every tile's rule sees one polynomial piece; the bands are thinner than any tile's nodes.
+    if (side > 0x1p-30 && semi_sharp_must_split(p, x0, y0, side)) {
+      const double h = side / 2;
+      for (int k = 0; k < 4; ++k)
+        adaptive(p, x0 + h * (k & 1), y0 + h * (k >> 1), h, budget / 4, std::max(depth - 1, 0), fa, fc, q);
+      return;
+    }
     if (depth > 0) {
       const double h = side / 2;
       const double whole = integral(p, x0, y0, side);
@@ -128,14 +136,16 @@ FairingQuadrature build_fairing_quadrature(const Mesh& mesh, const QuadratureOpt
       const double r2 = std::clamp(std::max({mu * mu / (lam * lam), mu, lam * lam}), 0.0, 0.9999);
       const double r = opts.curvature ? r2 : r0;
       int R = static_cast<int>(std::ceil(std::log(opts.ring_tol * (1 - r)) / std::log(r)));
-      R = std::clamp(R, 3, opts.max_rings);
+      // Not before three rings past the decay of semi-sharp tags (the rings before it do not
+      // follow the eigenvalues; integrate.h's EvCorner::decay_rings).
+      R = std::clamp(std::max(R, p.corners[c].decay_rings + 3), 3, opts.max_rings);
       Q.rings = std::max(Q.rings, R);
       const bool flip_u = c == 1 || c == 2, flip_v = c == 2 || c == 3;
       for (int n = 1; n <= R; ++n) {
         const double h = std::ldexp(0.5, -n);
         // Ring n carries about r^(n-1) of the quadrant's integral: deep rings need less
         // relative accuracy, so a lower order (Gauss order 2 errs by about 1e-3 there).
-        const double share = std::pow(r, n - 1);
+        const double share = n <= p.corners[c].decay_rings + 1 ? 1.0 : std::pow(r, n - 1 - p.corners[c].decay_rings);
         const int q = share >= 1e-2 ? order : share >= 1e-4 ? std::max(2, order - 1) : std::min(order, 2);
         const double fa = n == R ? 1 / (1 - r0) : 1, fc = n == R ? 1 / (1 - r2) : 1;
         const double tiles[3][2] = {{h, 0}, {h, h}, {0, h}};
@@ -145,7 +155,7 @@ FairingQuadrature build_fairing_quadrature(const Mesh& mesh, const QuadratureOpt
           if (share >= 1e-2 && opts.max_split > 1)  // ring n: 2^-n of its quadrant's quarter share
             B.adaptive(p, tu, tv, h, budget * std::ldexp(0.25, -n) / 3, 2, fa, fc, q);
           else
-            B.tile(p, tu, tv, h, fa, fc, q);
+            B.adaptive(p, tu, tv, h, 0, 0, fa, fc, q);  // one tile, or the semi-sharp sub-patches
         }
       }
     }

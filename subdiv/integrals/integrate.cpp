@@ -448,6 +448,30 @@ std::vector<LimitPatch> limit_patches(const Mesh& mesh, const LimitEvaluator& ev
     c.mu = e.mu;
     return c;
   };
+  // The largest semi-sharp tag within reach of vertex v's rings: v's own, and the edges of the
+  // faces around v (they move the points of its 2-ring, so ring integrals follow the vertex's
+  // eigenvalues only once these are spent too).
+  auto ring_sharpness = [&](int v) {
+    double s = is_semi_sharp(level.vertex_sharp(v)) ? level.vertex_sharp(v) : 0.0;
+    for (int j = vf.begin(v); j < vf.end(v); ++j) {
+      const int g = vf.faces[j];
+      for (int a = level.face_begin(g), b = a + level.face_size(g); a < b; ++a) {
+        const Sharpness es = level.edge_sharp(level.face_edges[a]);
+        if (is_semi_sharp(es)) s = std::max(s, double(es));
+      }
+    }
+    return s;
+  };
+  // Levels of semi-sharp refinement that reach into face f: the tags at its corners and at the
+  // edges there decay by at least 1 a level (Chaikin averages never exceed the largest), and
+  // once they are spent every sub-face away from the corners is a polynomial patch. One more
+  // level for a fractional sharpness (blended at the last sharp level).
+  auto structure_depth = [&](int f) {
+    double s = 0;
+    for (int i = level.face_begin(f), e = i + level.face_size(f); i < e; ++i)
+      s = std::max(s, ring_sharpness(level.face_verts[i]));
+    return s > 0 ? static_cast<int>(std::ceil(s)) + 1 : 0;
+  };
   // Corner k of face f: Stam's eigenvalues at smooth interior vertices; elsewhere (faces
   // evaluated by iteration: boundaries, creases, darts, valence 2) the sector's own
   // eigenvalues where it is irregular, and conservative ratios while semi-sharp tags decay.
@@ -462,31 +486,13 @@ std::vector<LimitPatch> limit_patches(const Mesh& mesh, const LimitEvaluator& ev
     const CornerKind kind = classify_corner_after_decay(level, vf, scheme, f, k, lambda, mu, decay);
     if (kind == CornerKind::Regular && decay == 0) return c;
     c.is_ev = true;
-    c.decay_rings = kind == CornerKind::Decaying ? 12 : decay;
+    const double rs = ring_sharpness(v);
+    c.decay_rings = std::max(kind == CornerKind::Decaying ? 12 : decay, rs > 0 ? static_cast<int>(std::ceil(rs)) + 1 : 0);
     if (kind == CornerKind::Irregular) {
       c.lambda = lambda;
       c.mu = mu;
     }
     return c;
-  };
-  // Levels of semi-sharp refinement that reach into face f: the tags at its corners and at the
-  // edges there decay by at least 1 a level (Chaikin averages never exceed the largest), and
-  // once they are spent every sub-face away from the corners is a polynomial patch. One more
-  // level for a fractional sharpness (blended at the last sharp level).
-  auto structure_depth = [&](int f) {
-    double s = 0;
-    for (int i = level.face_begin(f), e = i + level.face_size(f); i < e; ++i) {
-      const int v = level.face_verts[i];
-      if (is_semi_sharp(level.vertex_sharp(v))) s = std::max(s, double(level.vertex_sharp(v)));
-      for (int j = vf.begin(v); j < vf.end(v); ++j) {
-        const int g = vf.faces[j];
-        for (int a = level.face_begin(g), b = a + level.face_size(g); a < b; ++a) {
-          const Sharpness es = level.edge_sharp(level.face_edges[a]);
-          if (is_semi_sharp(es)) s = std::max(s, double(es));
-        }
-      }
-    }
-    return s > 0 ? static_cast<int>(std::ceil(s)) + 1 : 0;
   };
   // Levels a semi-sharp sharpness s shapes its neighbourhood: ceil(s) sharp levels, one more
   // for a fractional blend, one for the ring of sub-faces whose stencil still holds the tag.
@@ -558,6 +564,22 @@ LimitPoint in_subface_parameter(LimitPoint lp) {
 
 }  // namespace
 
+bool semi_sharp_must_split(const LimitPatch& p, double u0, double v0, double sz) {
+  const int level = -std::ilogb(sz);  // squares are dyadic: side 2^-level
+  const double near = sz * (1 + 1e-9);
+  const double lo[2] = {u0, v0}, hi[2] = {1 - (u0 + sz), 1 - (v0 + sz)};  // distances to the sides
+  // side i: 0 v = 0, 1 u = 1, 2 v = 1, 3 u = 0
+  const double side_dist[4] = {lo[1], hi[0], hi[1], lo[0]};
+  for (int k = 0; k < 4; ++k)
+    if (p.side_depth[k] > level && side_dist[k] <= near) return true;
+  // corner c at (0,0), (1,0), (1,1), (0,1): Chebyshev distance of the square
+  const double corner_dist[4] = {std::max(lo[0], lo[1]), std::max(hi[0], lo[1]), std::max(hi[0], hi[1]),
+                                 std::max(lo[0], hi[1])};
+  for (int c = 0; c < 4; ++c)
+    if (p.corner_depth[c] > level && corner_dist[c] <= near) return true;
+  return false;
+}
+
 PatchSurface limit_patch_surface(const Mesh& mesh, const LimitEvaluator& eval) {
   auto patches = std::make_shared<std::vector<LimitPatch>>(limit_patches(mesh, eval));
   PatchSurface s;
@@ -570,20 +592,7 @@ PatchSurface limit_patch_surface(const Mesh& mesh, const LimitEvaluator& eval) {
   s.corners = [patches](int i) { return (*patches)[i].corners; };
   s.structure_depth = [patches](int i) { return (*patches)[i].structure_depth; };
   s.must_split = [patches](int i, double u0, double v0, double sz) {
-    const LimitPatch& p = (*patches)[i];
-    const int level = -std::ilogb(sz);  // squares are dyadic: side 2^-level
-    const double near = sz * (1 + 1e-9);
-    const double lo[2] = {u0, v0}, hi[2] = {1 - (u0 + sz), 1 - (v0 + sz)};  // distances to the sides
-    // side i: 0 v = 0, 1 u = 1, 2 v = 1, 3 u = 0
-    const double side_dist[4] = {lo[1], hi[0], hi[1], lo[0]};
-    for (int k = 0; k < 4; ++k)
-      if (p.side_depth[k] > level && side_dist[k] <= near) return true;
-    // corner c at (0,0), (1,0), (1,1), (0,1): Chebyshev distance of the square
-    const double corner_dist[4] = {std::max(lo[0], lo[1]), std::max(hi[0], lo[1]), std::max(hi[0], hi[1]),
-                                   std::max(lo[0], hi[1])};
-    for (int c = 0; c < 4; ++c)
-      if (p.corner_depth[c] > level && corner_dist[c] <= near) return true;
-    return false;
+    return semi_sharp_must_split((*patches)[i], u0, v0, sz);
   };
   s.near_exact = [patches, &eval](int i) { return eval.face_method((*patches)[i].face) == FaceMethod::Iterated; };
   s.evaluate_near = [patches, &eval](int i, int corner, double x, double y) {

@@ -142,6 +142,11 @@ struct LimitPatch {
   //! to i + 1: v = 0, u = 1, v = 1, u = 0) and each corner (0: none); see PatchSurface::must_split.
   std::array<int, 4> side_depth{}, corner_depth{};
 };
+//! \brief Whether the square [u0, u0+s] x [v0, v0+s] of patch `p` is not yet one polynomial
+//! sub-patch because semi-sharp tags at its sides or corners still shape it at the square's
+//! level (PatchSurface::must_split; the fairing quadrature uses the same test). \pre s = 2^-k.
+bool semi_sharp_must_split(const LimitPatch& p, double u0, double v0, double s);
+
 //! \brief The patches of limit_patch_surface() below, with their EV corners.
 std::vector<LimitPatch> limit_patches(const Mesh& mesh, const LimitEvaluator& eval);
 

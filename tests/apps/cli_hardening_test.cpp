@@ -147,18 +147,19 @@ TEST_F(CliHardening, TessellateToleranceNotMetExitsThreeAndSaysWhere) {
   EXPECT_TRUE(ok.err.empty()) << ok.err;
 }
 
-// integrate names the faces whose patches did not converge and why (catmark_pyramid_creases0 at
-// --tol 1e-10: face 4, at the semi-sharp (3.0) creases, where the Gauss orders still disagree at
-// the split limit), exits 3, and 0 with --allow-unconverged.
+// integrate names the faces whose patches did not converge and why (catmark_flap at --tol 1e-10:
+// faces 1 and 2 at its infinitely sharp boundary corners, where H^2 diverges and the Gauss orders
+// still disagree at the split limit; catmark_pyramid_creases0, used here before, converges now
+// that semi-sharp corners are summed past their decay), exits 3, and 0 with --allow-unconverged.
 TEST_F(CliHardening, IntegrateUnconvergedNamesTheFaces) {
   const std::string shared = test::shared_dir();
   if (shared.empty()) GTEST_SKIP() << "../shared is absent";
-  const std::string in = "'" + shared + "/models/opensubdiv/catmark_pyramid_creases0.obj'";
+  const std::string in = "'" + shared + "/models/opensubdiv/catmark_flap.obj'";
   const test::CliRun r = test::run_subdiv("integrate " + in + " --tol 1e-10", test::Stderr::Capture);
   EXPECT_EQ(r.status, 3) << r.out;
   EXPECT_NE(r.out.find("converged: no: "), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("face 4: Gauss orders disagree at the order and split limits"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("largest at face 4"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("faces 1, 2: Gauss orders disagree at the order and split limits"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("largest at face 2"), std::string::npos) << r.out;
   EXPECT_NE(r.err.find("not converged (exit 3; --allow-unconverged accepts it)"), std::string::npos) << r.err;
   EXPECT_EQ(test::run_subdiv("integrate " + in + " --tol 1e-10 --allow-unconverged").status, 0);
 }

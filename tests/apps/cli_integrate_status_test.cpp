@@ -28,11 +28,14 @@ TEST(CliIntegrateStatus, SharpFeaturesAndConvergence) {
               gb["int_K_dA"].get<double>() + gb["int_kg_ds_creases"].get<double>() +
                   gb["int_kg_ds_boundary"].get<double>() + gb["corner_angles"].get<double>(),
               1e-12);
-  // The corner's angle comes from the sector eigen-analysis (one piece corner): the terms
-  // converge. The surface integrals do not: H^2 and k1^2+k2^2 diverge at the sharpness-10 corner
-  // (before, this printed "converged: no" and exited 0), and int K dA is not resolved in the
-  // corner's middle face (its ring tiles fold): both said, with where.
-  EXPECT_TRUE(gb["converged"].get<bool>()) << r.out;
+  // The corner's angle comes from the sector eigen-analysis (one piece corner). The surface
+  // integrals do not converge: H^2 and k1^2+k2^2 diverge at the sharpness-10 corner (before,
+  // this printed "converged: no" and exited 0), and int K dA is not resolved in the corner's
+  // middle face (its ring tiles fold): both said, with where. So the identity does not close
+  // either, and gauss_bonnet.converged says so with the residual.
+  EXPECT_FALSE(gb["converged"].get<bool>()) << r.out;
+  ASSERT_FALSE(gb["unconverged"].empty()) << r.out;
+  EXPECT_NE(gb["unconverged"].back().get<std::string>().find("residual"), std::string::npos) << r.out;
   EXPECT_EQ(gb["sector_wedges"].get<int>(), 1) << r.out;
   EXPECT_FALSE(j["converged"].get<bool>()) << r.out;
   EXPECT_EQ(r.status, 3) << r.err;

@@ -120,7 +120,12 @@ TEST(EnergyDensity, ResidualsSquareToDensitiesAndJacobiansEqualCentralDifference
 void check_energy_gradient(const Mesh& m, const EnergyWeights& w, unsigned seed, const char* name) {
   QuadratureOptions qo;
   qo.order = 4;
-  qo.ring_tol = 1e-8;
+  // Rings to a tail of 1e-6: deeper ones sit within 2^-20 of irregular boundary vertices (ngons'
+  // valence-2 boundary corners need 28 rings at 1e-8), where curvature carries rounding of about
+  // 1e-16 (lambda/mu)^n (limit_iterate.h) and the central differences see that noise, not the
+  // gradient (their error grew like 1/h there: 6e-5, 4e-4, 4e-3 at h = 1e-4, 1e-5, 1e-6). At
+  // 1e-6 the noise is about 3e-11 of the gradient's scale: h = 1e-4 (truncation ~h^2 below it).
+  qo.ring_tol = 1e-6;
   const FairingQuadrature Q = build_fairing_quadrature(m, qo);
   std::vector<Vec3> X0;
   for (auto v : m.poly.vertices()) X0.push_back(m.poly.point(v));
@@ -134,7 +139,7 @@ void check_energy_gradient(const Mesh& m, const EnergyWeights& w, unsigned seed,
   double gmax = 0, gvmax = 0;
   for (size_t v = 0; v < g.size(); ++v) gmax = std::max(gmax, g[v].norm()), gvmax = std::max(gvmax, gv[v].norm());
   double worst = 0, worst_v = 0;
-  const double h = 1e-5;
+  const double h = 1e-4;
   for (size_t v = 0; v < X.size(); ++v)
     for (int i = 0; i < 3; ++i) {
       std::vector<Vec3> Xp = X, Xm = X;

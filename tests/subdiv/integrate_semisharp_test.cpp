@@ -54,10 +54,6 @@ TEST(SemiSharpIntegrals, ErrorEstimatesBoundTheErrorAgainstATighterTolerance) {
   for (const std::string& name : semisharp_shapes()) {
     const Mesh m = read_shape(name);
     const LimitIntegrals ref = integrate(m, 1e-11);
-    // Known gap: on four faces of the Chaikin shapes (three sharpness-5 sides and two crease
-    // corners) the area and H estimates at 1e-8 are 2-3.5x below the actual error (which is
-    // still within the tolerance asked); this factor keeps them checked until that is found.
-    const double slack = name.find("chaikin") != std::string::npos ? 4 : 1;
     for (double tol : {1e-6, 1e-8}) {
       const LimitIntegrals r = integrate(m, tol);
       for (int i = 0; i < subdiv::kIntegrandCount; ++i) {
@@ -65,7 +61,7 @@ TEST(SemiSharpIntegrals, ErrorEstimatesBoundTheErrorAgainstATighterTolerance) {
         const double rv = ref.integrals.value[i], re = ref.integrals.error[i];
         if (!std::isfinite(v) || !std::isfinite(e) || !std::isfinite(rv) || !std::isfinite(re)) continue;
         const double actual = std::abs(v - rv);
-        EXPECT_LE(actual, slack * e + re + 1e-13 * std::abs(rv))
+        EXPECT_LE(actual, e + re + 1e-13 * std::abs(rv))
             << name << " tol " << tol << ": " << subdiv::integrand_name(Integrand(i)) << " = " << v
             << " (estimate " << e << "), reference " << rv << " (estimate " << re << ")";
         // and the estimate is within what was asked for (each integral's tolerance share)

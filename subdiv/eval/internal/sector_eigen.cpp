@@ -253,7 +253,9 @@ CornerKind classify_corner(const Level& L, const VertexFaces& vf, const SchemeOp
     refine_topology(local, options, child, scratch);
     VertexFaces cvf;
     cvf.build(child);
-    return classify_corner(child, cvf, options, k, 0, lambda, mu);  // child face k holds corner k at its 0
+    // Child face k holds corner k: at its own corner k for a quad (Far keeps quad children
+    // axis-aligned), at its corner 0 for an n-gon's sub-faces.
+    return classify_corner(child, cvf, options, k, L.face_size(f) == 4 ? k : 0, lambda, mu);
   }
   if (regular_corner(L, vf, f, k)) return CornerKind::Regular;
   if (!stationary_irregular_corner(L, vf, f, k)) return CornerKind::Decaying;
