@@ -31,6 +31,7 @@ struct IntegrateArgs {
   std::string input;
   double tol = 1e-8;
   bool json = false, allow_unconverged = false, quiet = false;
+  long max_evaluations = 1'000'000'000;
 };
 
 // The faces whose patches carry most of integrand i's error: "faces 12 (3e-7), 40 (1e-7)".
@@ -152,6 +153,7 @@ int run_integrate(const IntegrateArgs& a) {
   Mesh mesh = read_mesh(a.input);
   IntegrateOptions opts;
   opts.tol = a.tol;
+  opts.max_evaluations = a.max_evaluations;
   ProgressBar bar = ProgressBar::for_terminal("integrate", "", a.quiet || a.json);
   opts.progress = bar.callback();
   const auto start = std::chrono::steady_clock::now();
@@ -188,6 +190,8 @@ int run_integrate(const IntegrateArgs& a) {
     j["quadrature_converged"] = s.converged;  // the integrator's own verdict on its patches
     j["evaluation_points"] = s.evaluations;
     j["deepest_ring"] = s.deepest_ring;
+    j["budget_reached"] = s.budget_reached;
+    j["max_evaluations"] = a.max_evaluations;
     j["seconds"] = seconds;
     std::cout << j.dump(2) << "\n";
     if (status)
@@ -237,6 +241,10 @@ SUBDIV_REGISTER_COMMAND(integrate, "integrate",
                                     return "";
                                   },
                                   "POSITIVE"));
+                          sub.add_option("--max-evaluations", a->max_evaluations,
+                                         "limit-surface evaluations at most (default 1e9, a few minutes); past "
+                                         "it the integrals stop refining and are reported not converged")
+                              ->check(CLI::Range(1000L, 1'000'000'000'000L));
                           sub.add_flag("--json", a->json, "machine-readable output");
                           sub.add_flag("-q,--quiet", a->quiet, "No progress bar");
                           sub.add_flag("--allow-unconverged", a->allow_unconverged,

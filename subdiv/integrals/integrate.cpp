@@ -1,5 +1,6 @@
 #include "subdiv/integrals/integrate.h"
 
+#include <atomic>
 #include <cstdio>
 
 #include "subdiv/eval/differential.h"
@@ -72,6 +73,7 @@ std::string patch_issue_text(unsigned char issue) {
   if (issue & kIssueOrderLimit) add("Gauss orders disagree at the order and split limits");
   if (issue & kIssueRingLimit) add("EV rings above the tolerance at the ring depth limit");
   if (issue & kIssueDiverging) add("EV rings that do not shrink (the integral diverges at the vertex)");
+  if (issue & kIssueBudget) add("the evaluation budget (--max-evaluations) was reached");
   return s;
 }
 
@@ -159,6 +161,7 @@ class PatchIntegrator {
       }
     }
     acc.evaluations += static_cast<long>(n * n);
+    spent_.fetch_add(static_cast<long>(n * n), std::memory_order_relaxed);
     return sum;
   }
 
@@ -175,6 +178,13 @@ class PatchIntegrator {
     // rounding, not quadrature error: accept them (and count them in the error). Not where
     // the surface keeps offsets from the corner exact (faces evaluated by local iteration).
     const double noise = frame.corner >= 0 && !frame.exact ? kParamResolution / s : 0.0;
+    if (spent_.load(std::memory_order_relaxed) > opts_.max_evaluations) {  // stated budget: stop refining
+      IntegralValues absval, v = quad(patch, u0, v0, s, rules_[0], absval, acc, frame);
+      acc.add(v, absval);
+      acc.converged = false;
+      acc.issue |= kIssueBudget;
+      return;
+    }
     if (surface_.must_split && split < 60 && surface_.must_split(patch, frame_u0(frame, u0, s), frame_u0v(frame, v0, s), s)) {
       const double h = s / 2;
       const IntegralValues child = scaled(budget, 0.25);
@@ -342,6 +352,7 @@ class PatchIntegrator {
   const PatchSurface& surface_;
   const IntegrateOptions& opts_;
   const std::vector<QuadratureRule>& rules_;
+  mutable std::atomic<long> spent_{0};  // evaluations so far, all patches
 };
 
 }  // namespace
@@ -394,6 +405,7 @@ SurfaceIntegrals integrate_surface(const PatchSurface& surface, const IntegrateO
     out.evaluations += a.evaluations;
     out.deepest_ring = std::max(out.deepest_ring, a.deepest_ring);
     out.converged = out.converged && a.converged;
+    out.budget_reached = out.budget_reached || (a.issue & kIssueBudget);
   }
   return out;
 }

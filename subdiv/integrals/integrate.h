@@ -95,6 +95,11 @@ struct IntegrateOptions {
   int max_split = 5;         // h-refinement depth limit of a (sub)patch
   int max_ring_depth = 400;  // ring limit around an EV
   bool parallel = true;      // patches in parallel (TBB)
+  //! Limit-surface evaluations at most (all patches together; about 4 minutes on 2 cores at the
+  //! default). Past it no square is refined further: the rest is integrated by the lowest
+  //! order, its error estimate set to int |f| there, and the result is not converged
+  //! (kIssueBudget), so that work which does not converge stops at a stated size.
+  long max_evaluations = 1'000'000'000;
   ProgressFn progress{};     // per mille (total 1000): the coarse pass to 100, the patches to 1000
 };
 
@@ -104,6 +109,7 @@ enum PatchIssue : unsigned char {
   kIssueOrderLimit = 2,  // Gauss orders still disagree at max_order after max_split splits
   kIssueRingLimit = 4,   // EV rings still above the tolerance at max_ring_depth
   kIssueDiverging = 8,   // EV rings that stop shrinking: the integral diverges at the vertex
+  kIssueBudget = 16,     // IntegrateOptions::max_evaluations reached
 };
 //! One line naming the causes in `issue` ("order and split limits reached, ...").
 std::string patch_issue_text(unsigned char issue);
@@ -114,6 +120,7 @@ struct SurfaceIntegrals {
   long evaluations = 0;    // limit-surface evaluations used
   int deepest_ring = 0;    // largest ring depth n used around an EV
   bool converged = true;   // every patch met its tolerance share
+  bool budget_reached = false;  // IntegrateOptions::max_evaluations stopped the refinement
   // Per patch (PatchSurface index): why it did not converge (PatchIssue bits, 0: it did)
   // and its estimated absolute error, so that a report can say where and why.
   std::vector<unsigned char> patch_issue;

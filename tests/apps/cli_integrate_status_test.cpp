@@ -71,3 +71,23 @@ TEST(CliIntegrateStatus, OpenSurfaceGaussBonnetTerms) {
   EXPECT_EQ(gb["corner_angles"].get<double>(), 0.0);
   EXPECT_LE(gb["residual"].get<double>(), 1e-9) << r.out;
 }
+
+// Work that does not converge stops at a stated budget: --max-evaluations caps the limit-surface
+// evaluations, the report says the budget was reached (exit 3, budget_reached in the JSON) and
+// the error estimates cover what was left unrefined (they are not small).
+TEST(CliIntegrateStatus, EvaluationBudgetStopsAndSaysSo) {
+  ASSERT_FALSE(test::subdiv_binary().empty());
+  const std::string body = "'" + test::model("panel_body.obj") + "'";
+  const test::CliRun r =
+      test::run_subdiv("integrate " + body + " --max-evaluations 200000 --json", test::Stderr::Capture);
+  EXPECT_EQ(r.status, 3) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["budget_reached"].get<bool>());
+  EXPECT_LE(j["evaluation_points"].get<long>(), 200000 + 2000000);  // patches in flight finish a square
+  EXPECT_NE(j["unconverged_reason"].get<std::string>().find("evaluation budget (--max-evaluations) was reached"),
+            std::string::npos);
+  EXPECT_GT(j["integrals"]["area"]["error_estimate"].get<double>(), 1e-3);
+  const test::CliRun bad = test::run_subdiv("integrate " + body + " --max-evaluations 10", test::Stderr::Capture);
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_NE(bad.err.find("--max-evaluations"), std::string::npos) << bad.err;
+}
