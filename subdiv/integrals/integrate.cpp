@@ -508,7 +508,7 @@ std::vector<LimitPatch> limit_patches(const Mesh& mesh, const LimitEvaluator& ev
   };
   // Levels a semi-sharp sharpness s shapes its neighbourhood: ceil(s) sharp levels, one more
   // for a fractional blend, one for the ring of sub-faces whose stencil still holds the tag.
-  auto depth_of = [](double s) { return s > 0 ? static_cast<int>(std::ceil(s)) + 2 : 0; };
+  auto depth_of = [](double s) { return s > 0 ? static_cast<int>(std::ceil(s)) + 1 : 0; };
   auto side_depth = [&](int f, int i) {
     const Sharpness es = level.edge_sharp(level.face_edges[level.face_begin(f) + i]);
     return is_semi_sharp(es) ? depth_of(es) : 0;
