@@ -205,7 +205,8 @@ class Monitor : public ceres::IterationCallback {
         t0_(t0),
         history_(history),
         best_(X),
-        cache_(cache) {}
+        cache_(cache),
+        floor_(absolute_energy_floor(o)) {}
 
   ceres::CallbackReturnType operator()(const ceres::IterationSummary& s) override {
     if (y_)
@@ -232,6 +233,8 @@ class Monitor : public ceres::IterationCallback {
                 std::to_string(info.terms.min_area_ratio) + " of its input value)";
       return ceres::SOLVER_ABORT;
     }
+    const bool step = s.iteration > 0 && s.step_is_successful;
+    if (step) info.relative_change = std::abs(s.cost_change) / std::max(std::abs(s.cost + s.cost_change), floor_);
     history_.push_back(info);
     best_ = X_;
     if (o_.on_iteration) o_.on_iteration(info);
@@ -241,12 +244,54 @@ class Monitor : public ceres::IterationCallback {
       message = "interrupted at iteration " + std::to_string(info.iteration);
       return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
     }
-    return ceres::SOLVER_CONTINUE;
+    gradient = s.gradient_max_norm * E_.diagonal();
+    if (step) relative_change = info.relative_change;
+    return stopping(s.iteration, step) ? ceres::SOLVER_TERMINATE_SUCCESSFULLY : ceres::SOLVER_CONTINUE;
+  }
+
+  // The stopping rule of FairingOptions (tol, gtol): true to stop, `converged` and `message` say why.
+  bool stopping(int iteration, bool step) {
+    char text[200];
+    if (gradient <= o_.gtol) {
+      std::snprintf(text, sizeof text, "gradient norm %.2e (|dE/dX| times the diagonal) at most --gtol %.2g", gradient,
+                    o_.gtol);
+      return stop_converged(text);
+    }
+    if (!step) return false;
+    // Once a step changes the energy by at most tol, the run goes on (at most 100 iterations) only
+    // while the gradient keeps halving within 10.
+    if (quiet_since < 0 && relative_change > o_.tol) return false;
+    if (quiet_since < 0)
+      quiet_since = iteration, quiet_change = relative_change, best_gradient = gradient, improved = iteration;
+    if (gradient < 0.5 * best_gradient) best_gradient = gradient, improved = iteration;
+    if (iteration - improved < 10 && iteration - quiet_since < 100) return false;
+    std::snprintf(text, sizeof text,
+                  "relative energy change %.2e at iteration %d at most --tol %.2g, then the gradient norm stalled "
+                  "at %.2e (--gtol %.2g)",
+                  quiet_change, quiet_since, o_.tol, gradient, o_.gtol);
+    return stop_converged(text);
+  }
+  bool stop_converged(const char* why) {
+    converged = true;
+    message = why;
+    return true;
+  }
+  // Where the last step left the criteria ("how close" when the iteration limit stops the run).
+  std::string closeness() const {
+    char text[200];
+    std::snprintf(text, sizeof text, "relative energy change %.2e (--tol %.2g), gradient norm %.2e (--gtol %.2g)",
+                  relative_change, o_.tol, gradient, o_.gtol);
+    return text;
   }
 
   FairingStatus status = FairingStatus::Converged;
   std::string message;
   int last_iteration = 0;
+  bool converged = false;  // the stopping rule ended the solve
+  double gradient = INFINITY, relative_change = INFINITY;
+  int quiet_since = -1;  // the first iteration whose step changed the energy by at most tol
+  double quiet_change = 0, best_gradient = INFINITY;
+  int improved = 0;
   const std::vector<Vec3>& best() const { return best_; }
 
  private:
@@ -260,6 +305,7 @@ class Monitor : public ceres::IterationCallback {
   std::vector<IterationInfo>& history_;
   std::vector<Vec3> best_;
   const TermsCache* cache_;
+  double floor_;
 };
 
 FairingStatus status_of(ceres::TerminationType t) {
@@ -330,59 +376,11 @@ int polish(ceres::Problem& problem, std::vector<Vec3>& X, const std::vector<int>
   return accepted;
 }
 
-// The result of either Ceres solver: the best accepted iterate, and the monitor's verdict
-// (fold, NaN, interrupt) before Ceres' own.
-template <class Summary>
-void finish(const Monitor& monitor, const Summary& summary, const FairingOptions& opts, std::vector<Vec3>& X,
-            InnerResult& out) {
-  out.iterations = monitor.last_iteration;
-  out.report = summary.BriefReport();
-  X = monitor.best();
-  out.status = monitor.status != FairingStatus::Converged ? monitor.status : status_of(summary.termination_type);
-  out.message = !monitor.message.empty() ? monitor.message : summary.message;
-  if (monitor.status == FairingStatus::Converged && opts.stop && opts.stop->load()) {  // stopped mid line search
-    out.status = FairingStatus::Interrupted;
-    out.message = "interrupted after iteration " + std::to_string(out.iterations);
-  }
-}
-
-}  // namespace
-
-InnerResult solve_inner(const FairingEnergy& E, const std::vector<char>& fixed, const Penalty& penalty,
-                        const FairingOptions& opts, std::vector<Vec3>& X, int iteration0, int outer, double t0,
-                        std::vector<IterationInfo>& history) {
-  std::vector<int> free;
-  for (size_t v = 0; v < X.size(); ++v)
-    if (!fixed[v]) free.push_back(static_cast<int>(v));
-  InnerResult out;
-  const bool pen = penalty.kept != FairingEnergy::Kept::None;
-  if (opts.solver == Solver::LBFGS || opts.solver == Solver::NonlinearCG) {
-    std::vector<double> y(3 * free.size());
-    for (size_t j = 0; j < free.size(); ++j)
-      for (int i = 0; i < 3; ++i) y[3 * j + i] = X[free[j]][i];
-    const std::vector<Vec3> base = X;
-    TermsCache cache;
-    ceres::GradientProblem problem(new GradientFunction(E, penalty, base, free, &cache, opts.stop));
-    Monitor monitor(E, opts, X, y.data(), free, iteration0, outer, t0, history, &cache);
-    ceres::GradientProblemSolver::Options o;
-    o.line_search_direction_type = opts.solver == Solver::LBFGS ? ceres::LBFGS : ceres::NONLINEAR_CONJUGATE_GRADIENT;
-    if (opts.solver == Solver::NonlinearCG) o.nonlinear_conjugate_gradient_type = ceres::POLAK_RIBIERE;
-    o.line_search_type = ceres::WOLFE;
-    o.max_num_iterations = opts.max_iterations;
-    o.function_tolerance = opts.tol;
-    o.gradient_tolerance = 1e-14;
-    o.parameter_tolerance = 1e-14;
-    o.logging_type = ceres::SILENT;
-    o.update_state_every_iteration = true;
-    o.callbacks.push_back(&monitor);
-    ceres::GradientProblemSolver::Summary summary;
-    ceres::Solve(o, problem, y.data(), &summary);
-    finish(monitor, summary, opts, X, out);
-    return out;
-  }
-  ceres::Problem::Options po;
-  po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
-  ceres::Problem problem(po);
+// The least-squares form of E (+ penalty) over X's free points: one block per face (its samples),
+// one per free vertex for fidelity, one dense row for the penalty (which reads `base`).
+void add_residual_blocks(ceres::Problem& problem, const FairingEnergy& E, const std::vector<char>& fixed,
+                         const Penalty& penalty, std::vector<Vec3>& X, const std::vector<int>& free,
+                         const std::vector<Vec3>& base) {
   const LimitStencilTable& T = E.quadrature().stencils;
   std::vector<std::vector<int>> face_samples;
   {
@@ -404,14 +402,92 @@ InnerResult solve_inner(const FairingEnergy& E, const std::vector<char>& fixed, 
     const double scale = std::sqrt(E.weights().fidelity) / E.diagonal();
     for (int v : free) problem.AddResidualBlock(new FidelityCost(scale, E.reference()[v]), nullptr, X[v].data());
   }
-  const std::vector<Vec3> base = X;
-  if (pen) {
+  if (penalty.kept != FairingEnergy::Kept::None) {
     std::vector<double*> blocks;
     for (int v : free) blocks.push_back(X[v].data());
     problem.AddResidualBlock(new PenaltyCost(E, penalty, base, free), nullptr, blocks);
   }
   for (size_t v = 0; v < X.size(); ++v)
     if (fixed[v] && problem.HasParameterBlock(X[v].data())) problem.SetParameterBlockConstant(X[v].data());
+}
+
+// The result of either Ceres solver: the best accepted iterate, and the monitor's verdict
+// (fold, NaN, interrupt) before Ceres' own.
+template <class Summary>
+void finish(const Monitor& monitor, const Summary& summary, const FairingOptions& opts, std::vector<Vec3>& X,
+            InnerResult& out) {
+  out.iterations = monitor.last_iteration;
+  out.report = summary.BriefReport();
+  X = monitor.best();
+  out.status = monitor.status != FairingStatus::Converged ? monitor.status : status_of(summary.termination_type);
+  out.message = !monitor.message.empty() ? monitor.message : summary.message;
+  if (monitor.status == FairingStatus::Converged && opts.stop && opts.stop->load()) {  // stopped mid line search
+    out.status = FairingStatus::Interrupted;
+    out.message = "interrupted after iteration " + std::to_string(out.iterations);
+    return;
+  }
+  if (monitor.converged) {
+    out.status = FairingStatus::Converged;
+  } else if (out.status == FairingStatus::Failed && monitor.quiet_since >= 0) {
+    // The line search can go no further once the energy no longer changes: the energy criterion holds.
+    out.status = FairingStatus::Converged;
+    out.message = "energy change at most --tol; " + monitor.closeness() + "; the line search found no lower point";
+  } else if (out.status == FairingStatus::MaxIterations) {
+    out.message = "iteration limit reached: " + monitor.closeness();
+  } else if (out.status == FairingStatus::Converged && monitor.message.empty()) {
+    out.message = summary.message + " (" + monitor.closeness() + ")";
+  }
+}
+
+}  // namespace
+
+InnerResult solve_inner(const FairingEnergy& E, const std::vector<char>& fixed, const Penalty& penalty,
+                        const FairingOptions& opts, std::vector<Vec3>& X, int iteration0, int outer, double t0,
+                        std::vector<IterationInfo>& history) {
+  std::vector<int> free;
+  for (size_t v = 0; v < X.size(); ++v)
+    if (!fixed[v]) free.push_back(static_cast<int>(v));
+  InnerResult out;
+  if (opts.solver == Solver::LBFGS || opts.solver == Solver::NonlinearCG) {
+    std::vector<double> y(3 * free.size());
+    for (size_t j = 0; j < free.size(); ++j)
+      for (int i = 0; i < 3; ++i) y[3 * j + i] = X[free[j]][i];
+    const std::vector<Vec3> base = X;
+    TermsCache cache;
+    ceres::GradientProblem problem(new GradientFunction(E, penalty, base, free, &cache, opts.stop));
+    Monitor monitor(E, opts, X, y.data(), free, iteration0, outer, t0, history, &cache);
+    ceres::GradientProblemSolver::Options o;
+    o.line_search_direction_type = opts.solver == Solver::LBFGS ? ceres::LBFGS : ceres::NONLINEAR_CONJUGATE_GRADIENT;
+    if (opts.solver == Solver::NonlinearCG) o.nonlinear_conjugate_gradient_type = ceres::POLAK_RIBIERE;
+    o.line_search_type = ceres::WOLFE;
+    o.max_num_iterations = opts.max_iterations;
+    o.function_tolerance = 0;  // the monitor's rule (tol with the gradient, FairingOptions)
+    o.gradient_tolerance = 0;
+    o.parameter_tolerance = opts.xtol;
+    o.logging_type = ceres::SILENT;
+    o.update_state_every_iteration = true;
+    o.callbacks.push_back(&monitor);
+    ceres::GradientProblemSolver::Summary summary;
+    ceres::Solve(o, problem, y.data(), &summary);
+    finish(monitor, summary, opts, X, out);
+    // The line search stops where the energy no longer resolves the remaining error (a quadratic
+    // minimum: E - E* ~ |x - x*|^2 below the energy's ulp): Gauss-Newton steps accepted by the
+    // gradient go on to --gtol.
+    if (out.status == FairingStatus::Converged && monitor.gradient > opts.gtol) {
+      ceres::Problem::Options po;
+      po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+      ceres::Problem residuals(po);
+      add_residual_blocks(residuals, E, fixed, penalty, X, free, base);
+      const int steps = polish(residuals, X, free);
+      if (steps > 0) out.report += " + " + std::to_string(steps) + " Gauss-Newton polish step(s)";
+    }
+    return out;
+  }
+  ceres::Problem::Options po;
+  po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+  ceres::Problem problem(po);
+  const std::vector<Vec3> base = X;
+  add_residual_blocks(problem, E, fixed, penalty, X, free, base);
   Monitor monitor(E, opts, X, nullptr, free, iteration0, outer, t0, history);
   ceres::Solver::Options o;
   o.minimizer_type = ceres::TRUST_REGION;
@@ -420,9 +496,9 @@ InnerResult solve_inner(const FairingEnergy& E, const std::vector<char>& fixed, 
   o.sparse_linear_algebra_library_type = ceres::SUITE_SPARSE;
   o.num_threads = opts.threads;
   o.max_num_iterations = opts.max_iterations;
-  o.function_tolerance = opts.tol;
-  o.gradient_tolerance = 1e-14;
-  o.parameter_tolerance = 1e-14;
+  o.function_tolerance = 0;  // the monitor's rule (tol with the gradient, FairingOptions)
+  o.gradient_tolerance = 0;
+  o.parameter_tolerance = opts.xtol;
   o.logging_type = ceres::SILENT;
   o.update_state_every_iteration = true;
   o.callbacks.push_back(&monitor);

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <stdexcept>
 
@@ -37,6 +38,15 @@ void validate(const Mesh& mesh, const std::vector<char>& fixed, const FairingOpt
   if (!(o.tol > 0)) throw std::invalid_argument("tolerance must be > 0");
 }
 
+}  // namespace
+
+double absolute_energy_floor(const FairingOptions& o) {
+  const EnergyWeights& w = o.weights;
+  return o.energy_floor * (w.area + 4 * M_PI * (w.willmore + w.thinplate) + w.fidelity);
+}
+
+namespace {
+
 double kept_value(const LimitIntegrals& I, Keep k) {
   return k == Keep::Volume ? I.integrals[Integrand::Volume] : I.integrals[Integrand::Area];
 }
@@ -62,7 +72,16 @@ internal::InnerResult solve_constrained(const FairingEnergy& E, const std::vecto
   internal::InnerResult inner;
   double last_c = INFINITY;
   for (int outer = 0;; ++outer) {
-    inner = internal::solve_inner(E, fixed, P, opts, X, iterations, outer, t0, R.history);
+    // --max-iter counts every iteration: each round gets what the earlier ones left.
+    FairingOptions round = opts;
+    round.max_iterations = opts.max_iterations - iterations;
+    if (round.max_iterations <= 0 && (outer > 0 || iterations > 0)) {
+      inner.status = FairingStatus::MaxIterations;
+      inner.message = "iteration limit " + std::to_string(opts.max_iterations) + " reached over " +
+                      std::to_string(outer) + " constraint round(s) and the quadrature rebuilds";
+      break;
+    }
+    inner = internal::solve_inner(E, fixed, P, round, X, iterations, outer, t0, R.history);
     iterations += inner.iterations;
     R.solver_report += (R.solver_report.empty() ? "" : "\n") + inner.report;
     R.outer_rounds = outer + 1;
@@ -88,7 +107,13 @@ internal::InnerResult solve_constrained(const FairingEnergy& E, const std::vecto
 
 }  // namespace
 
-FairingResult fair(const Mesh& mesh, const std::vector<char>& fixed, const FairingOptions& opts) {
+FairingResult fair(const Mesh& mesh, const std::vector<char>& fixed, const FairingOptions& options) {
+  FairingOptions opts = options;
+  if (opts.fidelity_displacement > 0) {
+    if (opts.weights.fidelity > 0)
+      throw std::invalid_argument("a fidelity weight and a fidelity displacement: give one of them");
+    opts.weights.fidelity = 1;  // for validate(); set from the input's energies below
+  }
   validate(mesh, fixed, opts);
   FairingResult R;
   R.mesh = mesh;
@@ -97,6 +122,18 @@ FairingResult fair(const Mesh& mesh, const std::vector<char>& fixed, const Fairi
   double t = now_seconds();
   R.before = integrate_limit_surface(mesh, io);
   R.integrate_seconds += now_seconds() - t;
+  if (opts.fidelity_displacement > 0) {
+    opts.weights.fidelity = 0;
+    const EnergyWeights& w = opts.weights;
+    const double d = bbox_diagonal(mesh_points(mesh));
+    const double other = w.area * R.before.integrals[Integrand::Area] / (d * d) +
+                         w.willmore * R.before.integrals[Integrand::H2] +
+                         w.thinplate * R.before.integrals[Integrand::ThinPlate];
+    const double n_free = static_cast<double>(std::count(fixed.begin(), fixed.end(), 0));
+    const double D = opts.fidelity_displacement;
+    opts.weights.fidelity = std::max(other, absolute_energy_floor(opts)) / (n_free * D * D);
+  }
+  R.fidelity_weight = opts.weights.fidelity;
   if (opts.keep != Keep::None) R.kept_before = kept_value(R.before, opts.keep);
 
   QuadratureOptions qo = opts.quadrature;
@@ -136,13 +173,18 @@ FairingResult fair(const Mesh& mesh, const std::vector<char>& fixed, const Fairi
     const double d2 = E->diagonal() * E->diagonal();
     const double exact = w.area * I.integrals[Integrand::Area] / d2 + w.willmore * I.integrals[Integrand::H2] +
                          w.thinplate * I.integrals[Integrand::ThinPlate] + w.fidelity * q.fidelity;
-    R.quadrature_mismatch = std::abs(q.total - exact) / std::max(std::abs(exact), 1e-300);
+    // Against a floor tied to the surface's size: an energy that reached (near) zero (a plane's
+    // Willmore) leaves a difference of rounding size, not a mismatch.
+    R.quadrature_mismatch = std::abs(q.total - exact) / std::max(std::abs(exact), absolute_energy_floor(opts));
     if (R.quadrature_mismatch <= opts.quadrature_check) break;
-    if (round == 2) {
+    if (round == 2 || iterations >= opts.max_iterations) {
       inner.status = FairingStatus::QuadratureMismatch;
-      inner.message = "the fixed quadrature (order " + std::to_string(qo.order) + ") and integrate disagree by " +
-                      std::to_string(R.quadrature_mismatch) + " relative after " + std::to_string(round) +
-                      " rebuilds: the surface has detail between the samples (a fold or a spike?)";
+      char text[240];
+      std::snprintf(text, sizeof text,
+                    "the fixed quadrature (order %d) gives the objective %.10g, integrate %.10g: %.2e relative after "
+                    "%d rebuild(s), above the check %.2g",
+                    qo.order, q.total, exact, R.quadrature_mismatch, round, opts.quadrature_check);
+      inner.message = text;
       break;
     }
     qo.order += 2;

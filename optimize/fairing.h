@@ -39,15 +39,34 @@ struct IterationInfo {
   int outer = 0;      // augmented-Lagrangian round (0 without one)
   EnergyTerms terms;  // at the current iterate (fixed quadrature)
   double gradient_norm = 0, step_norm = 0;
-  double elapsed = 0;  // seconds since the solve began
+  double relative_change = 0;  // |energy change| / max(|E|, floor) of this step (0 at the start)
+  double elapsed = 0;          // seconds since the solve began
 };
 
 struct FairingOptions {
   EnergyWeights weights;
   Solver solver = Solver::LBFGS;  // measured fastest on every test problem (docs/OPTIMIZE.md)
   Keep keep = Keep::None;
-  int max_iterations = 200;
-  double tol = 1e-10;      // relative change of the energy at which Ceres stops
+  int max_iterations = 200;  // every iteration counts: constraint rounds and quadrature rebuilds included
+  // Stopping (docs/OPTIMIZE.md, "When it stops"): converged when the gradient's max norm times the
+  // bounding-box diagonal d (dE/dX d is dimensionless) is at most `gtol`; or when the relative
+  // energy change is at most `tol` and the gradient then stops falling (no halving within 10
+  // iterations, at most 100 more); or when a step is below `xtol` relative to the points (Ceres'
+  // parameter tolerance). The energy change alone stops a quadratic minimum at |x - x*| ~ sqrt(tol):
+  // the gradient, linear in the distance, resolves it to 1e-8 and below.
+  double tol = 1e-10;   // relative change of the energy
+  double gtol = 1e-10;  // |dE/dX|_max * d
+  double xtol = 1e-14;  // relative step
+  // Energies below absolute_energy_floor() are "zero": the relative energy change and the quadrature
+  // check are taken against max(|E|, energy_floor * scale), scale = w_area + 4 pi (w_willmore +
+  // w_thinplate) + w_fidelity (each term's natural size: A / d^2 ~ 1, a round sphere's 4 pi).
+  double energy_floor = 1e-6;
+  // Fidelity in a unit a user can reason about: when > 0, weights.fidelity is set (it must be 0)
+  // so that a root-mean-square displacement of the free vertices of D times the bounding-box
+  // diagonal costs as much as the other terms at the input (measured by integrate):
+  // w = max(E_other(X0), floor) / (n_free D^2). The optimum moves less than D d (moving further
+  // costs more than all the other terms could gain). FairingResult::fidelity_weight reports w.
+  double fidelity_displacement = 0;
   double keep_tol = 1e-9;  // relative violation allowed for the kept quantity
   QuadratureOptions quadrature;
   double integrate_tol = 1e-9;  // tolerance of the before/after integrals
@@ -62,6 +81,9 @@ struct FairingOptions {
   std::function<void(int, const std::vector<Vec3>&)> on_iterate;  // the accepted iterate
 };
 
+//! The absolute energy below which relative comparisons use a floor instead (energy_floor above).
+double absolute_energy_floor(const FairingOptions& o);
+
 enum class FairingStatus { Converged, MaxIterations, Interrupted, NonFinite, Degenerate, QuadratureMismatch, Failed };
 const char* status_name(FairingStatus s);  // "converged", "max_iterations", ...
 
@@ -75,6 +97,7 @@ struct FairingResult {
   LimitIntegrals before, after;                     // subdiv::integrate
   bool after_measured = false;                      // false when interrupted: the run ends without measuring
   double kept_before = 0, kept_after = 0;           // integrate's volume or area
+  double fidelity_weight = 0;                       // the weight used (derived with fidelity_displacement)
   std::string constraint_method;                    // "none", "scaling", "augmented-lagrangian"
   std::string solver_report;                        // Ceres' brief report(s)
   int samples = 0, rings = 0, stencil_colours = 0, stencil_probes = 0;

@@ -38,6 +38,7 @@ bool parse_long(const std::string& s, long& out) {
 EnergyWeights parse_energy_spec(const std::string& spec) {
   EnergyWeights w;
   bool any = false;
+  std::vector<const double*> seen;
   for (const std::string& raw : split(spec, ',')) {
     const std::string term = trim(raw);
     const size_t eq = term.find('=');
@@ -56,6 +57,9 @@ EnergyWeights parse_energy_spec(const std::string& spec) {
                                                                    : nullptr;
     if (!slot)
       throw std::invalid_argument("unknown energy '" + name + "' (known: area, willmore, thinplate, fidelity)");
+    for (const double* s : seen)
+      if (s == slot) throw std::invalid_argument("energy '" + name + "' is given twice: give each term once");
+    seen.push_back(slot);
     *slot = x;
     any = any || x > 0;
   }
@@ -69,8 +73,10 @@ std::vector<char> parse_vertex_selection(const Mesh& mesh, const std::string& sp
   for (const std::string& raw : split(spec, ',')) {
     const std::string tok = trim(raw);
     if (tok == "boundary") {
+      bool any = false;
       for (auto v : mesh.poly.vertices())
-        if (mesh.poly.is_boundary(v)) sel[v.idx()] = 1;
+        if (mesh.poly.is_boundary(v)) sel[v.idx()] = 1, any = true;
+      if (!any) throw std::invalid_argument("'boundary': the mesh is closed, it has no boundary vertex");
       continue;
     }
     if (tok == "all") {

@@ -4,6 +4,8 @@
 #include "apps/cli/commands.h"
 #include "mesh/mesh_io.h"
 
+#include <nlohmann/json.hpp>
+
 #include <iostream>
 #include <memory>
 #include <string>
@@ -31,13 +33,12 @@ std::string tags_lost(const Mesh& mesh, const std::string& output) {
   if (parts.empty()) return "";
   std::string list;
   for (size_t i = 0; i < parts.size(); ++i) list += (i ? ", " : "") + parts[i];
-  return output + ": " + ext + " cannot hold OpenSubdiv's tags: " + list +
-         " not written; write .obj to keep them";
+  return output + ": " + ext + " cannot hold OpenSubdiv's tags: " + list + " not written; write .obj to keep them";
 }
 
 struct ConvertArgs {
   std::string input, output;
-  bool binary = false, split = false;
+  bool binary = false, split = false, quiet = false, json = false;
 };
 
 SUBDIV_REGISTER_COMMAND(convert, "convert", "Validate a mesh and write it as .obj, .off or .ply", [](CLI::App& sub) {
@@ -46,6 +47,8 @@ SUBDIV_REGISTER_COMMAND(convert, "convert", "Validate a mesh and write it as .ob
   sub.add_option("-o,--output", a->output, "Output mesh (.obj, .off, .ply)")->required();
   sub.add_flag("--binary", a->binary, "Binary PLY");
   sub.add_flag("--split-nonmanifold", a->split, "Make non-manifold input manifold by duplicating vertices");
+  sub.add_flag("-q,--quiet", a->quiet, "No 'wrote' line (warnings stay)");
+  sub.add_flag("--json", a->json, "Print what was written as JSON (output, vertices, faces, tags_dropped)");
   return [a]() {
     check_binary_applies(a->binary, a->output);
     ReadOptions ro;
@@ -57,7 +60,17 @@ SUBDIV_REGISTER_COMMAND(convert, "convert", "Validate a mesh and write it as .ob
     write_mesh(mesh, a->output, wo);
     const std::string lost = tags_lost(mesh, a->output);
     if (!lost.empty()) std::cerr << "subdiv: convert: warning: " << lost << "\n";
-    std::cout << "wrote " << a->output << ": " << mesh.n_vertices() << " vertices, " << mesh.n_faces() << " faces\n";
+    if (a->json) {
+      nlohmann::json j;
+      j["output"] = a->output;
+      j["vertices"] = mesh.n_vertices();
+      j["faces"] = mesh.n_faces();
+      j["tags_dropped"] = lost;
+      std::cout << j.dump(2) << "\n";
+      return 0;
+    }
+    if (!a->quiet)
+      std::cout << "wrote " << a->output << ": " << mesh.n_vertices() << " vertices, " << mesh.n_faces() << " faces\n";
     return 0;
   };
 });

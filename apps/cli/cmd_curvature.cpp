@@ -26,7 +26,7 @@ namespace subdiv::cli {
 namespace {
 
 struct CurvArgs {
-  std::string input, output, field, range, map;
+  std::string input, output, field, shading, range, map;
   double tolerance = 1e-3, percentile = 1;
   int grid = 0;
   bool log = false, json = false, binary = false, quiet = false;
@@ -43,8 +43,16 @@ nlohmann::json where(const Tessellation& t, int i) {
   return {{"vertex", i}, {"face", t.face[i]}, {"u", t.u[i]}, {"v", t.v[i]}, {"xyz", {p[0], p[1], p[2]}}};
 }
 
-int run_curvature(const CurvArgs& a) {
+int run_curvature(CurvArgs a) {
   if (lower_extension(a.output) != ".ply") throw CliError(a.output + ": output must be .ply (vertex colours)");
+  if (!a.shading.empty()) {
+    if (a.shading.rfind("curvature:", 0) != 0)
+      throw CliError("--shading " + a.shading +
+                     ": curvature colours only curvature:FIELD (FIELD: " + curvature_field_names() + ")");
+    a.field = a.shading.substr(10);
+  }
+  if (a.field.empty())
+    throw CliError("--field FIELD (or --shading curvature:FIELD) is required; FIELD: " + curvature_field_names());
   CurvatureField kind;
   try {
     kind = parse_curvature_field(a.field);
@@ -153,17 +161,21 @@ SUBDIV_REGISTER_COMMAND(
     curvature, "curvature", "Colour the limit surface by a curvature field (PLY + legend PNG)", [](CLI::App& sub) {
       auto a = std::make_shared<CurvArgs>();
       sub.add_option("input", a->input, "Input mesh (.obj, .off, .ply)")->required();
-      sub.add_option("--field", a->field, curvature_field_names() + " (docs/ARCHITECTURE.md, curvature vocabulary)")
-          ->required();
-      auto* tol =
-          sub.add_option("--tolerance", a->tolerance, "Tessellation tolerance, relative, in (0, 1) (default 1e-3)")
-              ->check(CLI::Range(1e-12, 0.999));
+      auto* field = sub.add_option("--field", a->field,
+                                   curvature_field_names() + " (docs/ARCHITECTURE.md, curvature vocabulary)");
+      // render's and sheet's spelling of the same choice, so that one command line carries over
+      sub.add_option("--shading", a->shading, "curvature:FIELD, the same as --field FIELD (render's spelling)")
+          ->excludes(field);
+      auto* tol = sub.add_option("--tolerance,--tol", a->tolerance,
+                                 "Tessellation tolerance, relative, in (0, 1) (default 1e-3)")
+                      ->check(CLI::Range(1e-12, 0.999));
       auto* grid = sub.add_option("--grid", a->grid, "Uniform N x N grid per face instead, 1..100000")
                        ->check(CLI::Range(1, 100000));
       tol->excludes(grid);
       auto* range = sub.add_option("--range", a->range, "Colour range MIN,MAX (MIN:MAX accepted too)");
-      auto* pct = sub.add_option("--percentile", a->percentile,
-                                 "Colour range from the [P, 100-P] percentiles by surface area, 0 <= P < 50 (default 1)");
+      auto* pct =
+          sub.add_option("--percentile", a->percentile,
+                         "Colour range from the [P, 100-P] percentiles by surface area, 0 <= P < 50 (default 1)");
       range->excludes(pct);
       sub.add_option("--map", a->map, "coolwarm (default for signed fields), viridis (default for magnitudes), magma");
       sub.add_flag("--log", a->log, "Logarithmic scale (symmetric log for signed fields)");

@@ -29,6 +29,7 @@ namespace {
 struct EvalArgs {
   std::string input, samples, output;
   int grid = 0;
+  bool quiet = false;
 };
 
 std::vector<Sample> grid_samples(const LimitEvaluator& eval, int N) {
@@ -92,6 +93,7 @@ int run_eval(const EvalArgs& a) {
     counts.add(flags);
   }
   file.commit();
+  if (a.quiet) return 0;
   std::cout << "wrote " << a.output << ": " << samples.size() << " points";
   if (!counts.summary().empty()) std::cout << " (flagged: " << counts.summary() << "; see the flags column)";
   std::cout << "\n";
@@ -108,6 +110,7 @@ SUBDIV_REGISTER_COMMAND(eval, "eval", "Exact limit-surface evaluation at (face, 
                                          "output cannot fit on disk)")
                               ->check(CLI::Range(1, 100000));
                           sub.add_option("-o,--output", a->output, "Output .csv")->required();
+                          sub.add_flag("-q,--quiet", a->quiet, "No 'wrote' line");
                           return [a]() { return run_eval(*a); };
                         });
 

@@ -17,6 +17,7 @@ struct InfoArgs {
   std::string input;
   bool json = false;
   bool split = false;
+  bool quiet = false;  // validate only: the exit status says whether the mesh reads
 };
 
 nlohmann::json histogram_json(const std::map<int, int>& h) {
@@ -38,6 +39,7 @@ int run_info(const InfoArgs& a) {
   opts.warn = [&](const std::string& w) { repairs.push_back(w); };
   Mesh mesh = read_mesh(a.input, opts);
   TopologyStats s = topology_stats(mesh);
+  if (a.quiet) return 0;
   if (a.json) {
     nlohmann::json j;
     j["file"] = a.input;
@@ -105,6 +107,7 @@ SUBDIV_REGISTER_COMMAND(info, "info", "Print mesh statistics: counts, histograms
   sub.add_option("input", args->input, "Input mesh (.obj, .off, .ply)")->required();
   sub.add_flag("--json", args->json, "Print JSON instead of text");
   sub.add_flag("--split-nonmanifold", args->split, "Make non-manifold input manifold by duplicating vertices");
+  sub.add_flag("-q,--quiet", args->quiet, "Print nothing: validate only (exit 0 when the mesh reads)");
   return [args]() { return run_info(*args); };
 });
 

@@ -1,4 +1,4 @@
-// `subdiv integrate IN [--tol T] [--json]`: integrals over the exact limit surface (area,
+// `subdiv integrate IN [--tolerance T] [--json]`: integrals over the exact limit surface (area,
 // enclosed volume, int K, int H, Willmore int H^2, thin plate int k1^2 + k2^2), the Euler
 // characteristic and, for closed meshes, the Gauss-Bonnet residual |int K dA - 2 pi chi|.
 // See subdiv/integrals/integrate.h for the quadrature (Gauss-Legendre, Stam's rings around EVs).
@@ -9,6 +9,7 @@
 // is reported term by term (subdiv/integrals/gauss_bonnet.h); a result that did not converge
 // names the faces (patches) and edges and why.
 #include "apps/cli/commands.h"
+#include "apps/cli/integral_verdict.h"
 #include "apps/cli/progress_bar.h"
 #include "mesh/mesh_io.h"
 #include "subdiv/integrals/integrate.h"
@@ -33,23 +34,6 @@ struct IntegrateArgs {
   bool json = false, allow_unconverged = false, quiet = false;
 };
 
-// The faces whose patches carry most of integrand i's error: "faces 12 (3e-7), 40 (1e-7)".
-std::string worst_faces(const LimitIntegrals& r, int i) {
-  const SurfaceIntegrals& s = r.integrals;
-  std::vector<int> order(s.patch_error.size());
-  for (size_t p = 0; p < order.size(); ++p) order[p] = static_cast<int>(p);
-  auto err = [&](int p) { return std::isfinite(s.patch_error[p][i]) ? s.patch_error[p][i] : HUGE_VAL; };
-  const size_t k = std::min<size_t>(3, order.size());
-  std::partial_sort(order.begin(), order.begin() + k, order.end(), [&](int a, int b) { return err(a) > err(b); });
-  std::string out = "largest at face";
-  for (size_t j = 0; j < k; ++j) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%s %d (%.2g)", j ? "," : "", r.patch_face[order[j]], s.patch_error[order[j]][i]);
-    out += buf;
-  }
-  return out;
-}
-
 // "faces 3, 7, 9 (and 4 more): <why>" for the patches that did not converge.
 std::string unconverged_faces(const LimitIntegrals& r) {
   const SurfaceIntegrals& s = r.integrals;
@@ -67,23 +51,14 @@ std::string unconverged_faces(const LimitIntegrals& r) {
   return out + ": " + patch_issue_text(issues) + " (EV rings to depth " + std::to_string(s.deepest_ring) + ")";
 }
 
-// Why the result cannot be trusted as it stands ("" when it can).
+// Why the result cannot be trusted as it stands ("" when it can): an integral whose error
+// estimate exceeds the tolerance (integral_verdict.h), with the patches that did not converge
+// and why; a patch that reached a refinement limit with every estimate within the tolerance
+// is no verdict (a 22k-face model's one such face said "not converged" before).
 std::string unconverged_reason(const LimitIntegrals& r, double tol, bool sharp) {
-  const SurfaceIntegrals& s = r.integrals;
-  std::string why;
+  std::string why = integrals_above_tolerance(r, tol);
   auto add = [&](const std::string& w) { why += (why.empty() ? "" : "; ") + w; };
-  for (int i = 0; i < kIntegrandCount; ++i) {
-    const double v = s.value[i], e = s.error[i];
-    if (!std::isfinite(v)) {
-      add(std::string(integrand_name(Integrand(i))) + " is not finite (" + worst_faces(r, i) + ")");
-    } else if (!(e <= 10 * tol * std::max(1.0, std::abs(v)))) {  // also catches a nan estimate
-      char buf[160];
-      std::snprintf(buf, sizeof buf, "%s has error estimate %.2g for the value %.6g, above --tol (",
-                    integrand_name(Integrand(i)), e, v);
-      add(buf + worst_faces(r, i) + ")");
-    }
-  }
-  if (!s.converged) add(unconverged_faces(r));
+  if (!why.empty() && !r.integrals.converged) add(unconverged_faces(r));
   for (const std::string& w : r.gauss_bonnet.unconverged) add("gauss-bonnet " + w);
   if (!why.empty() && sharp)
     why += " (curvature is unbounded at infinitely sharp corners and crease ends: H^2 and k1^2+k2^2 may diverge there)";
@@ -140,8 +115,9 @@ void print_gauss_bonnet(const LimitIntegrals& r) {
   std::printf("  int K dA:                     %.15g\n", r.integrals[Integrand::K]);
   std::printf("  int kg ds, creases (2 sides): %.15g (error estimate %.2g)\n", gb.kg_creases, gb.kg_creases_error);
   std::printf("  int kg ds, boundaries:        %.15g (error estimate %.2g)\n", gb.kg_boundary, gb.kg_boundary_error);
-  std::printf("  corner angles (pi - angle):   %.15g (error estimate %.2g; %d piece corners from the sector eigen-analysis)\n",
-              gb.corner_angles, gb.corner_error, gb.sector_wedges);
+  std::printf(
+      "  corner angles (pi - angle):   %.15g (error estimate %.2g; %d piece corners from the sector eigen-analysis)\n",
+      gb.corner_angles, gb.corner_error, gb.sector_wedges);
   std::printf("  sum:                          %.15g\n", r.gauss_bonnet_total);
   std::printf("  2 pi chi(pieces):             %.15g (chi %d of the surface - chi %d of the crease graph)\n",
               2 * M_PI * gb.chi_pieces, gb.chi_surface, gb.chi_crease_graph);
@@ -226,7 +202,7 @@ SUBDIV_REGISTER_COMMAND(integrate, "integrate",
                           auto a = std::make_shared<IntegrateArgs>();
                           sub.add_option("input", a->input, "control mesh (.obj, .off, .ply)")->required();
                           sub.add_option(
-                                 "--tol", a->tol,
+                                 "--tolerance,--tol", a->tol,
                                  "target error of each integral, relative to max(1, int |f| dA); any number > 0")
                               ->check(CLI::Validator(
                                   [](std::string& s) -> std::string {

@@ -73,11 +73,11 @@ SUBDIV_REGISTER_COMMAND(prt, "prt", "Precompute radiance transfer (SH, Haar wave
                           sub.add_option("input", a->input, "Input mesh (.obj, .off, .ply)")->required();
                           sub.add_option("-o,--output", a->output, "Transfer file (.bin or .prt)")->required();
                           add_up_option(sub, a->up);
-                          auto* level = sub.add_option("--level", a->level,
+                          auto* level = sub.add_option("-l,--level", a->level,
                                                        "Limit tessellation at max(8, 2^K) samples a face edge, 0..7 "
                                                        "(default 2)")
                                             ->check(CLI::Range(0, 7));
-                          sub.add_option("--tolerance", a->tolerance,
+                          sub.add_option("--tolerance,--tol", a->tolerance,
                                          "Adaptive limit tessellation to this deviation (relative to the bbox "
                                          "diagonal) instead of --level")
                               ->excludes(level);

@@ -7,6 +7,7 @@
 #include "apps/cli/prt_options.h"
 #include "apps/cli/render_options.h"
 #include "apps/cli/up_option.h"
+#include "apps/cli/vocabulary.h"
 #include "mesh/resource.h"
 #include "render/gl/renderer.h"
 #include "render/core/scene_geometry.h"
@@ -230,8 +231,8 @@ SUBDIV_REGISTER_COMMAND(render, "render", "Render a mesh to PNG headlessly (Open
   add_render_io_options(sub, args->input, args->output, "Output image (.png); with --turntable, OUT_000.png ...");
   sub.add_option("--size", args->size, "Image size WxH (default 512x512)");
   auto* level =
-      sub.add_option("--level", args->level, "Subdivision level K, 0..8 (default 2)")->check(CLI::Range(0, 8));
-  sub.add_option("--tolerance", args->tolerance,
+      sub.add_option("-l,--level", args->level, "Subdivision level K, 0..8 (default 2)")->check(CLI::Range(0, 8));
+  sub.add_option("--tolerance,--tol", args->tolerance,
                  "Adaptive limit tessellation to this deviation (relative to the bbox diagonal) instead of --level")
       ->excludes(level);
   sub.add_flag("--limit", args->limit, "Move the level's vertices to the limit surface");
@@ -273,7 +274,8 @@ SUBDIV_REGISTER_COMMAND(render, "render", "Render a mesh to PNG headlessly (Open
                  "Camera azimuth,elevation,distance (degrees from the model's front, relative distance; default "
                  "35,20,1: the front three-quarter view, the model fitted to the frame)");
   add_up_option(sub, args->up);
-  sub.add_option("--samples", args->samples, "MSAA samples, 1..32 (default 4)")->check(CLI::Range(1, 32));
+  sub.add_option("--msaa", args->samples, "MSAA samples, 1..32 (default 4)")->check(CLI::Range(1, 32));
+  add_old_spelling(sub, "--samples", args->samples, "--msaa")->check(CLI::Range(1, 32));
   sub.add_option("--turntable", args->turntable, "Write N frames around the model (and an MP4 with ffmpeg), 1..3600")
       ->check(CLI::Range(1, 3600));
   sub.add_flag("-q,--quiet", args->prt.quiet, "No progress bar, framing, exposure, colour range or 'wrote' line");

@@ -136,7 +136,7 @@ int run_tessellate(const TessArgs& a) {
 std::function<int()> setup_tessellate(CLI::App& sub) {
   auto a = std::make_shared<TessArgs>();
   sub.add_option("input", a->input, "Input mesh (.obj, .off, .ply)")->required();
-  auto* tol = sub.add_option("--tolerance", a->tolerance,
+  auto* tol = sub.add_option("--tolerance,--tol", a->tolerance,
                              "Max deviation from the limit surface, relative to the bbox diagonal, in (0, 1)")
                   ->check(CLI::Range(1e-12, 0.999));
   auto* grid =

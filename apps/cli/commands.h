@@ -45,11 +45,11 @@ struct CommandRegistrar {
 // subcommand with its action; main() and the option-parsing fuzzer (fuzz/fuzz_cli.cpp) share it.
 using CommandActions = std::vector<std::pair<CLI::App*, std::function<int()>>>;
 CommandActions add_registered_commands(CLI::App& app);
-std::string parse_error_message(const CLI::ParseError& e, int argc, char** argv);
+std::string parse_error_message(const CLI::ParseError& e, int argc, char** argv, const CLI::App* app = nullptr);
 
 // Helpers shared by commands.
 std::string lower_extension(const std::string& path);  // ".obj", ".ply", ... lower case
-void ensure_parent_dir(const std::string& path);       // create missing parent directories
+void ensure_parent_dir(const std::string& path);       // CliError unless the parent directory exists
 // --binary with an output that has no binary form (.obj, .off): CliError naming both.
 void check_binary_applies(bool binary, const std::string& output);
 

@@ -1,6 +1,7 @@
 // `subdiv`: command-line front end of the workbench. Subcommands register themselves
 // (see commands.h); this file only parses, dispatches and turns errors into one line.
 #include "apps/cli/commands.h"
+#include "apps/cli/vocabulary.h"
 #include "mesh/mesh_io.h"
 #include "mesh/resource.h"
 
@@ -26,17 +27,17 @@ std::string lower_extension(const std::string& path) {
 void check_binary_applies(bool binary, const std::string& output) {
   const std::string ext = lower_extension(output);
   if (binary && ext != ".ply")
-    throw CliError("--binary: only .ply has a binary form; " + output + " is " + (ext.empty() ? "without extension" : ext) +
-                   " (drop --binary, or write .ply)");
+    throw CliError("--binary: only .ply has a binary form; " + output + " is " +
+                   (ext.empty() ? "without extension" : ext) + " (drop --binary, or write .ply)");
 }
 
 void ensure_parent_dir(const std::string& path) {
-  auto parent = std::filesystem::path(path).parent_path();
-  if (!parent.empty()) {
-    std::error_code ec;
-    std::filesystem::create_directories(parent, ec);
-    if (ec) throw CliError(path + ": cannot create directory " + parent.string() + ": " + ec.message());
-  }
+  const auto parent = std::filesystem::path(path).parent_path();
+  if (parent.empty()) return;
+  std::error_code ec;
+  if (std::filesystem::is_directory(parent, ec)) return;
+  throw CliError(path + ": the directory " + parent.string() +
+                 (std::filesystem::exists(parent, ec) ? " is not a directory" : " does not exist (create it first)"));
 }
 
 }  // namespace subdiv::cli
@@ -77,14 +78,23 @@ std::string command_list() {
   return names;
 }
 
-// CLI11's own message, or for a missing or unknown command one that names it and lists the commands.
-std::string parse_error_message(const CLI::ParseError& e, int argc, char** argv) {
+// CLI11's own message, or for a missing or unknown command one that names it and lists the
+// commands, or for an unknown option the nearest valid one (with the app: vocabulary.h).
+std::string parse_error_message(const CLI::ParseError& e, int argc, char** argv, const CLI::App* app) {
   if (argc < 2) return "no command given; commands: " + command_list() + " (see subdiv --help)";
   const std::string first = argv[1];
   const auto& reg = command_registry();
   const bool known = std::any_of(reg.begin(), reg.end(), [&](const CommandInfo& c) { return c.name == first; });
   if (!known && !first.empty() && first[0] != '-')
     return "unknown command '" + first + "'; commands: " + command_list() + " (see subdiv --help)";
+  if (app && dynamic_cast<const CLI::ExtrasError*>(&e)) {
+    const CLI::App* command = nullptr;
+    for (int i = 1; i < argc && !command; ++i)
+      for (const CLI::App* sub : app->get_subcommands([](const CLI::App*) { return true; }))
+        if (sub->get_name() == argv[i]) command = sub;
+    const std::string hint = unknown_option_hint(*app, command, e.what());
+    if (!hint.empty()) return hint;
+  }
   return e.what();
 }
 
@@ -103,7 +113,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "subdiv: " << parse_error_message(e, argc, argv) << "\n";
+    std::cerr << "subdiv: " << parse_error_message(e, argc, argv, &app) << "\n";
     return e.get_exit_code() == 0 ? 0 : 1;
   }
   try {

@@ -1,6 +1,7 @@
 #include "apps/cli/prt_options.h"
 
 #include "apps/cli/progress_bar.h"
+#include "apps/cli/vocabulary.h"
 #include "mesh/resource.h"
 #include "render/core/scene_geometry.h"
 #include "render/prt/relight.h"
@@ -18,9 +19,10 @@ namespace subdiv::cli {
 void add_prt_options(CLI::App& sub, PrtArgs& a, bool files) {
   sub.add_option("--basis", a.basis, "PRT basis sh:ORDER (2..12) | haar:TERMS | lights:COUNT (default sh:5)");
   sub.add_option("--transport", a.transport, "unshadowed | shadowed | interreflected (default shadowed)");
-  sub.add_option(files ? "--prt-samples" : "--samples,--prt-samples", a.samples,
+  sub.add_option("--prt-samples,--directions", a.samples,
                  "Directions a vertex integrates over, 16..16777216 (default 1024; Haar: at least one a cube texel)")
       ->check(CLI::Range(16, 1 << 24));
+  if (!files) add_old_spelling(sub, "--samples", a.samples, "--prt-samples")->check(CLI::Range(16, 1 << 24));
   sub.add_option("--seed", a.seed, "Seed of the direction set's rotation / jitter (default 1)");
   sub.add_option("--bounces", a.bounces, "Interreflected: diffuse bounces, 1..16 (default 2)")
       ->check(CLI::Range(1, 16));

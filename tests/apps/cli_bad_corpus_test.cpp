@@ -57,7 +57,7 @@ std::vector<std::string> mesh_commands() {
                                 "integrate {in}",
                                 "tessellate {in} --grid 2 -o {out}/t.ply",
                                 "curvature {in} --field mean --grid 2 -o {out}/k.ply",
-                                "prt {in} --samples 64 --level 0 -q -o {out}/t.bin"};
+                                "prt {in} --prt-samples 64 --level 0 -q -o {out}/t.bin"};
   if (have_command("render")) {
     c.push_back("render {in} --size 16x16 -o {out}/i.png");
     c.push_back("sheet {in} --tile 32 -o {out}/s.png");
@@ -136,14 +136,14 @@ TEST_F(CliBadCorpus, EveryOtherInputThroughItsOption) {
       commands = {"optimize {in} --fix-file '" + path + "' --max-iter 1 -q -o {out}/o.obj",
                   "smooth {in} --fix-file '" + path + "' --max-iter 1 -q -o {out}/s.obj"};
     if (e.key == "--env") {
-      commands = {"prt {in} --samples 64 --level 0 --env '" + path + "' -q -o {out}/t.bin"};
+      commands = {"prt {in} --prt-samples 64 --level 0 --env '" + path + "' -q -o {out}/t.bin"};
       if (have_command("render")) {
         commands.push_back("render {in} --size 16x16 --env '" + path + "' -o {out}/i.png");
         commands.push_back("sheet {in} --tile 32 --env '" + path + "' -o {out}/s.png");
       }
     }
     if (e.key == "--lights-file")
-      commands = {"prt {in} --basis lights --lights-file '" + path + "' --samples 64 -q -o {out}/t.bin"};
+      commands = {"prt {in} --basis lights --lights-file '" + path + "' --prt-samples 64 -q -o {out}/t.bin"};
     if (e.key == "--transfer" && have_command("render"))  // a foreign transfer: tests/render/gl/render_prt_test.cpp
       commands = {"render {in} --size 16x16 --shading prt --basis lights:4 --transfer '" + path +
                   "' -q -o {out}/i.png"};

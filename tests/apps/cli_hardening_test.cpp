@@ -64,7 +64,7 @@ TEST_F(CliHardening, NumericOptionsStateAndCheckTheirRange) {
   EXPECT_NE(help.find("0..64"), std::string::npos) << help;
   if (SUBDIV_TEST_HAVE_RENDER) {  // built with the renderer (else render says why: cli_no_renderer_test)
     expect_refused("render " + cube + " --exposure -1 -o i.png", {"--exposure", "not in range"});
-    expect_refused("render " + cube + " --samples 0 -o i.png", {"--samples"});
+    expect_refused("render " + cube + " --msaa 0 -o i.png", {"--msaa"});
   }
 }
 

@@ -88,6 +88,93 @@ TEST(CliOptimize, SmoothPresetKeepsTheBoundaryAndLowersThinPlate) {
   fs::remove_all(d);
 }
 
+Mesh bumpy_tube() {
+  Mesh tube = make_tube(12, 6, 1.0, 1.0);  // an open tube with a deterministic bumpy interior
+  int k = 0;
+  for (auto v : tube.poly.vertices())
+    if (!tube.poly.is_boundary(v)) tube.poly.point(v) *= 1.0 + 0.15 * std::sin(1.7 * k++);
+  return tube;
+}
+
+double rms_deviation(const Mesh& a, const Mesh& b) {  // RMS control-point move / bbox diagonal
+  Vec3 lo(INFINITY, INFINITY, INFINITY), hi = -lo;
+  double s2 = 0;
+  for (auto v : a.poly.vertices()) {
+    const Vec3 p = a.poly.point(v);
+    lo.minimize(p), hi.maximize(p);
+    s2 += (b.poly.point(v) - p).sqrnorm();
+  }
+  return std::sqrt(s2 / double(a.n_vertices())) / (hi - lo).norm();
+}
+
+// `smooth --strength S` spans barely (0.1) to very smooth (10): the deviation from the input grows
+// by more than ten times a step and the thin plate falls further. On Spot (shared models, 95 s a
+// run, so measured once: docs/OPTIMIZE.md): RMS 1e-4, 2.7e-3, 3.9e-2 of the diagonal.
+TEST(CliOptimize, SmoothStrengthSpansBarelyToVerySmooth) {
+  SUBDIV_SKIP_UNDER_SANITIZERS("three smoothing runs; the preset runs instrumented in SmoothPresetKeepsTheBoundary");
+  const fs::path d = fresh_dir("strength");
+  const std::string in = (d / "tube.obj").string();
+  const Mesh tube = bumpy_tube();
+  write_mesh(tube, in);
+  double last_dev = 0, last_tp = INFINITY;
+  for (const std::string s : {"0.1", "1", "10"}) {
+    const std::string out = (d / ("s" + s + ".obj")).string(), rep = (d / ("s" + s + ".json")).string();
+    const auto r = test::run_subdiv("smooth " + in + " -q --strength " + s + " -o " + out + " --report " + rep,
+                                    test::Stderr::Merge);
+    ASSERT_EQ(r.status, 0) << s << "\n" << r.out;
+    std::ifstream report(rep);
+    const nlohmann::json j = nlohmann::json::parse(report);
+    const double dev = rms_deviation(tube, read_mesh(out)), tp = j["energies_after"]["thinplate"];
+    std::printf("strength %s: RMS deviation %.3g of the diagonal, thin plate %.4g -> %.4g, %d iterations\n", s.c_str(),
+                dev, double(j["energies_before"]["thinplate"]), tp, int(j["iterations"]));
+    EXPECT_DOUBLE_EQ(double(j["displacement"]), 0.01 * std::stod(s));
+    EXPECT_LT(dev, 0.01 * std::stod(s));  // fidelity balances the thin plate at that displacement
+    EXPECT_GT(dev, 5 * last_dev) << s;
+    EXPECT_LT(tp, last_tp) << s;
+    last_dev = dev, last_tp = tp;
+  }
+  fs::remove_all(d);
+}
+
+// Without --energy, optimize is the smooth preset (the same file, bit for bit); the limit is the
+// documented 500; a bare shape energy on a closed surface needs --force and then warns once.
+TEST(CliOptimize, DefaultsProtectTheShape) {
+  const fs::path d = fresh_dir("defaults");
+  const std::string in = (d / "tube.obj").string();
+  write_mesh(bumpy_tube(), in);
+  const std::string a = (d / "a.obj").string(), b = (d / "b.obj").string();
+  const auto ra = test::run_subdiv(
+      "optimize " + in + " -q --max-iter 20 --allow-unconverged -o " + a + " --report " + (d / "a.json").string(),
+      test::Stderr::Merge);
+  const auto rb =
+      test::run_subdiv("smooth " + in + " -q --max-iter 20 --allow-unconverged -o " + b, test::Stderr::Merge);
+  ASSERT_EQ(ra.status, 0) << ra.out;
+  ASSERT_EQ(rb.status, 0) << rb.out;
+  std::ifstream fa(a), fb(b);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(fa), {}), std::string(std::istreambuf_iterator<char>(fb), {}));
+  std::ifstream report(d / "a.json");
+  const nlohmann::json j = nlohmann::json::parse(report);
+  EXPECT_EQ(double(j["energy"]["thinplate"]), 1.0);
+  EXPECT_GT(double(j["energy"]["fidelity"]), 0.0);
+  const auto help = test::run_subdiv("smooth --help");
+  EXPECT_NE(help.out.find("(default 500)"), std::string::npos) << help.out;
+  const auto json = test::run_subdiv("smooth " + in + " --json --max-iter 1 --allow-unconverged -o " + b);
+  ASSERT_EQ(json.status, 0);
+  EXPECT_EQ(int(nlohmann::json::parse(json.out)["max_iterations"]), 1);
+  const std::string cube = test::model("cube.obj");
+  const auto bare = test::run_subdiv("optimize " + cube + " --energy willmore=1 -q -o " + a, test::Stderr::Capture);
+  EXPECT_EQ(bare.status, 1);
+  EXPECT_NE(bare.err.find("round (a sphere"), std::string::npos) << bare.err;
+  EXPECT_NE(bare.err.find("--force"), std::string::npos) << bare.err;
+  const auto forced =
+      test::run_subdiv("optimize " + cube + " --energy willmore=1 --force -q --max-iter 2 --allow-unconverged -o " + a,
+                       test::Stderr::Capture);
+  EXPECT_EQ(forced.status, 0) << forced.err;
+  EXPECT_EQ(std::count(forced.err.begin(), forced.err.end(), '\n'), 1) << forced.err;
+  EXPECT_NE(forced.err.find("warning:"), std::string::npos) << forced.err;
+  fs::remove_all(d);
+}
+
 TEST(CliOptimize, BadSpecsNameTheOptionAndWriteNothing) {
   const fs::path d = fresh_dir("bad");
   const std::string out = (d / "x.obj").string();
@@ -128,7 +215,7 @@ TEST(CliOptimize, SigtermWritesTheBestIterateAndExitsNonZero) {
   // runs: its first iterate frame is the sign (the setup before it takes seconds in the
   // sanitizer build, well under one in the release build).
   const pid_t pid =
-      test::spawn_subdiv({"optimize", test::model("genus2.obj"), "--energy", "thinplate=1", "--order",
+      test::spawn_subdiv({"optimize", test::model("genus2.obj"), "--energy", "thinplate=1", "--force", "--order",
                           test::sanitized_build() ? "4" : "8",  // order 8's setup: most of a minute under ASan
                           "--max-iter", "100000", "--tol", "1e-300", "-q", "--frames", frames.string(), "-o", out},
                          d);
@@ -152,6 +239,32 @@ TEST(CliOptimize, SigtermWritesTheBestIterateAndExitsNonZero) {
     EXPECT_EQ(e.path().filename(), "out.obj");
   fs::remove_all(d);
   fs::remove_all(frames);
+}
+
+// A signal in a phase that does not poll the stop flag (integrate's integrals before the solve,
+// the stencil and quadrature build: seconds on Spot) still ends the run within a second, writing
+// nothing (there is no iterate yet); a signal in the solve writes the best iterate (the test above).
+TEST(CliOptimize, SignalsBeforeTheSolveEndTheRunWithinASecond) {
+  SUBDIV_REQUIRE_SHARED();
+  SUBDIV_SKIP_UNDER_SANITIZERS("timing of the phases of a Spot run");
+  const fs::path d = fresh_dir("signal_setup");
+  const std::string out = (d / "out.obj").string();
+  const std::string spot = test::shared_dir() + "/models/meshes/spot_control_mesh.obj";
+  for (int sig : {SIGTERM, SIGINT}) {
+    const pid_t pid = test::spawn_subdiv({"smooth", spot, "-q", "-o", out}, d);
+    ASSERT_GT(pid, 0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(400));  // Spot's first integrals take ~2.7 s
+    kill(pid, sig);
+    const auto t0 = std::chrono::steady_clock::now();
+    const int status = test::wait_exit(pid);
+    const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ASSERT_TRUE(WIFEXITED(status)) << status;
+    EXPECT_EQ(WEXITSTATUS(status), sig == SIGTERM ? 143 : 130);
+    EXPECT_LT(waited, 1.0);
+    EXPECT_FALSE(fs::exists(out));
+    EXPECT_TRUE(fs::is_empty(d));  // no temporary left either
+  }
+  fs::remove_all(d);
 }
 
 }  // namespace

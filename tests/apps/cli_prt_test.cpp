@@ -22,7 +22,7 @@ TEST(CliPrt, WritesTheTransferOfTheExactLimitTessellation) {
   const std::string dir = test::temp_dir("prt_ok"), out = dir + "/t.bin";
   const std::string cube = test::model("cube.obj");
   const auto r =
-      test::run_subdiv("prt " + cube + " --basis sh:3 --samples 256 --level 1 -q -o " + out, test::Stderr::Merge);
+      test::run_subdiv("prt " + cube + " --basis sh:3 --prt-samples 256 --level 1 -q -o " + out, test::Stderr::Merge);
   ASSERT_EQ(r.status, 0) << r.out;
   for (const char* line :
        {"wrote ", "vertices: ", "basis: sh:3, 9 transfer terms", "transport: shadowed", "rays: ", "key: "})
@@ -52,7 +52,7 @@ TEST(CliPrt, BadOptionsGetOneLineAndNoFile) {
        {Case{"--basis sh:1", "--basis"}, Case{"--basis sh:13", "--basis"},
         Case{"--basis wavelets:3", "expected sh:ORDER"}, Case{"--basis haar:100000 --haar-size 4", "--basis"},
         Case{"--basis haar:200 --haar-size 4", "has only 96 terms"}, Case{"--transport soft", "--transport"},
-        Case{"--haar-size 24", "--haar-size"}, Case{"--samples 5", "--samples"}, Case{"--level 9", "--level"},
+        Case{"--haar-size 24", "--haar-size"}, Case{"--prt-samples 5", "--prt-samples"}, Case{"--level 9", "--level"},
         Case{"--env " + dir + "/missing.hdr", "missing.hdr"},
         Case{"--basis lights:4 --env " + dir + "/missing.hdr", "lights basis"},
         Case{"--lights-file " + dir + "/none.txt --basis lights", "none.txt"},
@@ -82,11 +82,11 @@ TEST(CliPrt, InterruptLeavesTheEarlierCacheAndNoTemporary) {
   const fs::path d = test::temp_dir("prt_signal");
   const std::string out = (d / "t.bin").string();
   const std::string cube = test::model("cube.obj");
-  ASSERT_EQ(test::run_subdiv("prt " + cube + " --basis sh:2 --samples 64 --level 0 -q -o " + out).status, 0);
+  ASSERT_EQ(test::run_subdiv("prt " + cube + " --basis sh:2 --prt-samples 64 --level 0 -q -o " + out).status, 0);
   const auto before = fs::file_size(out);
   // A long run (interreflected, many samples) into the same file, stopped after a second.
   const pid_t pid = test::spawn_subdiv({"prt", test::model("genus2.obj"), "--level", "5", "--transport",
-                                        "interreflected", "--samples", "65536", "-q", "-o", out},
+                                        "interreflected", "--prt-samples", "65536", "-q", "-o", out},
                                        d);
   ASSERT_GT(pid, 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(1000));

@@ -145,7 +145,7 @@ arguments = [
     "prt|cube.obj|--basis spline:3|expected sh:ORDER",
     "prt|cube.obj|--basis haar:500 --haar-size 4|has only 96 terms",
     "prt|cube.obj|--transport soft|--transport",
-    "prt|cube.obj|--samples 8|--samples",
+    "prt|cube.obj|--prt-samples 8|--prt-samples",
     "prt|cube.obj|--albedo 1.5|--albedo",
 ]
 

@@ -8,6 +8,7 @@
 #include "mesh/primitives.h"
 #include "optimize/fairing.h"
 #include "subdiv/eval/limit_eval.h"
+#include "subdiv/refine/topology.h"
 
 #include <gtest/gtest.h>
 
@@ -65,6 +66,104 @@ TEST(Fairing, AreaMinimisationFlattensALiftedPlane) {
   for (const Vec3& p : limit_points(R.mesh, 6)) zmax = std::max(zmax, std::abs(p[2]));
   std::printf("plane: max |z| %.2e after %d iterations (%s)\n", zmax, R.iterations, R.message.c_str());
   EXPECT_LE(zmax, 1e-8);
+}
+
+// The same lifted plane with the defaults (L-BFGS, tol 1e-9 as the CLI, gtol): the gradient
+// criterion, not the energy change (which stalls at |z| ~ sqrt(tol) ~ 3e-5: area changes like z^2),
+// decides, so the quadratic minimum is reached to 1e-8.
+TEST(Fairing, DefaultsReachAQuadraticMinimumByTheGradient) {
+  const int n = 6;
+  std::vector<Vec3> pts;
+  std::vector<std::vector<int>> faces;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) pts.push_back(Vec3(i, j, 0));
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i)
+      faces.push_back({j * (n + 1) + i, j * (n + 1) + i + 1, (j + 1) * (n + 1) + i + 1, (j + 1) * (n + 1) + i});
+  Mesh m = test::make_mesh(pts, faces);
+  std::vector<char> fixed(m.n_vertices(), 1);
+  for (int j = 2; j <= n - 2; ++j)
+    for (int i = 2; i <= n - 2; ++i) {
+      fixed[j * (n + 1) + i] = 0;
+      m.poly.point(m.poly.vertex_handle(j * (n + 1) + i))[2] = 0.4 * std::sin(i) * std::cos(0.7 * j) + 0.3;
+    }
+  FairingOptions o;
+  o.weights.area = 1;
+  o.tol = 1e-9;
+  o.max_iterations = 500;
+  const FairingResult R = fair(m, fixed, o);
+  EXPECT_EQ(R.status, FairingStatus::Converged) << R.message;
+  double zmax = 0;
+  for (const Vec3& p : limit_points(R.mesh, 6)) zmax = std::max(zmax, std::abs(p[2]));
+  std::printf("plane (defaults): max |z| %.2e after %d iterations (%s)\n", zmax, R.iterations, R.message.c_str());
+  EXPECT_LE(zmax, 1e-8);
+  EXPECT_LE(R.iterations, 500);
+}
+
+// --max-iter counts every iteration: the augmented-Lagrangian rounds of a kept volume share it
+// (they ran 1,008 iterations with a limit of 500 before).
+TEST(Fairing, TheIterationLimitCountsEveryRound) {
+  const Mesh m = make_box_grid(3);
+  FairingOptions o = options(1, 0);
+  o.keep = Keep::Volume;
+  o.weights.fidelity = 0.01;  // not scale invariant: the augmented-Lagrangian path
+  for (int limit : {5, 40}) {
+    o.max_iterations = limit;
+    const FairingResult R = fair(m, std::vector<char>(m.n_vertices(), 0), o);
+    EXPECT_EQ(R.constraint_method, "augmented-lagrangian");
+    EXPECT_LE(R.iterations, limit) << R.message;
+    int last = 0;
+    for (const IterationInfo& it : R.history) last = std::max(last, it.iteration);
+    EXPECT_LE(last, limit) << R.message;
+    if (R.status == FairingStatus::MaxIterations) {
+      EXPECT_NE(R.message.find("iteration limit"), std::string::npos) << R.message;
+    }
+  }
+}
+
+// An energy that reaches zero (Willmore of a flat grid, its boundary fixed) is no quadrature
+// mismatch and no failure: both sides are compared against a floor tied to the surface's size.
+TEST(Fairing, AVanishingEnergyIsNoMismatch) {
+  const Mesh plane = read_mesh(test::model("plane_grid.obj"));
+  FairingOptions o = options(0, 1);
+  o.max_iterations = 50;
+  const FairingResult R = fair(plane, parse_vertex_selection(plane, "boundary"), o);
+  EXPECT_EQ(R.status, FairingStatus::Converged) << R.message;
+  EXPECT_LE(R.quadrature_mismatch, o.quadrature_check) << R.message;
+  EXPECT_LE(R.after.integrals[Integrand::H2], 1e-12);
+}
+
+// --displacement D: the fidelity weight balances the other terms at an RMS displacement of D
+// times the diagonal; the optimum moves less than that, and a larger D moves it further.
+TEST(Fairing, FidelityDisplacementSetsTheWeightFromTheInput) {
+  const Mesh m = make_box_grid(2);
+  const std::vector<char> none(m.n_vertices(), 0);
+  const std::vector<Vec3> X0 = mesh_points(m);
+  const double d = bbox_diagonal(X0);
+  double previous = 0;
+  for (double D : {0.001, 0.01, 0.1}) {
+    FairingOptions o;
+    o.weights.thinplate = 1;
+    o.fidelity_displacement = D;
+    o.max_iterations = 300;
+    const FairingResult R = fair(m, none, o);
+    ASSERT_NE(R.status, FairingStatus::Failed) << R.message;
+    const double expect_w = R.before.integrals[Integrand::ThinPlate] / (double(m.n_vertices()) * D * D);
+    EXPECT_NEAR(R.fidelity_weight, expect_w, 1e-12 * expect_w);
+    double s2 = 0;
+    const std::vector<Vec3> X = mesh_points(R.mesh);
+    for (size_t v = 0; v < X.size(); ++v) s2 += (X[v] - X0[v]).sqrnorm();
+    const double rms = std::sqrt(s2 / double(X.size())) / d;
+    std::printf("displacement %.3g: weight %.4g, RMS moved %.3g of the diagonal\n", D, R.fidelity_weight, rms);
+    EXPECT_LT(rms, D);
+    EXPECT_GT(rms, previous);
+    previous = rms;
+  }
+  FairingOptions both;
+  both.weights.thinplate = 1;
+  both.weights.fidelity = 1;
+  both.fidelity_displacement = 0.01;
+  EXPECT_THROW(fair(m, none, both), std::invalid_argument);
 }
 
 // The catenoid r = a cosh(z / a) through circles of radius rb at z = +-h: the larger root a.
@@ -190,6 +289,28 @@ TEST(Fairing, WillmoreTorusBecomesTheCliffordTorus) {
   EXPECT_NEAR(ratio, std::sqrt(2.0), 0.01 * std::sqrt(2.0));
 }
 
+// Within the CLI's default limit (500) the torus either converges or the message says why it
+// stopped and how close it is (the Moebius group's flat directions slow the last digits).
+TEST(Fairing, WillmoreTorusWithinTheDefaultLimit) {
+  SUBDIV_SKIP_UNDER_SANITIZERS("a long Willmore solve on a torus (as WillmoreSphereFromACubeCage)");
+  const Mesh m = make_torus(24, 12, 3, 1);
+  FairingOptions o;
+  o.weights.willmore = 1;
+  o.tol = 1e-9;
+  o.max_iterations = 500;
+  const FairingResult R = fair(m, std::vector<char>(m.n_vertices(), 0), o);
+  const double W = R.after.integrals[Integrand::H2];
+  std::printf("torus (limit 500): %s after %d iterations: %s; W %.6f vs 2 pi^2 %.6f\n", status_name(R.status),
+              R.iterations, R.message.c_str(), W, 2 * M_PI * M_PI);
+  EXPECT_LE(R.iterations, 500);
+  ASSERT_TRUE(R.status == FairingStatus::Converged || R.status == FairingStatus::MaxIterations) << R.message;
+  if (R.status == FairingStatus::MaxIterations) {
+    EXPECT_NE(R.message.find("relative energy change"), std::string::npos) << R.message;
+    EXPECT_NE(R.message.find("gradient norm"), std::string::npos) << R.message;
+  }
+  EXPECT_NEAR(W, 2 * M_PI * M_PI, 0.01 * 2 * M_PI * M_PI);
+}
+
 TEST(Fairing, FixedVerticesAreBitIdenticalAndTagsSurvive) {
   SUBDIV_SKIP_UNDER_SANITIZERS("a long solve; fixed vertices are also checked by CatenoidBetweenTwoFixedRings");
   // Creases (semi-sharp and infinite) and a semi-sharp corner; no infinitely sharp cone
@@ -239,6 +360,9 @@ TEST(Fairing, RefusesProblemsWithoutMeaning) {
   EXPECT_THROW(parse_energy_spec("area=1,bending=2"), std::invalid_argument);
   EXPECT_THROW(parse_energy_spec("area=-1"), std::invalid_argument);
   EXPECT_THROW(parse_energy_spec("area=x"), std::invalid_argument);
+  EXPECT_THROW(parse_energy_spec("willmore=1,willmore=2"), std::invalid_argument);  // given twice
+  EXPECT_THROW(parse_energy_spec("thinplate=1,thin-plate=2"), std::invalid_argument);
+  EXPECT_THROW(parse_vertex_selection(cube, "boundary"), std::invalid_argument);  // closed: no boundary
   EXPECT_THROW(parse_vertex_selection(cube, "0,9"), std::invalid_argument);
   EXPECT_THROW(parse_vertex_selection(cube, "5-2"), std::invalid_argument);
   const std::vector<char> sel = parse_vertex_selection(cube, "0,2-4");
