@@ -432,10 +432,19 @@ void finish(const Monitor& monitor, const Summary& summary, const FairingOptions
     // The line search can go no further once the energy no longer changes: the energy criterion holds.
     out.status = FairingStatus::Converged;
     out.message = "energy change at most --tol; " + monitor.closeness() + "; the line search found no lower point";
+  } else if (out.status == FairingStatus::MaxIterations && monitor.quiet_since >= 0) {
+    // The energy criterion held; the gradient phase after it is a refinement the limit may cut.
+    out.status = FairingStatus::Converged;
+    out.message = "relative energy change at most --tol from iteration " + std::to_string(monitor.quiet_since) +
+                  ", the gradient still falling at the iteration limit: " + monitor.closeness();
   } else if (out.status == FairingStatus::MaxIterations) {
     out.message = "iteration limit reached: " + monitor.closeness();
   } else if (out.status == FairingStatus::Converged && monitor.message.empty()) {
-    out.message = summary.message + " (" + monitor.closeness() + ")";
+    // Ceres' own criteria (function and gradient tolerances are 0 here): the step, or no change at all.
+    const bool step = summary.message.rfind("Parameter tolerance", 0) == 0;
+    out.message = std::string(step ? "the step fell below the step criterion (the solver no longer moves)"
+                                   : "the energy no longer changes") +
+                  ": " + monitor.closeness();
   }
 }
 
@@ -472,14 +481,27 @@ InnerResult solve_inner(const FairingEnergy& E, const std::vector<char>& fixed, 
     finish(monitor, summary, opts, X, out);
     // The line search stops where the energy no longer resolves the remaining error (a quadratic
     // minimum: E - E* ~ |x - x*|^2 below the energy's ulp): Gauss-Newton steps accepted by the
-    // gradient go on to --gtol.
-    if (out.status == FairingStatus::Converged && monitor.gradient > opts.gtol) {
+    // gradient go on to --gtol. Only within four decades of it: each step assembles and factors
+    // the whole Jacobian (seconds on a cage of 50k samples) for digits a fairing far from
+    // --gtol does not need.
+    if (out.status == FairingStatus::Converged && monitor.gradient > opts.gtol && monitor.gradient <= 1e4 * opts.gtol) {
       ceres::Problem::Options po;
       po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
       ceres::Problem residuals(po);
       add_residual_blocks(residuals, E, fixed, penalty, X, free, base);
       const int steps = polish(residuals, X, free);
-      if (steps > 0) out.report += " + " + std::to_string(steps) + " Gauss-Newton polish step(s)";
+      if (steps > 0) {
+        std::vector<Vec3> g;
+        E.evaluate(X, &g);
+        double gmax = 0;
+        for (int v : free)
+          for (int i = 0; i < 3; ++i) gmax = std::max(gmax, std::abs(g[v][i]));
+        char text[120];
+        std::snprintf(text, sizeof text, "; then %d Gauss-Newton step(s) to the gradient norm %.2e", steps,
+                      gmax * E.diagonal());
+        out.report += " + " + std::to_string(steps) + " Gauss-Newton polish step(s)";
+        if (penalty.kept == FairingEnergy::Kept::None) out.message += text;  // the penalty's gradient is not in g
+      }
     }
     return out;
   }

@@ -19,7 +19,7 @@ bin="$root/build/bin/subdiv"
 "$bin" refine "$model" -l 0 --limit -o "$out/$name-control-limit.obj"
 smooth_in="${SMOOTH_MODEL:-$root/models/genus2.obj}"
 smooth_name="$(basename "${smooth_in%.*}")"
-"$bin" smooth "$smooth_in" --max-iter 60 --allow-unconverged -o "$out/$smooth_name-smooth.obj" \
+"$bin" smooth "$smooth_in" --strength 10 --max-iter 60 --allow-unconverged -o "$out/$smooth_name-smooth.obj" \
   --report "$out/$smooth_name-smooth.json"
 if "$bin" sheet --help >/dev/null 2>&1; then
   "$bin" sheet "$model" -o "$out/$name-sheet.png"
