@@ -16,6 +16,8 @@
 #include "subdiv/eval/differential.h"
 #include "subdiv/eval/limit_eval.h"
 
+#include <nlohmann/json.hpp>
+
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -29,7 +31,7 @@ namespace {
 struct EvalArgs {
   std::string input, samples, output;
   int grid = 0;
-  bool quiet = false;
+  bool quiet = false, json = false;
 };
 
 std::vector<Sample> grid_samples(const LimitEvaluator& eval, int N) {
@@ -93,6 +95,14 @@ int run_eval(const EvalArgs& a) {
     counts.add(flags);
   }
   file.commit();
+  if (a.json) {
+    nlohmann::json j;
+    j["output"] = a.output;
+    j["points"] = samples.size();
+    j["flagged"] = counts.summary();
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
   if (a.quiet) return 0;
   std::cout << "wrote " << a.output << ": " << samples.size() << " points";
   if (!counts.summary().empty()) std::cout << " (flagged: " << counts.summary() << "; see the flags column)";
@@ -111,6 +121,7 @@ SUBDIV_REGISTER_COMMAND(eval, "eval", "Exact limit-surface evaluation at (face, 
                               ->check(CLI::Range(1, 100000));
                           sub.add_option("-o,--output", a->output, "Output .csv")->required();
                           sub.add_flag("-q,--quiet", a->quiet, "No 'wrote' line");
+                          sub.add_flag("--json", a->json, "Print what was written as JSON (output, points, flagged)");
                           return [a]() { return run_eval(*a); };
                         });
 

@@ -11,6 +11,8 @@
 #include "subdiv/refine/refine.h"
 #include "subdiv/refine/topology.h"
 
+#include <nlohmann/json.hpp>
+
 #include <iostream>
 #include <memory>
 #include <vector>
@@ -21,7 +23,7 @@ namespace {
 struct RefineArgs {
   std::string input, output;
   int level = 1;
-  bool limit = false, binary = false, split = false, quiet = false;
+  bool limit = false, binary = false, split = false, quiet = false, json = false;
 };
 
 int run_refine(const RefineArgs& a) {
@@ -53,6 +55,19 @@ int run_refine(const RefineArgs& a) {
   wo.binary = a.binary;
   ensure_parent_dir(a.output);
   write_polygons(out, a.output, wo);
+  if (a.json) {
+    nlohmann::json j;
+    j["output"] = a.output;
+    j["level"] = a.level;
+    j["limit"] = a.limit;
+    j["vertices"] = out.points.size();
+    j["faces"] = out.n_faces();
+    j["crease_edges"] = out.creases.size();
+    j["corners"] = out.corners.size();
+    j["hole_only_vertices"] = unused;
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
   std::cout << "wrote " << a.output << ": level " << a.level << (a.limit ? " limit positions" : "") << ", "
             << out.points.size() << " vertices, " << out.n_faces() << " faces";
   if (!out.creases.empty() || !out.corners.empty())
@@ -74,6 +89,7 @@ SUBDIV_REGISTER_COMMAND(
       sub.add_flag("--binary", a->binary, "Binary PLY");
       sub.add_flag("--split-nonmanifold", a->split, "Make non-manifold input manifold by duplicating vertices");
       sub.add_flag("-q,--quiet", a->quiet, "No progress bar (the 'wrote' line stays)");
+      sub.add_flag("--json", a->json, "Print what was written as JSON instead of the 'wrote' line");
       return [a]() { return run_refine(*a); };
     });
 

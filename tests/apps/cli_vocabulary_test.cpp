@@ -60,8 +60,13 @@ TEST(CliVocabulary, QuietAndJsonWhereTheyMakeSense) {
   EXPECT_EQ(ev.status, 0);
   EXPECT_EQ(ev.out, "");
   EXPECT_TRUE(fs::exists(d / "e.csv"));
+  const test::CliRun ej = test::run_subdiv("eval " + cube + " --grid 2 --json -o " + q(d / "e.csv"));
+  ASSERT_EQ(ej.status, 0);
+  EXPECT_EQ(nlohmann::json::parse(ej.out)["points"].get<int>(), 24);
   // refine's -l has --level beside it
-  EXPECT_EQ(test::run_subdiv("refine " + cube + " --level 1 -q -o " + q(d / "r.obj")).status, 0);
+  const test::CliRun rj = test::run_subdiv("refine " + cube + " --level 1 -q --json -o " + q(d / "r.obj"));
+  ASSERT_EQ(rj.status, 0);
+  EXPECT_EQ(nlohmann::json::parse(rj.out)["faces"].get<int>(), 24);
   fs::remove_all(d);
 }
 
