@@ -176,7 +176,7 @@ TEST(Viewer, PlaysTheFramesOfAFairingRun) {
   if (!have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed: the GLFW viewer needs an X server";
   std::string dir = test::temp_dir("viewer_run");
   auto opt = test::run_shell(test::bin_dir() + "/subdiv optimize " + test::model("genus2.obj") +
-                                 " --energy willmore=1 --max-iter 4 --allow-unconverged -q -o " + dir +
+                                 " --energy willmore=1 --force --max-iter 4 --allow-unconverged -q -o " + dir +
                                  "/out.obj --frames " + dir + "/frames",
                              test::Stderr::Merge);
   ASSERT_EQ(opt.status, 0) << opt.out;
