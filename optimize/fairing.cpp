@@ -47,6 +47,10 @@ double absolute_energy_floor(const FairingOptions& o) {
 
 namespace {
 
+void phase(const FairingOptions& o, const char* name) {
+  if (o.on_phase) o.on_phase(name);
+}
+
 double kept_value(const LimitIntegrals& I, Keep k) {
   return k == Keep::Volume ? I.integrals[Integrand::Volume] : I.integrals[Integrand::Area];
 }
@@ -120,6 +124,7 @@ FairingResult fair(const Mesh& mesh, const std::vector<char>& fixed, const Fairi
   IntegrateOptions io;
   io.tol = opts.integrate_tol;
   double t = now_seconds();
+  phase(opts, "integrals_before");
   R.before = integrate_limit_surface(mesh, io);
   R.integrate_seconds += now_seconds() - t;
   if (opts.fidelity_displacement > 0) {
@@ -151,6 +156,7 @@ FairingResult fair(const Mesh& mesh, const std::vector<char>& fixed, const Fairi
   std::unique_ptr<FairingEnergy> E;
   for (int round = 0;; ++round) {
     t = now_seconds();
+    phase(opts, "quadrature");
     Q = std::make_unique<FairingQuadrature>(build_fairing_quadrature(mesh, qo));
     R.stencil_seconds += now_seconds() - t;
     R.samples = Q->n_samples();
@@ -160,12 +166,14 @@ FairingResult fair(const Mesh& mesh, const std::vector<char>& fixed, const Fairi
     R.stencil_probes = Q->stencils.build_stats().probes;
     E = std::make_unique<FairingEnergy>(*Q, X0, opts.weights);
     if (round == 0) R.quadrature_before = E->evaluate(X0, nullptr);
+    phase(opts, "solve");
     inner = solve_constrained(*E, fixed, opts, scaling, R, X, iterations, t0);
     if (inner.status != FairingStatus::Converged && inner.status != FairingStatus::MaxIterations) break;
     // The optimiser may hide curvature between the fixed samples: compare with integrate.
     Mesh cur = mesh;
     set_points(cur, X);
     t = now_seconds();
+    phase(opts, "integrals_check");
     const LimitIntegrals I = integrate_limit_surface(cur, io);
     R.integrate_seconds += now_seconds() - t;
     const EnergyTerms q = E->evaluate(X, nullptr);
@@ -212,6 +220,7 @@ FairingResult fair(const Mesh& mesh, const std::vector<char>& fixed, const Fairi
   R.quadrature_after = E->evaluate(X, &R.gradient);
   if (R.status != FairingStatus::Interrupted) {  // an interrupted run ends now, unmeasured
     t = now_seconds();
+    phase(opts, "integrals_after");
     R.after = integrate_limit_surface(R.mesh, io);
     R.integrate_seconds += now_seconds() - t;
     R.after_measured = true;

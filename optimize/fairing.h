@@ -79,6 +79,9 @@ struct FairingOptions {
   const std::atomic<bool>* stop = nullptr;                        // set (e.g. by a signal handler): stop cleanly
   std::function<void(const IterationInfo&)> on_iteration;         // one call per iteration
   std::function<void(int, const std::vector<Vec3>&)> on_iterate;  // the accepted iterate
+  // Called as each phase begins: "integrals_before", "quadrature" (stencils included), "solve",
+  // "integrals_check" (the quadrature check, the kept quantity), "integrals_after".
+  std::function<void(const char*)> on_phase;
 };
 
 //! The absolute energy below which relative comparisons use a floor instead (energy_floor above).

@@ -326,6 +326,9 @@ int run_optimize(OptimizeArgs a) {
     std::snprintf(text, sizeof text, "E %.8g, |g| %.2e", it.terms.total, it.gradient_norm);
     bar.update(size_t(std::max(it.iteration, 0)), size_t(std::max(a.max_iter, 1)), text);
   };
+  // SUBDIV_PHASE_FILE=PATH: the phase that runs is written there (tests send signals in each).
+  if (const char* phase_file = std::getenv("SUBDIV_PHASE_FILE"))
+    o.on_phase = [path = std::string(phase_file)](const char* name) { std::ofstream(path) << name << "\n"; };
   // The last accepted iterate, for a signal in a phase that does not poll the stop flag.
   std::mutex best_mutex;
   std::vector<Vec3> best;

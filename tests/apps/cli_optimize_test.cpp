@@ -241,29 +241,54 @@ TEST(CliOptimize, SigtermWritesTheBestIterateAndExitsNonZero) {
   fs::remove_all(frames);
 }
 
-// A signal in a phase that does not poll the stop flag (integrate's integrals before the solve,
-// the stencil and quadrature build: seconds on Spot) still ends the run within a second, writing
-// nothing (there is no iterate yet); a signal in the solve writes the best iterate (the test above).
-TEST(CliOptimize, SignalsBeforeTheSolveEndTheRunWithinASecond) {
+// A signal in every phase ends the run within a second: in those that do not poll the stop flag
+// (integrate's integrals before the solve, the stencil and quadrature build, the integrals after
+// it: seconds each on Spot) a watchdog ends it, writing nothing before the first iterate and the
+// last accepted iterate after the solve; in the solve, the solver stops itself (the test above).
+// The run says which phase it is in through SUBDIV_PHASE_FILE.
+TEST(CliOptimize, SignalsInEveryPhaseEndTheRunWithinASecond) {
   SUBDIV_REQUIRE_SHARED();
   SUBDIV_SKIP_UNDER_SANITIZERS("timing of the phases of a Spot run");
-  const fs::path d = fresh_dir("signal_setup");
-  const std::string out = (d / "out.obj").string();
+  const fs::path d = fresh_dir("signal_phases");
+  const std::string out = (d / "out.obj").string(), phase_file = (d / "phase").string();
   const std::string spot = test::shared_dir() + "/models/meshes/spot_control_mesh.obj";
-  for (int sig : {SIGTERM, SIGINT}) {
-    const pid_t pid = test::spawn_subdiv({"smooth", spot, "-q", "-o", out}, d);
+  ::setenv("SUBDIV_PHASE_FILE", phase_file.c_str(), 1);
+  struct Case {
+    std::string phase;
+    int sig;
+    bool writes;
+  } cases[] = {{"integrals_before", SIGTERM, false},
+               {"quadrature", SIGINT, false},
+               {"solve", SIGTERM, true},
+               {"integrals_after", SIGINT, true}};
+  for (const Case& c : cases) {
+    fs::remove(out), fs::remove(phase_file);
+    const pid_t pid = test::spawn_subdiv({"smooth", spot, "-q", "--max-iter", "2", "-o", out}, d);
     ASSERT_GT(pid, 0);
-    std::this_thread::sleep_for(std::chrono::milliseconds(400));  // Spot's first integrals take ~2.7 s
-    kill(pid, sig);
+    std::string now;
+    for (int i = 0; i < 12000 && now != c.phase; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      std::ifstream in(phase_file);
+      std::getline(in, now);
+    }
+    ASSERT_EQ(now, c.phase) << "the run never reached the phase";
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));  // inside it
+    kill(pid, c.sig);
     const auto t0 = std::chrono::steady_clock::now();
     const int status = test::wait_exit(pid);
     const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    ASSERT_TRUE(WIFEXITED(status)) << status;
-    EXPECT_EQ(WEXITSTATUS(status), sig == SIGTERM ? 143 : 130);
-    EXPECT_LT(waited, 1.0);
-    EXPECT_FALSE(fs::exists(out));
-    EXPECT_TRUE(fs::is_empty(d));  // no temporary left either
+    std::printf("%s: exit %d after %.2f s\n", c.phase.c_str(), WIFEXITED(status) ? WEXITSTATUS(status) : -1, waited);
+    ASSERT_TRUE(WIFEXITED(status)) << c.phase;
+    EXPECT_EQ(WEXITSTATUS(status), c.sig == SIGTERM ? 143 : 130) << c.phase;
+    EXPECT_LT(waited, 1.0) << c.phase;
+    EXPECT_EQ(fs::exists(out), c.writes) << c.phase;
+    if (c.writes) {
+      EXPECT_EQ(read_mesh(out).n_faces(), read_mesh(spot).n_faces()) << c.phase;
+    }
+    for (const auto& e : fs::directory_iterator(d))  // no temporary left
+      EXPECT_TRUE(e.path() == out || e.path() == phase_file) << e.path();
   }
+  ::unsetenv("SUBDIV_PHASE_FILE");
   fs::remove_all(d);
 }
 
