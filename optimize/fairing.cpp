@@ -51,6 +51,21 @@ void phase(const FairingOptions& o, const char* name) {
   if (o.on_phase) o.on_phase(name);
 }
 
+// FairingOptions::fidelity_displacement: the weight at which an RMS move of D d of the free
+// vertices costs as much as the other terms at the input (integrate's values).
+double fidelity_weight(const Mesh& mesh, const std::vector<char>& fixed, FairingOptions opts,
+                       const LimitIntegrals& before) {
+  opts.weights.fidelity = 0;
+  const EnergyWeights& w = opts.weights;
+  const double d = bbox_diagonal(mesh_points(mesh));
+  const double other = w.area * before.integrals[Integrand::Area] / (d * d) +
+                       w.willmore * before.integrals[Integrand::H2] +
+                       w.thinplate * before.integrals[Integrand::ThinPlate];
+  const double n_free = static_cast<double>(std::count(fixed.begin(), fixed.end(), 0));
+  const double D = opts.fidelity_displacement;
+  return std::max(other, absolute_energy_floor(opts)) / (n_free * D * D);
+}
+
 double kept_value(const LimitIntegrals& I, Keep k) {
   return k == Keep::Volume ? I.integrals[Integrand::Volume] : I.integrals[Integrand::Area];
 }
@@ -109,6 +124,33 @@ internal::InnerResult solve_constrained(const FairingEnergy& E, const std::vecto
   return inner;
 }
 
+// Scale invariant terms, nothing fixed: the kept quantity restored exactly by scaling about the
+// centroid (volume is homogeneous of degree 3 in the points, area of degree 2).
+void restore_by_scaling(const Mesh& mesh, const FairingOptions& opts, double kept_before, std::vector<Vec3>& X) {
+  IntegrateOptions io;
+  io.tol = opts.integrate_tol;
+  Mesh cur = mesh;
+  set_points(cur, X);
+  const double now = kept_value(integrate_limit_surface(cur, io), opts.keep);
+  const double s = opts.keep == Keep::Volume ? std::cbrt(kept_before / now) : std::sqrt(kept_before / now);
+  Vec3 c(0, 0, 0);
+  for (const Vec3& x : X) c += x;
+  c /= static_cast<double>(X.size());
+  for (Vec3& x : X) x = c + s * (x - c);
+}
+
+// A converged run whose kept quantity (integrate's) is still off is not converged.
+void check_kept(const FairingOptions& opts, FairingResult& R) {
+  if (opts.keep == Keep::None || !R.after_measured) return;
+  R.kept_after = kept_value(R.after, opts.keep);
+  if (R.status == FairingStatus::Converged &&
+      std::abs(R.kept_after - R.kept_before) > opts.keep_tol * std::abs(R.kept_before)) {
+    R.status = FairingStatus::MaxIterations;
+    R.message = std::string("the kept ") + keep_name(opts.keep) + " is off by " +
+                std::to_string((R.kept_after - R.kept_before) / R.kept_before) + " relative";
+  }
+}
+
 }  // namespace
 
 FairingResult fair(const Mesh& mesh, const std::vector<char>& fixed, const FairingOptions& options) {
@@ -127,17 +169,7 @@ FairingResult fair(const Mesh& mesh, const std::vector<char>& fixed, const Fairi
   phase(opts, "integrals_before");
   R.before = integrate_limit_surface(mesh, io);
   R.integrate_seconds += now_seconds() - t;
-  if (opts.fidelity_displacement > 0) {
-    opts.weights.fidelity = 0;
-    const EnergyWeights& w = opts.weights;
-    const double d = bbox_diagonal(mesh_points(mesh));
-    const double other = w.area * R.before.integrals[Integrand::Area] / (d * d) +
-                         w.willmore * R.before.integrals[Integrand::H2] +
-                         w.thinplate * R.before.integrals[Integrand::ThinPlate];
-    const double n_free = static_cast<double>(std::count(fixed.begin(), fixed.end(), 0));
-    const double D = opts.fidelity_displacement;
-    opts.weights.fidelity = std::max(other, absolute_energy_floor(opts)) / (n_free * D * D);
-  }
+  if (opts.fidelity_displacement > 0) opts.weights.fidelity = fidelity_weight(mesh, fixed, opts, R.before);
   R.fidelity_weight = opts.weights.fidelity;
   if (opts.keep != Keep::None) R.kept_before = kept_value(R.before, opts.keep);
 
@@ -204,16 +236,7 @@ FairingResult fair(const Mesh& mesh, const std::vector<char>& fixed, const Fairi
   R.status = inner.status;
   R.message = inner.message;
 
-  if (scaling) {  // restore the kept quantity exactly: it is homogeneous in the points
-    Mesh cur = mesh;
-    set_points(cur, X);
-    const double now = kept_value(integrate_limit_surface(cur, io), opts.keep);
-    const double s = opts.keep == Keep::Volume ? std::cbrt(R.kept_before / now) : std::sqrt(R.kept_before / now);
-    Vec3 c(0, 0, 0);
-    for (const Vec3& x : X) c += x;
-    c /= static_cast<double>(X.size());
-    for (Vec3& x : X) x = c + s * (x - c);
-  }
+  if (scaling) restore_by_scaling(mesh, opts, R.kept_before, X);
   for (size_t v = 0; v < X.size(); ++v)
     if (fixed[v]) X[v] = X0[v];  // bit-identical (they never move; this makes it explicit)
   set_points(R.mesh, X);
@@ -225,15 +248,7 @@ FairingResult fair(const Mesh& mesh, const std::vector<char>& fixed, const Fairi
     R.integrate_seconds += now_seconds() - t;
     R.after_measured = true;
   }
-  if (opts.keep != Keep::None && R.after_measured) {
-    R.kept_after = kept_value(R.after, opts.keep);
-    if (R.status == FairingStatus::Converged &&
-        std::abs(R.kept_after - R.kept_before) > opts.keep_tol * std::abs(R.kept_before)) {
-      R.status = FairingStatus::MaxIterations;
-      R.message = std::string("the kept ") + keep_name(opts.keep) + " is off by " +
-                  std::to_string((R.kept_after - R.kept_before) / R.kept_before) + " relative";
-    }
-  }
+  check_kept(opts, R);
   if (R.message.empty()) R.message = status_name(R.status);
   return R;
 }

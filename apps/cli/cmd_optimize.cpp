@@ -305,6 +305,51 @@ void print_summary(const OptimizeArgs& a, const FairingOptions& o, const Fairing
               a.frames.empty() ? "" : (", " + std::to_string(frames) + " frames in " + a.frames).c_str());
 }
 
+// Our handler after the atomic writers' (installed once): a signal stops the solve at the
+// next iteration and the best iterate is written.
+void install_stop_handlers() {
+  install_interrupt_cleanup();
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+// The watchdog's end of a run that did not stop on its own after a signal: the last accepted
+// iterate written (nothing before the first), then the process ends.
+[[noreturn]] void give_up(const OptimizeArgs& a, const Mesh& mesh, const std::vector<Vec3>& best) {
+  const char* command = a.smooth_command ? "smooth" : "optimize";
+  if (best.empty()) {
+    std::fprintf(stderr,
+                 "subdiv: %s: interrupted before the first iterate (stencils, quadrature or integrals): "
+                 "nothing written\n",
+                 command);
+  } else {
+    Mesh m = mesh;
+    for (auto v : m.poly.vertices()) m.poly.set_point(v, best[v.idx()]);
+    write_mesh(m, a.output);
+    std::fprintf(stderr,
+                 "subdiv: %s: interrupted (outside the solver's iterations): wrote the last accepted iterate to %s\n",
+                 command, a.output.c_str());
+  }
+  std::fflush(stderr);
+  std::_Exit(g_signal.load() == SIGTERM ? 143 : 130);
+}
+
+int exit_status(const OptimizeArgs& a, const FairingResult& R) {
+  switch (R.status) {
+    case FairingStatus::Converged:
+      return 0;
+    case FairingStatus::Interrupted:
+      return g_signal.load() == SIGTERM ? 143 : 130;
+    case FairingStatus::MaxIterations:
+      return a.allow_unconverged ? 0 : 3;
+    default:
+      return 4;
+  }
+}
+
 int run_optimize(OptimizeArgs a) {
   check_output_paths(a);
   const Mesh mesh = read_mesh(a.input);
@@ -344,14 +389,7 @@ int run_optimize(OptimizeArgs a) {
     std::snprintf(name, sizeof name, "frame_%05d.obj", frame++);
     write_mesh(m, (std::filesystem::path(a.frames) / name).string());
   };
-  // Our handler after the atomic writers' (installed once): a signal stops the solve at the
-  // next iteration and the best iterate is written.
-  install_interrupt_cleanup();
-  struct sigaction sa {};
-  sa.sa_handler = on_stop_signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
+  install_stop_handlers();
   const auto start = std::chrono::steady_clock::now();
   FairingResult R;
   {
@@ -361,22 +399,7 @@ int run_optimize(OptimizeArgs a) {
     StopWatchdog watchdog(g_stop, std::chrono::milliseconds(500), [&] {
       std::lock_guard<std::mutex> lock(best_mutex);
       bar.finish();
-      if (best.empty()) {
-        std::fprintf(stderr,
-                     "subdiv: %s: interrupted before the first iterate (stencils, quadrature or integrals): "
-                     "nothing written\n",
-                     a.smooth_command ? "smooth" : "optimize");
-      } else {
-        Mesh m = mesh;
-        for (auto v : m.poly.vertices()) m.poly.set_point(v, best[v.idx()]);
-        write_mesh(m, a.output);
-        std::fprintf(stderr,
-                     "subdiv: %s: interrupted (outside the solver's iterations): wrote the last accepted "
-                     "iterate to %s\n",
-                     a.smooth_command ? "smooth" : "optimize", a.output.c_str());
-      }
-      std::fflush(stderr);
-      std::_Exit(g_signal.load() == SIGTERM ? 143 : 130);
+      give_up(a, mesh, best);
     });
     try {
       R = fair(mesh, fixed, o);
@@ -394,16 +417,7 @@ int run_optimize(OptimizeArgs a) {
   }
   if (!a.gradient.empty()) write_gradient(a.gradient, R.mesh, R.gradient);
   if (!a.json) print_summary(a, o, R, seconds, frame);
-  switch (R.status) {
-    case FairingStatus::Converged:
-      return 0;
-    case FairingStatus::Interrupted:
-      return g_signal.load() == SIGTERM ? 143 : 130;
-    case FairingStatus::MaxIterations:
-      return a.allow_unconverged ? 0 : 3;
-    default:
-      return 4;
-  }
+  return exit_status(a, R);
 }
 
 void add_common(CLI::App& sub, OptimizeArgs& a) {
