@@ -27,6 +27,25 @@ fs::path fresh_dir(const std::string& name) {
   return d;
 }
 
+Mesh bumpy_tube() {
+  Mesh tube = make_tube(12, 6, 1.0, 1.0);  // an open tube with a deterministic bumpy interior
+  int k = 0;
+  for (auto v : tube.poly.vertices())
+    if (!tube.poly.is_boundary(v)) tube.poly.point(v) *= 1.0 + 0.15 * std::sin(1.7 * k++);
+  return tube;
+}
+
+double rms_deviation(const Mesh& a, const Mesh& b) {  // RMS control-point move / bbox diagonal
+  Vec3 lo(INFINITY, INFINITY, INFINITY), hi = -lo;
+  double s2 = 0;
+  for (auto v : a.poly.vertices()) {
+    const Vec3 p = a.poly.point(v);
+    lo.minimize(p), hi.maximize(p);
+    s2 += (b.poly.point(v) - p).sqrnorm();
+  }
+  return std::sqrt(s2 / double(a.n_vertices())) / (hi - lo).norm();
+}
+
 TEST(CliOptimize, WillmoreWithVolumeKeptWritesMeshReportGradientAndFrames) {
   SUBDIV_SKIP_UNDER_SANITIZERS(
       "a Willmore solve with the volume kept; the CLI's files are written instrumented by "
@@ -67,11 +86,7 @@ TEST(CliOptimize, WillmoreWithVolumeKeptWritesMeshReportGradientAndFrames) {
 TEST(CliOptimize, SmoothPresetKeepsTheBoundaryAndLowersThinPlate) {
   const fs::path d = fresh_dir("smooth");
   const std::string in = (d / "tube.obj").string(), out = (d / "s.obj").string();
-  Mesh tube = make_tube(12, 6, 1.0, 1.0);  // an open tube with a deterministic bumpy interior
-  int k = 0;
-  for (auto v : tube.poly.vertices())
-    if (!tube.poly.is_boundary(v)) tube.poly.point(v) *= 1.0 + 0.15 * std::sin(1.7 * k++);
-  write_mesh(tube, in);
+  write_mesh(bumpy_tube(), in);
   const auto r = test::run_subdiv(
       "smooth " + in + " -q --max-iter 40 --allow-unconverged -o " + out + " --report " + (d / "r.json").string(),
       test::Stderr::Merge);
@@ -86,25 +101,6 @@ TEST(CliOptimize, SmoothPresetKeepsTheBoundaryAndLowersThinPlate) {
   const nlohmann::json j = nlohmann::json::parse(report);
   EXPECT_LT(double(j["energies_after"]["thinplate"]), double(j["energies_before"]["thinplate"]));
   fs::remove_all(d);
-}
-
-Mesh bumpy_tube() {
-  Mesh tube = make_tube(12, 6, 1.0, 1.0);  // an open tube with a deterministic bumpy interior
-  int k = 0;
-  for (auto v : tube.poly.vertices())
-    if (!tube.poly.is_boundary(v)) tube.poly.point(v) *= 1.0 + 0.15 * std::sin(1.7 * k++);
-  return tube;
-}
-
-double rms_deviation(const Mesh& a, const Mesh& b) {  // RMS control-point move / bbox diagonal
-  Vec3 lo(INFINITY, INFINITY, INFINITY), hi = -lo;
-  double s2 = 0;
-  for (auto v : a.poly.vertices()) {
-    const Vec3 p = a.poly.point(v);
-    lo.minimize(p), hi.maximize(p);
-    s2 += (b.poly.point(v) - p).sqrnorm();
-  }
-  return std::sqrt(s2 / double(a.n_vertices())) / (hi - lo).norm();
 }
 
 // `smooth --strength S` spans barely (0.1) to very smooth (10): the deviation from the input grows

@@ -39,9 +39,9 @@ FairingOptions options(double area, double willmore, Solver s = Solver::LBFGS) {
   return o;
 }
 
-TEST(Fairing, AreaMinimisationFlattensALiftedPlane) {
-  // 6 x 6 quads in z = 0; the boundary and its neighbouring ring fixed, the inner 3 x 3
-  // vertices lifted by a bump.
+// 6 x 6 quads in z = 0; the boundary and its neighbouring ring fixed, the inner 3 x 3 vertices
+// lifted by a bump: its area minimum is the plane, a quadratic minimum.
+Mesh lifted_plane(std::vector<char>& fixed) {
   const int n = 6;
   std::vector<Vec3> pts;
   std::vector<std::vector<int>> faces;
@@ -51,13 +51,18 @@ TEST(Fairing, AreaMinimisationFlattensALiftedPlane) {
     for (int i = 0; i < n; ++i)
       faces.push_back({j * (n + 1) + i, j * (n + 1) + i + 1, (j + 1) * (n + 1) + i + 1, (j + 1) * (n + 1) + i});
   Mesh m = test::make_mesh(pts, faces);
-  std::vector<char> fixed(m.n_vertices(), 1);
+  fixed.assign(m.n_vertices(), 1);
   for (int j = 2; j <= n - 2; ++j)
     for (int i = 2; i <= n - 2; ++i) {
       fixed[j * (n + 1) + i] = 0;
-      auto v = m.poly.vertex_handle(j * (n + 1) + i);
-      m.poly.point(v)[2] = 0.4 * std::sin(i) * std::cos(0.7 * j) + 0.3;
+      m.poly.point(m.poly.vertex_handle(j * (n + 1) + i))[2] = 0.4 * std::sin(i) * std::cos(0.7 * j) + 0.3;
     }
+  return m;
+}
+
+TEST(Fairing, AreaMinimisationFlattensALiftedPlane) {
+  std::vector<char> fixed;
+  const Mesh m = lifted_plane(fixed);
   FairingOptions o = options(1, 0, Solver::LevenbergMarquardt);
   o.tol = 1e-30;  // area changes like z^2: a relative change of 1e-16 is |z| ~ 1e-8
   const FairingResult R = fair(m, fixed, o);
@@ -72,21 +77,8 @@ TEST(Fairing, AreaMinimisationFlattensALiftedPlane) {
 // criterion, not the energy change (which stalls at |z| ~ sqrt(tol) ~ 3e-5: area changes like z^2),
 // decides, so the quadratic minimum is reached to 1e-8.
 TEST(Fairing, DefaultsReachAQuadraticMinimumByTheGradient) {
-  const int n = 6;
-  std::vector<Vec3> pts;
-  std::vector<std::vector<int>> faces;
-  for (int j = 0; j <= n; ++j)
-    for (int i = 0; i <= n; ++i) pts.push_back(Vec3(i, j, 0));
-  for (int j = 0; j < n; ++j)
-    for (int i = 0; i < n; ++i)
-      faces.push_back({j * (n + 1) + i, j * (n + 1) + i + 1, (j + 1) * (n + 1) + i + 1, (j + 1) * (n + 1) + i});
-  Mesh m = test::make_mesh(pts, faces);
-  std::vector<char> fixed(m.n_vertices(), 1);
-  for (int j = 2; j <= n - 2; ++j)
-    for (int i = 2; i <= n - 2; ++i) {
-      fixed[j * (n + 1) + i] = 0;
-      m.poly.point(m.poly.vertex_handle(j * (n + 1) + i))[2] = 0.4 * std::sin(i) * std::cos(0.7 * j) + 0.3;
-    }
+  std::vector<char> fixed;
+  const Mesh m = lifted_plane(fixed);
   FairingOptions o;
   o.weights.area = 1;
   o.tol = 1e-9;
