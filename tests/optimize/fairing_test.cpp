@@ -60,36 +60,34 @@ Mesh lifted_plane(std::vector<char>& fixed) {
   return m;
 }
 
-TEST(Fairing, AreaMinimisationFlattensALiftedPlane) {
+// The largest |z| of the limit surface after minimising the lifted plane's area with `o`.
+double flattened(const FairingOptions& o, const char* label) {
   std::vector<char> fixed;
   const Mesh m = lifted_plane(fixed);
-  FairingOptions o = options(1, 0, Solver::LevenbergMarquardt);
-  o.tol = 1e-30;  // area changes like z^2: a relative change of 1e-16 is |z| ~ 1e-8
   const FairingResult R = fair(m, fixed, o);
-  EXPECT_EQ(R.status, FairingStatus::Converged) << R.message;
+  EXPECT_EQ(R.status, FairingStatus::Converged) << label << ": " << R.message;
+  EXPECT_LE(R.iterations, o.max_iterations) << label;
   double zmax = 0;
   for (const Vec3& p : limit_points(R.mesh, 6)) zmax = std::max(zmax, std::abs(p[2]));
-  std::printf("plane: max |z| %.2e after %d iterations (%s)\n", zmax, R.iterations, R.message.c_str());
-  EXPECT_LE(zmax, 1e-8);
+  std::printf("%s: max |z| %.2e after %d iterations (%s)\n", label, zmax, R.iterations, R.message.c_str());
+  return zmax;
+}
+
+TEST(Fairing, AreaMinimisationFlattensALiftedPlane) {
+  FairingOptions o = options(1, 0, Solver::LevenbergMarquardt);
+  o.tol = 1e-30;  // area changes like z^2: a relative change of 1e-16 is |z| ~ 1e-8
+  EXPECT_LE(flattened(o, "plane"), 1e-8);
 }
 
 // The same lifted plane with the defaults (L-BFGS, tol 1e-9 as the CLI, gtol): the gradient
 // criterion, not the energy change (which stalls at |z| ~ sqrt(tol) ~ 3e-5: area changes like z^2),
 // decides, so the quadratic minimum is reached to 1e-8.
 TEST(Fairing, DefaultsReachAQuadraticMinimumByTheGradient) {
-  std::vector<char> fixed;
-  const Mesh m = lifted_plane(fixed);
   FairingOptions o;
   o.weights.area = 1;
   o.tol = 1e-9;
   o.max_iterations = 500;
-  const FairingResult R = fair(m, fixed, o);
-  EXPECT_EQ(R.status, FairingStatus::Converged) << R.message;
-  double zmax = 0;
-  for (const Vec3& p : limit_points(R.mesh, 6)) zmax = std::max(zmax, std::abs(p[2]));
-  std::printf("plane (defaults): max |z| %.2e after %d iterations (%s)\n", zmax, R.iterations, R.message.c_str());
-  EXPECT_LE(zmax, 1e-8);
-  EXPECT_LE(R.iterations, 500);
+  EXPECT_LE(flattened(o, "plane (defaults)"), 1e-8);
 }
 
 // --max-iter counts every iteration: the augmented-Lagrangian rounds of a kept volume share it
