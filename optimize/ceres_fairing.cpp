@@ -245,7 +245,7 @@ class Monitor : public ceres::IterationCallback {
       return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
     }
     gradient = s.gradient_max_norm * E_.diagonal();
-    if (step) relative_change = info.relative_change;
+    if (step) relative_change = info.relative_change, changes.push_back(info.relative_change);
     return stopping(s.iteration, step) ? ceres::SOLVER_TERMINATE_SUCCESSFULLY : ceres::SOLVER_CONTINUE;
   }
 
@@ -283,6 +283,16 @@ class Monitor : public ceres::IterationCallback {
                   relative_change, o_.tol, gradient, o_.gtol);
     return text;
   }
+  // How far the energy still is above its limit (relative), from the rate r at which the last
+  // (up to 10) steps' changes shrink: the geometric tail c r / (1 - r); NaN when they do not shrink.
+  double remaining() const {
+    const size_t n = changes.size();
+    if (n < 5 || !(changes.back() > 0)) return NAN;
+    const size_t k = std::min<size_t>(10, n - 1);
+    if (!(changes[n - 1 - k] > 0)) return NAN;
+    const double r = std::pow(changes.back() / changes[n - 1 - k], 1.0 / static_cast<double>(k));
+    return r < 1 ? changes.back() * r / (1 - r) : NAN;
+  }
 
   FairingStatus status = FairingStatus::Converged;
   std::string message;
@@ -291,6 +301,7 @@ class Monitor : public ceres::IterationCallback {
   double gradient = INFINITY, relative_change = INFINITY;
   int quiet_since = -1;  // the first iteration whose step changed the energy by at most tol
   double quiet_change = 0, best_gradient = INFINITY;
+  std::vector<double> changes;  // relative energy change of every step
   int improved = 0;
   const std::vector<Vec3>& best() const { return best_; }
 
@@ -439,6 +450,13 @@ void finish(const Monitor& monitor, const Summary& summary, const FairingOptions
                   ", the gradient still falling at the iteration limit: " + monitor.closeness();
   } else if (out.status == FairingStatus::MaxIterations) {
     out.message = "iteration limit reached: " + monitor.closeness();
+    out.remaining = monitor.remaining();
+    if (std::isfinite(out.remaining)) {
+      char text[160];
+      std::snprintf(text, sizeof text, "; the energy is about %.1e relative above its limit (the last steps' rate)",
+                    out.remaining);
+      out.message += text;
+    }
   } else if (out.status == FairingStatus::Converged && monitor.message.empty()) {
     // Ceres' own criteria (function and gradient tolerances are 0 here): the step, or no change at all.
     const bool step = summary.message.rfind("Parameter tolerance", 0) == 0;

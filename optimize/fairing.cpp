@@ -235,6 +235,7 @@ FairingResult fair(const Mesh& mesh, const std::vector<char>& fixed, const Fairi
   R.iterations = iterations;
   R.status = inner.status;
   R.message = inner.message;
+  R.estimated_remaining = inner.remaining;
 
   if (scaling) restore_by_scaling(mesh, opts, R.kept_before, X);
   for (size_t v = 0; v < X.size(); ++v)

@@ -101,8 +101,11 @@ struct FairingResult {
   bool after_measured = false;                      // false when interrupted: the run ends without measuring
   double kept_before = 0, kept_after = 0;           // integrate's volume or area
   double fidelity_weight = 0;                       // the weight used (derived with fidelity_displacement)
-  std::string constraint_method;                    // "none", "scaling", "augmented-lagrangian"
-  std::string solver_report;                        // Ceres' brief report(s)
+  // At the iteration limit: how far (relative) the objective is estimated above its limit, from the
+  // rate at which the last steps' changes shrink (NaN when they do not, or when the run converged).
+  double estimated_remaining = NAN;
+  std::string constraint_method;  // "none", "scaling", "augmented-lagrangian"
+  std::string solver_report;      // Ceres' brief report(s)
   int samples = 0, rings = 0, stencil_colours = 0, stencil_probes = 0;
   int quadrature_order = 0, quadrature_rebuilds = 0;
   double quadrature_mismatch = 0;  // |objective (quadrature) - objective (integrate)| / objective

@@ -22,6 +22,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <map>
 #include <mutex>
 #include <csignal>
@@ -144,6 +145,7 @@ nlohmann::json report_json(const OptimizeArgs& a, const FairingOptions& o, const
   j["message"] = R.message;
   j["iterations"] = R.iterations;
   j["max_iterations"] = o.max_iterations;
+  if (std::isfinite(R.estimated_remaining)) j["estimated_remaining"] = R.estimated_remaining;
   j["tolerance"] = o.tol;
   j["gtol"] = o.gtol;
   j["outer_rounds"] = R.outer_rounds;

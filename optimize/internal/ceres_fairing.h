@@ -3,6 +3,7 @@
 
 #include "optimize/fairing.h"
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,7 @@ struct Penalty {
 struct InnerResult {
   int iterations = 0;
   FairingStatus status = FairingStatus::Failed;
+  double remaining = NAN;  // at the iteration limit: estimated relative distance of E above its limit
   std::string message, report;
 };
 

@@ -299,6 +299,17 @@ TEST(Fairing, WillmoreTorusWithinTheDefaultLimit) {
     EXPECT_NE(R.message.find("gradient norm"), std::string::npos) << R.message;
   }
   EXPECT_NEAR(W, 2 * M_PI * M_PI, 0.01 * 2 * M_PI * M_PI);
+  if (R.status != FairingStatus::MaxIterations) return;
+  // "How close" is an estimate: against the same solve run to convergence, within a factor of 10.
+  o.max_iterations = 3000;
+  const FairingResult L = fair(m, std::vector<char>(m.n_vertices(), 0), o);
+  ASSERT_EQ(L.status, FairingStatus::Converged) << L.message;
+  const double gap = (R.quadrature_after.total - L.quadrature_after.total) / L.quadrature_after.total;
+  std::printf("torus: estimated remaining %.2e, actual %.2e (relative)\n", R.estimated_remaining, gap);
+  ASSERT_TRUE(std::isfinite(R.estimated_remaining)) << R.message;
+  EXPECT_NE(R.message.find("above its limit"), std::string::npos) << R.message;
+  EXPECT_LT(R.estimated_remaining, 10 * gap);
+  EXPECT_GT(R.estimated_remaining, 0.1 * gap);
 }
 
 TEST(Fairing, FixedVerticesAreBitIdenticalAndTagsSurvive) {
