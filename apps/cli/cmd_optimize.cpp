@@ -396,9 +396,9 @@ int run_optimize(OptimizeArgs a) {
   FairingResult R;
   {
     // The solve stops within one energy evaluation; the stencil build and the integrals before
-    // and after it do not poll the flag: 0.5 s after the signal the last accepted iterate (none
+    // and after it do not poll the flag: 0.3 s after the signal the last accepted iterate (none
     // before the solve's first) is written from here and the process ends.
-    StopWatchdog watchdog(g_stop, std::chrono::milliseconds(500), [&] {
+    StopWatchdog watchdog(g_stop, std::chrono::milliseconds(300), [&] {
       std::lock_guard<std::mutex> lock(best_mutex);
       bar.finish();
       give_up(a, mesh, best);
