@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <stdexcept>
 
@@ -37,6 +38,34 @@ void validate(const Mesh& mesh, const std::vector<char>& fixed, const FairingOpt
   if (!(o.tol > 0)) throw std::invalid_argument("tolerance must be > 0");
 }
 
+}  // namespace
+
+double absolute_energy_floor(const FairingOptions& o) {
+  const EnergyWeights& w = o.weights;
+  return o.energy_floor * (w.area + 4 * M_PI * (w.willmore + w.thinplate) + w.fidelity);
+}
+
+namespace {
+
+void phase(const FairingOptions& o, const char* name) {
+  if (o.on_phase) o.on_phase(name);
+}
+
+// FairingOptions::fidelity_displacement: the weight at which an RMS move of D d of the free
+// vertices costs as much as the other terms at the input (integrate's values).
+double fidelity_weight(const Mesh& mesh, const std::vector<char>& fixed, FairingOptions opts,
+                       const LimitIntegrals& before) {
+  opts.weights.fidelity = 0;
+  const EnergyWeights& w = opts.weights;
+  const double d = bbox_diagonal(mesh_points(mesh));
+  const double other = w.area * before.integrals[Integrand::Area] / (d * d) +
+                       w.willmore * before.integrals[Integrand::H2] +
+                       w.thinplate * before.integrals[Integrand::ThinPlate];
+  const double n_free = static_cast<double>(std::count(fixed.begin(), fixed.end(), 0));
+  const double D = opts.fidelity_displacement;
+  return std::max(other, absolute_energy_floor(opts)) / (n_free * D * D);
+}
+
 double kept_value(const LimitIntegrals& I, Keep k) {
   return k == Keep::Volume ? I.integrals[Integrand::Volume] : I.integrals[Integrand::Area];
 }
@@ -62,7 +91,16 @@ internal::InnerResult solve_constrained(const FairingEnergy& E, const std::vecto
   internal::InnerResult inner;
   double last_c = INFINITY;
   for (int outer = 0;; ++outer) {
-    inner = internal::solve_inner(E, fixed, P, opts, X, iterations, outer, t0, R.history);
+    // --max-iter counts every iteration: each round gets what the earlier ones left.
+    FairingOptions round = opts;
+    round.max_iterations = opts.max_iterations - iterations;
+    if (round.max_iterations <= 0 && (outer > 0 || iterations > 0)) {
+      inner.status = FairingStatus::MaxIterations;
+      inner.message = "iteration limit " + std::to_string(opts.max_iterations) + " reached over " +
+                      std::to_string(outer) + " constraint round(s) and the quadrature rebuilds";
+      break;
+    }
+    inner = internal::solve_inner(E, fixed, P, round, X, iterations, outer, t0, R.history);
     iterations += inner.iterations;
     R.solver_report += (R.solver_report.empty() ? "" : "\n") + inner.report;
     R.outer_rounds = outer + 1;
@@ -86,17 +124,53 @@ internal::InnerResult solve_constrained(const FairingEnergy& E, const std::vecto
   return inner;
 }
 
+// Scale invariant terms, nothing fixed: the kept quantity restored exactly by scaling about the
+// centroid (volume is homogeneous of degree 3 in the points, area of degree 2).
+void restore_by_scaling(const Mesh& mesh, const FairingOptions& opts, double kept_before, std::vector<Vec3>& X) {
+  IntegrateOptions io;
+  io.tol = opts.integrate_tol;
+  Mesh cur = mesh;
+  set_points(cur, X);
+  const double now = kept_value(integrate_limit_surface(cur, io), opts.keep);
+  const double s = opts.keep == Keep::Volume ? std::cbrt(kept_before / now) : std::sqrt(kept_before / now);
+  Vec3 c(0, 0, 0);
+  for (const Vec3& x : X) c += x;
+  c /= static_cast<double>(X.size());
+  for (Vec3& x : X) x = c + s * (x - c);
+}
+
+// A converged run whose kept quantity (integrate's) is still off is not converged.
+void check_kept(const FairingOptions& opts, FairingResult& R) {
+  if (opts.keep == Keep::None || !R.after_measured) return;
+  R.kept_after = kept_value(R.after, opts.keep);
+  if (R.status == FairingStatus::Converged &&
+      std::abs(R.kept_after - R.kept_before) > opts.keep_tol * std::abs(R.kept_before)) {
+    R.status = FairingStatus::MaxIterations;
+    R.message = std::string("the kept ") + keep_name(opts.keep) + " is off by " +
+                std::to_string((R.kept_after - R.kept_before) / R.kept_before) + " relative";
+  }
+}
+
 }  // namespace
 
-FairingResult fair(const Mesh& mesh, const std::vector<char>& fixed, const FairingOptions& opts) {
+FairingResult fair(const Mesh& mesh, const std::vector<char>& fixed, const FairingOptions& options) {
+  FairingOptions opts = options;
+  if (opts.fidelity_displacement > 0) {
+    if (opts.weights.fidelity > 0)
+      throw std::invalid_argument("a fidelity weight and a fidelity displacement: give one of them");
+    opts.weights.fidelity = 1;  // for validate(); set from the input's energies below
+  }
   validate(mesh, fixed, opts);
   FairingResult R;
   R.mesh = mesh;
   IntegrateOptions io;
   io.tol = opts.integrate_tol;
   double t = now_seconds();
+  phase(opts, "integrals_before");
   R.before = integrate_limit_surface(mesh, io);
   R.integrate_seconds += now_seconds() - t;
+  if (opts.fidelity_displacement > 0) opts.weights.fidelity = fidelity_weight(mesh, fixed, opts, R.before);
+  R.fidelity_weight = opts.weights.fidelity;
   if (opts.keep != Keep::None) R.kept_before = kept_value(R.before, opts.keep);
 
   QuadratureOptions qo = opts.quadrature;
@@ -114,6 +188,7 @@ FairingResult fair(const Mesh& mesh, const std::vector<char>& fixed, const Fairi
   std::unique_ptr<FairingEnergy> E;
   for (int round = 0;; ++round) {
     t = now_seconds();
+    phase(opts, "quadrature");
     Q = std::make_unique<FairingQuadrature>(build_fairing_quadrature(mesh, qo));
     R.stencil_seconds += now_seconds() - t;
     R.samples = Q->n_samples();
@@ -123,12 +198,14 @@ FairingResult fair(const Mesh& mesh, const std::vector<char>& fixed, const Fairi
     R.stencil_probes = Q->stencils.build_stats().probes;
     E = std::make_unique<FairingEnergy>(*Q, X0, opts.weights);
     if (round == 0) R.quadrature_before = E->evaluate(X0, nullptr);
+    phase(opts, "solve");
     inner = solve_constrained(*E, fixed, opts, scaling, R, X, iterations, t0);
     if (inner.status != FairingStatus::Converged && inner.status != FairingStatus::MaxIterations) break;
     // The optimiser may hide curvature between the fixed samples: compare with integrate.
     Mesh cur = mesh;
     set_points(cur, X);
     t = now_seconds();
+    phase(opts, "integrals_check");
     const LimitIntegrals I = integrate_limit_surface(cur, io);
     R.integrate_seconds += now_seconds() - t;
     const EnergyTerms q = E->evaluate(X, nullptr);
@@ -136,13 +213,18 @@ FairingResult fair(const Mesh& mesh, const std::vector<char>& fixed, const Fairi
     const double d2 = E->diagonal() * E->diagonal();
     const double exact = w.area * I.integrals[Integrand::Area] / d2 + w.willmore * I.integrals[Integrand::H2] +
                          w.thinplate * I.integrals[Integrand::ThinPlate] + w.fidelity * q.fidelity;
-    R.quadrature_mismatch = std::abs(q.total - exact) / std::max(std::abs(exact), 1e-300);
+    // Against a floor tied to the surface's size: an energy that reached (near) zero (a plane's
+    // Willmore) leaves a difference of rounding size, not a mismatch.
+    R.quadrature_mismatch = std::abs(q.total - exact) / std::max(std::abs(exact), absolute_energy_floor(opts));
     if (R.quadrature_mismatch <= opts.quadrature_check) break;
-    if (round == 2) {
+    if (round == 2 || iterations >= opts.max_iterations) {
       inner.status = FairingStatus::QuadratureMismatch;
-      inner.message = "the fixed quadrature (order " + std::to_string(qo.order) + ") and integrate disagree by " +
-                      std::to_string(R.quadrature_mismatch) + " relative after " + std::to_string(round) +
-                      " rebuilds: the surface has detail between the samples (a fold or a spike?)";
+      char text[240];
+      std::snprintf(text, sizeof text,
+                    "the fixed quadrature (order %d) gives the objective %.10g, integrate %.10g: %.2e relative after "
+                    "%d rebuild(s), above the check %.2g",
+                    qo.order, q.total, exact, R.quadrature_mismatch, round, opts.quadrature_check);
+      inner.message = text;
       break;
     }
     qo.order += 2;
@@ -153,36 +235,21 @@ FairingResult fair(const Mesh& mesh, const std::vector<char>& fixed, const Fairi
   R.iterations = iterations;
   R.status = inner.status;
   R.message = inner.message;
+  R.estimated_remaining = inner.remaining;
 
-  if (scaling) {  // restore the kept quantity exactly: it is homogeneous in the points
-    Mesh cur = mesh;
-    set_points(cur, X);
-    const double now = kept_value(integrate_limit_surface(cur, io), opts.keep);
-    const double s = opts.keep == Keep::Volume ? std::cbrt(R.kept_before / now) : std::sqrt(R.kept_before / now);
-    Vec3 c(0, 0, 0);
-    for (const Vec3& x : X) c += x;
-    c /= static_cast<double>(X.size());
-    for (Vec3& x : X) x = c + s * (x - c);
-  }
+  if (scaling) restore_by_scaling(mesh, opts, R.kept_before, X);
   for (size_t v = 0; v < X.size(); ++v)
     if (fixed[v]) X[v] = X0[v];  // bit-identical (they never move; this makes it explicit)
   set_points(R.mesh, X);
   R.quadrature_after = E->evaluate(X, &R.gradient);
   if (R.status != FairingStatus::Interrupted) {  // an interrupted run ends now, unmeasured
     t = now_seconds();
+    phase(opts, "integrals_after");
     R.after = integrate_limit_surface(R.mesh, io);
     R.integrate_seconds += now_seconds() - t;
     R.after_measured = true;
   }
-  if (opts.keep != Keep::None && R.after_measured) {
-    R.kept_after = kept_value(R.after, opts.keep);
-    if (R.status == FairingStatus::Converged &&
-        std::abs(R.kept_after - R.kept_before) > opts.keep_tol * std::abs(R.kept_before)) {
-      R.status = FairingStatus::MaxIterations;
-      R.message = std::string("the kept ") + keep_name(opts.keep) + " is off by " +
-                  std::to_string((R.kept_after - R.kept_before) / R.kept_before) + " relative";
-    }
-  }
+  check_kept(opts, R);
   if (R.message.empty()) R.message = status_name(R.status);
   return R;
 }

@@ -16,6 +16,8 @@
 #include "subdiv/eval/differential.h"
 #include "subdiv/eval/limit_eval.h"
 
+#include <nlohmann/json.hpp>
+
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -29,6 +31,7 @@ namespace {
 struct EvalArgs {
   std::string input, samples, output;
   int grid = 0;
+  bool quiet = false, json = false;
 };
 
 std::vector<Sample> grid_samples(const LimitEvaluator& eval, int N) {
@@ -92,6 +95,15 @@ int run_eval(const EvalArgs& a) {
     counts.add(flags);
   }
   file.commit();
+  if (a.json) {
+    nlohmann::json j;
+    j["output"] = a.output;
+    j["points"] = samples.size();
+    j["flagged"] = counts.summary();
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  if (a.quiet) return 0;
   std::cout << "wrote " << a.output << ": " << samples.size() << " points";
   if (!counts.summary().empty()) std::cout << " (flagged: " << counts.summary() << "; see the flags column)";
   std::cout << "\n";
@@ -108,6 +120,8 @@ SUBDIV_REGISTER_COMMAND(eval, "eval", "Exact limit-surface evaluation at (face, 
                                          "output cannot fit on disk)")
                               ->check(CLI::Range(1, 100000));
                           sub.add_option("-o,--output", a->output, "Output .csv")->required();
+                          sub.add_flag("-q,--quiet", a->quiet, "No 'wrote' line");
+                          sub.add_flag("--json", a->json, "Print what was written as JSON (output, points, flagged)");
                           return [a]() { return run_eval(*a); };
                         });
 

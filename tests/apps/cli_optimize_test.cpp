@@ -27,6 +27,25 @@ fs::path fresh_dir(const std::string& name) {
   return d;
 }
 
+Mesh bumpy_tube() {
+  Mesh tube = make_tube(12, 6, 1.0, 1.0);  // an open tube with a deterministic bumpy interior
+  int k = 0;
+  for (auto v : tube.poly.vertices())
+    if (!tube.poly.is_boundary(v)) tube.poly.point(v) *= 1.0 + 0.15 * std::sin(1.7 * k++);
+  return tube;
+}
+
+double rms_deviation(const Mesh& a, const Mesh& b) {  // RMS control-point move / bbox diagonal
+  Vec3 lo(INFINITY, INFINITY, INFINITY), hi = -lo;
+  double s2 = 0;
+  for (auto v : a.poly.vertices()) {
+    const Vec3 p = a.poly.point(v);
+    lo.minimize(p), hi.maximize(p);
+    s2 += (b.poly.point(v) - p).sqrnorm();
+  }
+  return std::sqrt(s2 / double(a.n_vertices())) / (hi - lo).norm();
+}
+
 TEST(CliOptimize, WillmoreWithVolumeKeptWritesMeshReportGradientAndFrames) {
   SUBDIV_SKIP_UNDER_SANITIZERS(
       "a Willmore solve with the volume kept; the CLI's files are written instrumented by "
@@ -67,11 +86,7 @@ TEST(CliOptimize, WillmoreWithVolumeKeptWritesMeshReportGradientAndFrames) {
 TEST(CliOptimize, SmoothPresetKeepsTheBoundaryAndLowersThinPlate) {
   const fs::path d = fresh_dir("smooth");
   const std::string in = (d / "tube.obj").string(), out = (d / "s.obj").string();
-  Mesh tube = make_tube(12, 6, 1.0, 1.0);  // an open tube with a deterministic bumpy interior
-  int k = 0;
-  for (auto v : tube.poly.vertices())
-    if (!tube.poly.is_boundary(v)) tube.poly.point(v) *= 1.0 + 0.15 * std::sin(1.7 * k++);
-  write_mesh(tube, in);
+  write_mesh(bumpy_tube(), in);
   const auto r = test::run_subdiv(
       "smooth " + in + " -q --max-iter 40 --allow-unconverged -o " + out + " --report " + (d / "r.json").string(),
       test::Stderr::Merge);
@@ -85,6 +100,74 @@ TEST(CliOptimize, SmoothPresetKeepsTheBoundaryAndLowersThinPlate) {
   std::ifstream report(d / "r.json");
   const nlohmann::json j = nlohmann::json::parse(report);
   EXPECT_LT(double(j["energies_after"]["thinplate"]), double(j["energies_before"]["thinplate"]));
+  fs::remove_all(d);
+}
+
+// `smooth --strength S` spans barely (0.1) to very smooth (10): the deviation from the input grows
+// by more than ten times a step and the thin plate falls further. On Spot (shared models, 95 s a
+// run, so measured once: docs/OPTIMIZE.md): RMS 1e-4, 2.7e-3, 3.9e-2 of the diagonal.
+TEST(CliOptimize, SmoothStrengthSpansBarelyToVerySmooth) {
+  SUBDIV_SKIP_UNDER_SANITIZERS("three smoothing runs; the preset runs instrumented in SmoothPresetKeepsTheBoundary");
+  const fs::path d = fresh_dir("strength");
+  const std::string in = (d / "tube.obj").string();
+  const Mesh tube = bumpy_tube();
+  write_mesh(tube, in);
+  double last_dev = 0, last_tp = INFINITY;
+  for (const std::string s : {"0.1", "1", "10"}) {
+    const std::string out = (d / ("s" + s + ".obj")).string(), rep = (d / ("s" + s + ".json")).string();
+    const auto r = test::run_subdiv("smooth " + in + " -q --strength " + s + " -o " + out + " --report " + rep,
+                                    test::Stderr::Merge);
+    ASSERT_EQ(r.status, 0) << s << "\n" << r.out;
+    std::ifstream report(rep);
+    const nlohmann::json j = nlohmann::json::parse(report);
+    const double dev = rms_deviation(tube, read_mesh(out)), tp = j["energies_after"]["thinplate"];
+    std::printf("strength %s: RMS deviation %.3g of the diagonal, thin plate %.4g -> %.4g, %d iterations\n", s.c_str(),
+                dev, double(j["energies_before"]["thinplate"]), tp, int(j["iterations"]));
+    EXPECT_DOUBLE_EQ(double(j["displacement"]), 0.01 * std::stod(s));
+    EXPECT_LT(dev, 0.01 * std::stod(s));  // fidelity balances the thin plate at that displacement
+    EXPECT_GT(dev, 5 * last_dev) << s;
+    EXPECT_LT(tp, last_tp) << s;
+    last_dev = dev, last_tp = tp;
+  }
+  fs::remove_all(d);
+}
+
+// Without --energy, optimize is the smooth preset (the same file, bit for bit); the limit is the
+// documented 500; a bare shape energy on a closed surface needs --force and then warns once.
+TEST(CliOptimize, DefaultsProtectTheShape) {
+  const fs::path d = fresh_dir("defaults");
+  const std::string in = (d / "tube.obj").string();
+  write_mesh(bumpy_tube(), in);
+  const std::string a = (d / "a.obj").string(), b = (d / "b.obj").string();
+  const auto ra = test::run_subdiv(
+      "optimize " + in + " -q --max-iter 20 --allow-unconverged -o " + a + " --report " + (d / "a.json").string(),
+      test::Stderr::Merge);
+  const auto rb =
+      test::run_subdiv("smooth " + in + " -q --max-iter 20 --allow-unconverged -o " + b, test::Stderr::Merge);
+  ASSERT_EQ(ra.status, 0) << ra.out;
+  ASSERT_EQ(rb.status, 0) << rb.out;
+  std::ifstream fa(a), fb(b);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(fa), {}), std::string(std::istreambuf_iterator<char>(fb), {}));
+  std::ifstream report(d / "a.json");
+  const nlohmann::json j = nlohmann::json::parse(report);
+  EXPECT_EQ(double(j["energy"]["thinplate"]), 1.0);
+  EXPECT_GT(double(j["energy"]["fidelity"]), 0.0);
+  const auto help = test::run_subdiv("smooth --help");
+  EXPECT_NE(help.out.find("(default 500)"), std::string::npos) << help.out;
+  const auto json = test::run_subdiv("smooth " + in + " --json --max-iter 1 --allow-unconverged -o " + b);
+  ASSERT_EQ(json.status, 0);
+  EXPECT_EQ(int(nlohmann::json::parse(json.out)["max_iterations"]), 1);
+  const std::string cube = test::model("cube.obj");
+  const auto bare = test::run_subdiv("optimize " + cube + " --energy willmore=1 -q -o " + a, test::Stderr::Capture);
+  EXPECT_EQ(bare.status, 1);
+  EXPECT_NE(bare.err.find("round (a sphere"), std::string::npos) << bare.err;
+  EXPECT_NE(bare.err.find("--force"), std::string::npos) << bare.err;
+  const auto forced =
+      test::run_subdiv("optimize " + cube + " --energy willmore=1 --force -q --max-iter 2 --allow-unconverged -o " + a,
+                       test::Stderr::Capture);
+  EXPECT_EQ(forced.status, 0) << forced.err;
+  EXPECT_EQ(std::count(forced.err.begin(), forced.err.end(), '\n'), 1) << forced.err;
+  EXPECT_NE(forced.err.find("warning:"), std::string::npos) << forced.err;
   fs::remove_all(d);
 }
 
@@ -128,7 +211,7 @@ TEST(CliOptimize, SigtermWritesTheBestIterateAndExitsNonZero) {
   // runs: its first iterate frame is the sign (the setup before it takes seconds in the
   // sanitizer build, well under one in the release build).
   const pid_t pid =
-      test::spawn_subdiv({"optimize", test::model("genus2.obj"), "--energy", "thinplate=1", "--order",
+      test::spawn_subdiv({"optimize", test::model("genus2.obj"), "--energy", "thinplate=1", "--force", "--order",
                           test::sanitized_build() ? "4" : "8",  // order 8's setup: most of a minute under ASan
                           "--max-iter", "100000", "--tol", "1e-300", "-q", "--frames", frames.string(), "-o", out},
                          d);
@@ -152,6 +235,57 @@ TEST(CliOptimize, SigtermWritesTheBestIterateAndExitsNonZero) {
     EXPECT_EQ(e.path().filename(), "out.obj");
   fs::remove_all(d);
   fs::remove_all(frames);
+}
+
+// A signal in every phase ends the run within a second: in those that do not poll the stop flag
+// (integrate's integrals before the solve, the stencil and quadrature build, the integrals after
+// it: seconds each on Spot) a watchdog ends it, writing nothing before the first iterate and the
+// last accepted iterate after the solve; in the solve, the solver stops itself (the test above).
+// The run says which phase it is in through SUBDIV_PHASE_FILE.
+TEST(CliOptimize, SignalsInEveryPhaseEndTheRunWithinASecond) {
+  SUBDIV_REQUIRE_SHARED();
+  SUBDIV_SKIP_UNDER_SANITIZERS("timing of the phases of a Spot run");
+  const fs::path d = fresh_dir("signal_phases");
+  const std::string out = (d / "out.obj").string(), phase_file = (d / "phase").string();
+  const std::string spot = test::shared_dir() + "/models/meshes/spot_control_mesh.obj";
+  ::setenv("SUBDIV_PHASE_FILE", phase_file.c_str(), 1);
+  struct Case {
+    std::string phase;
+    int sig;
+    bool writes;
+  } cases[] = {{"integrals_before", SIGTERM, false},
+               {"quadrature", SIGINT, false},
+               {"solve", SIGTERM, true},
+               {"integrals_after", SIGINT, true}};
+  for (const Case& c : cases) {
+    fs::remove(out), fs::remove(phase_file);
+    const pid_t pid = test::spawn_subdiv({"smooth", spot, "-q", "--max-iter", "2", "-o", out}, d);
+    ASSERT_GT(pid, 0);
+    std::string now;
+    for (int i = 0; i < 12000 && now != c.phase; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      std::ifstream in(phase_file);
+      std::getline(in, now);
+    }
+    ASSERT_EQ(now, c.phase) << "the run never reached the phase";
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));  // inside it
+    kill(pid, c.sig);
+    const auto t0 = std::chrono::steady_clock::now();
+    const int status = test::wait_exit(pid);
+    const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("%s: exit %d after %.2f s\n", c.phase.c_str(), WIFEXITED(status) ? WEXITSTATUS(status) : -1, waited);
+    ASSERT_TRUE(WIFEXITED(status)) << c.phase;
+    EXPECT_EQ(WEXITSTATUS(status), c.sig == SIGTERM ? 143 : 130) << c.phase;
+    EXPECT_LT(waited, 1.0) << c.phase;
+    EXPECT_EQ(fs::exists(out), c.writes) << c.phase;
+    if (c.writes) {
+      EXPECT_EQ(read_mesh(out).n_faces(), read_mesh(spot).n_faces()) << c.phase;
+    }
+    for (const auto& e : fs::directory_iterator(d))  // no temporary left
+      EXPECT_TRUE(e.path() == out || e.path() == phase_file) << e.path();
+  }
+  ::unsetenv("SUBDIV_PHASE_FILE");
+  fs::remove_all(d);
 }
 
 }  // namespace
