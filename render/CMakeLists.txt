@@ -22,12 +22,12 @@ set(RENDER_CORE_HEADERS
   core/camera.h core/model_frame.h core/colormap.h core/color_scale.h core/color_bar.h core/text_font.h core/env_map.h
   core/env_prefilter.h core/sh_irradiance.h core/image.h core/limit_tessellation.h
   core/primitive_shapes.h core/ray_scene.h core/scene_geometry.h core/shadow_reference.h core/surface_mesh.h
-  core/cage_tags.h core/field_histogram.h core/surface_pick.h)
+  core/cage_tags.h core/field_distribution.h core/field_histogram.h core/surface_pick.h)
 set(RENDER_CORE_SOURCES
   core/camera.cpp core/model_frame.cpp core/colormap.cpp core/colormap_tables.cpp core/color_scale.cpp core/color_bar.cpp core/text_font.cpp core/env_map.cpp
   core/env_prefilter.cpp core/sh_irradiance.cpp core/image.cpp core/limit_tessellation.cpp
   core/primitive_shapes.cpp core/ray_scene.cpp core/scene_geometry.cpp core/shadow_reference.cpp core/surface_mesh.cpp
-  core/cage_tags.cpp core/field_histogram.cpp core/surface_pick.cpp)
+  core/cage_tags.cpp core/field_distribution.cpp core/field_histogram.cpp core/surface_pick.cpp)
 add_library(render_core STATIC ${RENDER_CORE_SOURCES} ${RENDER_CORE_HEADERS})
 target_include_directories(render_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_include_directories(render_core SYSTEM PUBLIC ${STB_INCLUDE_DIR})

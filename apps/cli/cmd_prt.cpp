@@ -11,11 +11,38 @@
 #include "render/prt/relight.h"
 #include "render/prt/transfer_file.h"
 
+#include <csignal>
 #include <cstdio>
 #include <memory>
 
 namespace subdiv::cli {
 namespace {
+
+std::atomic<bool> g_prt_stop{false};
+std::atomic<int> g_prt_signal{0};
+extern "C" void on_prt_signal(int sig) {
+  g_prt_signal.store(sig);
+  g_prt_stop.store(true);
+}
+
+// SIGINT / SIGTERM stop the precompute (PrtRunOptions::stop) while it runs; outside it the
+// default dispositions (and the atomic writer's cleanup, mesh/atomic_file.h) apply.
+struct StopOnSignal {
+  struct sigaction old_int {}, old_term {};
+  StopOnSignal() {
+    struct sigaction sa {};
+    sa.sa_handler = on_prt_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int);
+    sigaction(SIGTERM, &sa, &old_term);
+  }
+  ~StopOnSignal() {
+    sigaction(SIGINT, &old_int, nullptr);
+    sigaction(SIGTERM, &old_term, nullptr);
+  }
+  StopOnSignal(const StopOnSignal&) = delete;
+  StopOnSignal& operator=(const StopOnSignal&) = delete;
+};
 
 struct PrtCommandArgs {
   std::string input, output, env, up = "auto";
@@ -43,8 +70,19 @@ int run_prt(const PrtCommandArgs& a) {
   Mesh mesh = read_mesh(a.input);
   orient_for_display(mesh, a.up, a.prt.quiet);  // the transfer lives in the frame `render` draws in
   const render::SurfaceMesh surface = prt_surface(mesh, a.level, a.tolerance);
-  const render::PrtTransfer t = obtain_transfer(surface, s, a.prt, "prt");  // checks the memory first
-  if (t.stats.cancelled) throw CliError("prt: cancelled");
+  if (!a.prt.quiet) std::printf("directions: %s\n", prt_directions_text(s).c_str());
+  std::fflush(stdout);
+  PrtArgs args = a.prt;
+  args.stop = &g_prt_stop;
+  render::PrtTransfer t;
+  {
+    const StopOnSignal stop;
+    t = obtain_transfer(surface, s, args, "prt");  // checks the memory first
+  }
+  if (t.stats.cancelled || g_prt_stop.load()) {
+    std::fprintf(stderr, "subdiv: prt: interrupted, nothing written\n");
+    return 128 + (g_prt_signal.load() ? g_prt_signal.load() : SIGINT);
+  }
   ensure_parent_dir(a.output);
   render::write_transfer(t, a.output);
   std::printf("wrote %s\n", a.output.c_str());

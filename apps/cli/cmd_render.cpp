@@ -19,6 +19,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 namespace subdiv::cli {
@@ -30,6 +31,7 @@ struct RenderArgs {
   bool log = false;
   int level = 2, turntable = 0, samples = 4, shadow_map = 2048, grid = 0;
   double tolerance = 0.0, exposure = 1.0, light_size = 0.04, light_intensity = 2.5, env_rotation = 0.0;
+  double percentile = 1;
   bool limit = false, cage = false, wire = false, no_ground = false, linear = false, fixed_exposure = false;
   bool opaque_lines = false;
   PrtArgs prt;
@@ -98,9 +100,13 @@ int run_render(const RenderArgs& a) {
   if ((choice.shading == Shading::Env || choice.shading == Shading::Mirror) && a.env.empty())
     throw CliError("--shading " + a.shading + " needs --env FILE.hdr");
   const bool prt = choice.shading == Shading::Prt;
-  const PrtSettings prt_settings = prt ? prt_settings_from(a.prt) : PrtSettings{};
+  // --transfer FILE: the basis and transport are the file's (read_given_transfer).
+  std::optional<PrtTransfer> given;
+  if (prt && !a.prt.transfer.empty()) given = read_given_transfer(a.prt);
+  const PrtSettings prt_settings = given ? given->settings : prt ? prt_settings_from(a.prt) : PrtSettings{};
   if (prt && prt_settings.basis != PrtBasis::Lights && a.env.empty())
-    throw CliError("--shading prt with --basis " + a.prt.basis + " needs --env FILE.hdr (or --basis lights:N)");
+    throw CliError("--shading prt with basis " + prt_basis_name(prt_settings) +
+                   (given ? " (from " + a.prt.transfer + ")" : "") + " needs --env FILE.hdr (or --basis lights:N)");
   std::vector<float> cam = a.camera.empty() ? std::vector<float>{35, 20, 1} : parse_numbers(a.camera, 3, "--camera");
   if (!(cam[2] > 0)) throw CliError("--camera: the distance must be > 0");
   std::vector<float> light = a.light.empty() ? std::vector<float>{-35, 55} : parse_numbers(a.light, 2, "--light");
@@ -113,6 +119,7 @@ int run_render(const RenderArgs& a) {
     }
   }
   s.field_log = a.log;
+  s.field_percentile = checked_percentile(a.percentile);
   if (!a.map.empty()) {
     try {
       s.color_map = parse_color_map(a.map);
@@ -140,7 +147,8 @@ int run_render(const RenderArgs& a) {
   }
   std::vector<glm::vec3> prt_irradiance;
   if (prt) {
-    const PrtTransfer transfer = obtain_transfer(scene.surface, prt_settings, a.prt, "render");
+    const PrtTransfer transfer = given ? check_given_transfer(std::move(*given), scene.surface, a.prt)
+                                       : obtain_transfer(scene.surface, prt_settings, a.prt, "render");
     prt_irradiance = relight_once(transfer, a.prt, in.env, a.env_rotation);
   }
   Renderer renderer;
@@ -180,9 +188,10 @@ int run_render(const RenderArgs& a) {
 
   ensure_parent_dir(a.output);
   if (s.shading == Shading::Curvature && !a.prt.quiet) {  // the range the colours span, as `curvature` says it
-    const ColorScale used = s.field_scale ? *s.field_scale : renderer.auto_field_scale(a.log);
+    const ColorScale used = renderer.field_scale(s);
     std::printf("colour range [%.6g, %.6g] of %s (%s)%s\n", used.lo, used.hi, scene.field_label.c_str(),
-                s.field_scale ? "--range" : "1st-99th percentiles by area", used.log ? ", log scale" : "");
+                s.field_scale ? "--range" : percentile_range_words(a.percentile, scene.surface.field_by_area.empty()).c_str(),
+                used.log ? ", log scale" : "");
   }
   if (!a.prt.quiet && s.shading != Shading::Curvature) {
     if (s.auto_exposure)
@@ -257,7 +266,8 @@ SUBDIV_REGISTER_COMMAND(render, "render", "Render a mesh to PNG headlessly (Open
   sub.add_flag("--fixed-exposure", args->fixed_exposure,
                "No automatic exposure: --exposure alone (the automatic one exposes for the light a horizontal "
                "surface receives from the map and the key light, docs/RENDERING.md)");
-  sub.add_option("--range", args->range, "Curvature colour range MIN,MAX (default: robust auto range)");
+  auto* range = sub.add_option("--range", args->range, "Curvature colour range MIN,MAX (default: robust auto range)");
+  add_percentile_option(sub, args->percentile, range);
   sub.add_option("--map", args->map,
                  "Curvature colour map coolwarm | viridis | magma (default: coolwarm for signed fields, viridis for "
                  "magnitudes)");

@@ -23,6 +23,7 @@ namespace {
 struct SheetArgs {
   std::string input, output, env, camera, after, field = "mean", range, up = "auto";
   int tile = 320;
+  double percentile = 1;
   bool log = false, quiet = false;
 };
 
@@ -47,6 +48,7 @@ int run_sheet(const SheetArgs& a) {
       throw CliError(std::string("--range: ") + e.what());
     }
   }
+  const double percentile = checked_percentile(a.percentile);
   RenderInputs in = load_render_inputs(a.input, a.env);
   const render::ModelFrame model = orient_for_display(in.mesh, a.up, a.quiet);
   const Mesh& mesh = in.mesh;
@@ -107,6 +109,7 @@ int run_sheet(const SheetArgs& a) {
     s.tone_map.curve = ToneMapCurve::Linear;
     s.field_label = g.field_label;
     s.field_log = a.log;
+    s.field_percentile = percentile;
     s.field_scale = explicit_scale;
     s.caption = "limit surface, " + curvature_field_label(field);
     panel(4, g, s, false);
@@ -132,7 +135,7 @@ int run_sheet(const SheetArgs& a) {
     s.tone_map.curve = ToneMapCurve::Linear;
     s.field_label = before.field_label;
     s.field_log = a.log;
-    s.field_scale = explicit_scale ? *explicit_scale : r.auto_field_scale(a.log);
+    s.field_scale = explicit_scale ? *explicit_scale : r.auto_field_scale(a.log, percentile);
     s.caption = "before: " + curvature_field_label(field);
     panel(6, before, s, false);
     s.caption = "after: " + curvature_field_label(field) + " (same range)";
@@ -165,9 +168,10 @@ SUBDIV_REGISTER_COMMAND(
       sub.add_option(
           "--field", args->field,
           "Curvature field of the curvature panels: " + curvature_field_names() + " (default mean)");
-      sub.add_option("--range", args->range,
-                     "Colour range MIN,MAX of the curvature panels (default: the robust range of each; with "
-                     "--after, the input's)");
+      auto* range = sub.add_option("--range", args->range,
+                                   "Colour range MIN,MAX of the curvature panels (default: the robust range of "
+                                   "each; with --after, the input's)");
+      add_percentile_option(sub, args->percentile, range);
       sub.add_flag("--log", args->log, "Curvature panels on a log scale (symmetric log for signed fields)");
       sub.add_flag("-q,--quiet", args->quiet, "No progress bar, framing or 'wrote' line");
       sub.add_option("--after", args->after, "The same cage faired (subdiv optimize/smooth): adds a before/after row");

@@ -16,8 +16,12 @@
 namespace subdiv::cli {
 
 void add_prt_options(CLI::App& sub, PrtArgs& a, bool files) {
-  sub.add_option("--basis", a.basis, "PRT basis sh:ORDER (2..12) | haar:TERMS | lights:COUNT (default sh:5)");
-  sub.add_option("--transport", a.transport, "unshadowed | shadowed | interreflected (default shadowed)");
+  a.basis_option = sub.add_option("--basis", a.basis,
+                                  "PRT basis sh:ORDER (2..12) | haar:TERMS | lights:COUNT (default sh:5; with "
+                                  "--transfer: the file's)");
+  a.transport_option = sub.add_option("--transport", a.transport,
+                                      "unshadowed | shadowed | interreflected (default shadowed; with --transfer: "
+                                      "the file's)");
   sub.add_option(files ? "--prt-samples" : "--samples,--prt-samples", a.samples,
                  "Directions a vertex integrates over, 16..16777216 (default 1024; Haar: at least one a cube texel)")
       ->check(CLI::Range(16, 1 << 24));
@@ -110,6 +114,56 @@ render::SurfaceMesh prt_surface(const Mesh& mesh, int level, double tolerance) {
   return render::build_scene(mesh, so).surface;
 }
 
+render::PrtTransfer read_given_transfer(const PrtArgs& a) {
+  render::PrtTransfer t;
+  try {
+    t = render::read_transfer(a.transfer);
+  } catch (const std::runtime_error& e) {
+    throw CliError(e.what());
+  }
+  const std::string held = render::prt_basis_name(t.settings);
+  if (a.basis_given()) {
+    render::PrtSettings asked;
+    try {
+      render::parse_prt_basis(a.basis, asked);
+    } catch (const std::invalid_argument& e) {
+      throw CliError(std::string("--basis: ") + e.what());
+    }
+    const bool haar_terms_only = asked.basis == render::PrtBasis::Haar && t.settings.basis == render::PrtBasis::Haar;
+    if (haar_terms_only) {
+      const int cube_terms = 6 * t.settings.haar_size * t.settings.haar_size;
+      if (asked.haar_terms > cube_terms)
+        throw CliError("--basis " + a.basis + ": the transfer file " + a.transfer + " holds a " +
+                       std::to_string(t.settings.haar_size) + "x" + std::to_string(t.settings.haar_size) +
+                       " cube, " + std::to_string(cube_terms) + " Haar terms");
+      t.settings.haar_terms = asked.haar_terms;  // a run-time choice, not part of the key
+    } else if (render::prt_basis_name(asked) != held) {
+      throw CliError("--basis " + a.basis + ": the transfer file " + a.transfer + " holds basis " + held +
+                     " (with --transfer the basis is the file's; leave --basis out)");
+    }
+  }
+  if (a.transport_given()) {
+    render::PrtTransport asked{};
+    try {
+      asked = render::parse_prt_transport(a.transport);
+    } catch (const std::invalid_argument& e) {
+      throw CliError(std::string("--transport: ") + e.what());
+    }
+    if (asked != t.settings.transport)
+      throw CliError("--transport " + a.transport + ": the transfer file " + a.transfer + " holds " +
+                     render::prt_transport_name(t.settings.transport) + " transport (leave --transport out)");
+  }
+  return t;
+}
+
+render::PrtTransfer check_given_transfer(render::PrtTransfer t, const render::SurfaceMesh& surface, const PrtArgs& a) {
+  if (render::transfer_key(surface, t.settings) == t.key) return t;
+  const std::string counts = std::to_string(t.n_vertices) + " vertices; this render draws " +
+                             std::to_string(surface.positions.size());
+  throw CliError(a.transfer + ": computed for another surface (" + counts +
+                 "): give the --level or --tolerance and the --up that `subdiv prt` was given for this mesh");
+}
+
 void check_prt_memory(size_t n_vertices, const render::PrtSettings& s) {
   const double need = render::transfer_memory_estimate(n_vertices, s);
   try {
@@ -124,20 +178,7 @@ void check_prt_memory(size_t n_vertices, const render::PrtSettings& s) {
 render::PrtTransfer obtain_transfer(const render::SurfaceMesh& surface, const render::PrtSettings& s, const PrtArgs& a,
                                     const std::string& what) {
   const std::uint64_t key = render::transfer_key(surface, s);
-  auto read = [](const std::string& path) {
-    try {
-      return render::read_transfer(path);
-    } catch (const std::runtime_error& e) {
-      throw CliError(e.what());
-    }
-  };
-  if (!a.transfer.empty()) {
-    render::PrtTransfer t = read(a.transfer);
-    const std::string why = render::transfer_mismatch(t, key, a.transfer);
-    if (!why.empty()) throw CliError(why + "; recompute it with `subdiv prt` and the same options");
-    t.settings.haar_terms = s.haar_terms;  // a run-time choice, not part of the key
-    return t;
-  }
+  if (!a.transfer.empty()) return check_given_transfer(read_given_transfer(a), surface, a);
   if (!a.cache.empty() && std::filesystem::exists(a.cache)) {
     try {
       render::PrtTransfer t = render::read_transfer(a.cache);
@@ -156,6 +197,7 @@ render::PrtTransfer obtain_transfer(const render::SurfaceMesh& surface, const re
   ProgressBar bar(what, "vertices", !a.quiet && ProgressBar::stderr_is_terminal());
   render::PrtRunOptions run;
   run.progress = [&](size_t done, size_t total) { bar.update(done, total); };
+  run.stop = a.stop;
   render::PrtTransfer t = render::compute_transfer(surface, s, run);
   bar.finish();
   if (!a.cache.empty()) {
@@ -192,6 +234,30 @@ std::vector<glm::vec3> relight_once(const render::PrtTransfer& t, const PrtArgs&
   return E;
 }
 
+std::string prt_directions_text(const render::PrtSettings& s) {
+  char text[256];
+  const unsigned long long seed = s.seed;
+  if (s.basis == render::PrtBasis::Lights) {
+    const size_t n = render::prt_light_directions(s).size();
+    std::snprintf(text, sizeof text, "%zu lights (%s, one ray each)", n,
+                  s.light_dirs.empty() ? "spherical Fibonacci" : "--lights-file");
+    std::string out = text;
+    if (s.transport == render::PrtTransport::Interreflected) {
+      std::snprintf(text, sizeof text, ", %d sampled directions for the bounces (seed %llu)", s.samples, seed);
+      out += text;
+    }
+    return out;
+  }
+  if (s.basis == render::PrtBasis::Haar)
+    std::snprintf(text, sizeof text, "%lld a vertex (%d in each texel of the 6 x %d x %d cube, seed %llu; %d asked)",
+                  render::prt_direction_count(s), render::prt_directions_per_texel(s), s.haar_size, s.haar_size, seed,
+                  s.samples);
+  else
+    std::snprintf(text, sizeof text, "%lld a vertex (spherical Fibonacci, seed %llu)", render::prt_direction_count(s),
+                  seed);
+  return text;
+}
+
 void print_transfer_summary(const render::PrtTransfer& t) {
   std::printf("vertices: %zu\n", t.n_vertices);
   std::printf("basis: %s, %d transfer terms a vertex\n", render::prt_basis_name(t.settings).c_str(), t.n_coefficients);
@@ -201,8 +267,7 @@ void print_transfer_summary(const render::PrtTransfer& t) {
     for (double b : t.stats.bounce_norms) std::printf(" %.3g", b);
     std::printf(")");
   }
-  std::printf("\nsamples: %d directions, seed %llu\n", t.settings.samples,
-              static_cast<unsigned long long>(t.settings.seed));
+  std::printf("\ndirections: %s\n", prt_directions_text(t.settings).c_str());
   std::printf("rays: %llu in %.3f s (%.3g rays/s)\n", static_cast<unsigned long long>(t.stats.rays), t.stats.seconds,
               t.stats.rays_per_second);
   if (t.settings.basis == render::PrtBasis::Haar)

@@ -12,6 +12,7 @@
 #include "render/core/surface_mesh.h"
 #include "render/prt/transfer.h"
 
+#include <atomic>
 #include <string>
 
 namespace subdiv::cli {
@@ -22,6 +23,11 @@ struct PrtArgs {
   std::uint64_t seed = 1;
   double albedo = 0.7, haar_threshold = 1e-3;
   bool quiet = false;
+  const std::atomic<bool>* stop = nullptr;  // raised (by a signal handler): the precompute stops
+  const CLI::Option* basis_option = nullptr;  // --basis, to tell whether it was given (add_prt_options)
+  const CLI::Option* transport_option = nullptr;
+  bool basis_given() const { return basis_option && basis_option->count() > 0; }
+  bool transport_given() const { return transport_option && transport_option->count() > 0; }
 };
 
 // Adds --basis, --transport, --samples (`prt`; --prt-samples in `render`, whose --samples is
@@ -35,6 +41,15 @@ render::PrtSettings prt_settings_from(const PrtArgs& a);
 // The surface PRT lights for `mesh`: the exact limit tessellation (exact normals) at
 // max(8, 2^level) samples per face edge, or adaptive to `tolerance` when > 0.
 render::SurfaceMesh prt_surface(const Mesh& mesh, int level, double tolerance);
+
+// --transfer FILE: the transfer and the settings it was computed with (basis, transport,
+// directions): `render --transfer` takes them from the file. A --basis or --transport given
+// beside it must agree with the file (haar:T may choose fewer terms of a Haar file: a run-time
+// choice); else a CliError naming the option and what the file holds.
+render::PrtTransfer read_given_transfer(const PrtArgs& a);
+// `t` (read_given_transfer) if it was computed for `surface`, else a CliError that says which
+// (vertex counts) and which options choose the drawn surface (--level / --tolerance, --up).
+render::PrtTransfer check_given_transfer(render::PrtTransfer t, const render::SurfaceMesh& surface, const PrtArgs& a);
 
 // Refuses (CliError with the estimate) a precompute that cannot fit in memory.
 void check_prt_memory(size_t n_vertices, const render::PrtSettings& s);
@@ -53,6 +68,10 @@ std::vector<glm::vec3> prt_light_intensities(const PrtArgs& a, const render::Prt
 // returns the per-vertex irradiance; `env` is ignored by the lights basis.
 std::vector<glm::vec3> relight_once(const render::PrtTransfer& t, const PrtArgs& a, const render::EnvMap& env,
                                     double env_rotation_deg);
+
+// The directions the precompute integrates over, as `prt` prints them: the count actually used
+// (Haar: rounded up to whole texels), the set and its seed.
+std::string prt_directions_text(const render::PrtSettings& s);
 
 // Prints the transfer's summary lines (vertices, terms, rays, time, storage) to stdout.
 void print_transfer_summary(const render::PrtTransfer& t);

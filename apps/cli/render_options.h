@@ -19,6 +19,15 @@ void add_render_io_options(CLI::App& sub, std::string& input, std::string& outpu
 // CliError unless OUTPUT is a .png file.
 void require_png_output(const std::string& output);
 
+// --percentile P of the automatic curvature colour range ([P, 100 - P] by area over the limit
+// surface, render/core/field_distribution.h), as `curvature` has it; excludes `range`.
+void add_percentile_option(CLI::App& sub, double& percentile, CLI::Option* range);
+// P when 0 <= P < 50, else a CliError naming --percentile.
+double checked_percentile(double p);
+// How the printed range was chosen: "percentiles 1 to 99 by area over the limit surface" (or
+// "... of the drawn vertices" when `by_vertices`).
+std::string percentile_range_words(double p, bool by_vertices);
+
 struct RenderInputs {
   Mesh mesh;
   render::EnvMap env;                                // empty without --env

@@ -38,6 +38,7 @@ struct Options {
   std::string input, env_path, keys, screenshot, screenshot_size, size = "1024x768", frames_arg, range_arg;
   std::string shading, up = "auto", prt_basis = "sh:5", prt_transport = "shadowed";
   int frames = 0, level = 2, samples = RenderSettings{}.samples, prt_samples = 1024;
+  double percentile = 1;
   bool stats = false, screenshot_ui = false;
   // Derived.
   std::string frames_dir;
@@ -61,7 +62,11 @@ void add_options(CLI::App& app, Options& o) {
   app.add_option("--transport", o.prt_transport, "PRT transport unshadowed | shadowed | interreflected");
   app.add_option("--prt-samples", o.prt_samples, "PRT directions a vertex integrates, 16..16777216 (default 1024)")
       ->check(CLI::Range(16, 1 << 24));
-  app.add_option("--range", o.range_arg, "Curvature colour range MIN,MAX (default: robust auto range, as in render)");
+  auto* range =
+      app.add_option("--range", o.range_arg, "Curvature colour range MIN,MAX (default: robust auto range, as in render)");
+  range->excludes(app.add_option("--percentile", o.percentile,
+                                 "Curvature colour range from the [P, 100-P] percentiles by surface area, 0 <= P < 50 "
+                                 "(default 1, as in render)"));
   app.add_option("--size", o.size, "Window size WxH (default 1024x768)");
   app.add_option("--keys", o.keys, "Scripted input, one token a frame (e.g. \"+wc[click:300,200]q\"; see below)");
   app.add_option("--frames", o.frames_arg,
@@ -131,6 +136,11 @@ bool check_options(Options& o) {
     return fail(std::string("--shading: ") + e.what());
   }
   try {
+    check_color_percentile(o.percentile);
+  } catch (const std::invalid_argument& e) {
+    return fail(std::string("--percentile: ") + e.what());
+  }
+  try {
     if (!o.range_arg.empty())
       o.explicit_scale = explicit_color_scale(o.range_arg, curvature_field_signed(o.choice.field), false);
   } catch (const std::invalid_argument& e) {
@@ -174,6 +184,7 @@ int run(Options& o) {
   v.up = o.up_axis;
   v.field = o.choice.field;
   if (o.explicit_scale) v.settings.field_scale = o.explicit_scale, v.auto_range = false;
+  v.settings.field_percentile = o.percentile;
   v.settings.samples = o.samples;
   const bool scripted = !o.script.empty() || o.frames > 0;
   EnvMap env;  // kept: PRT relights from it

@@ -299,7 +299,7 @@ void Viewer::update_color_scale() {
   if (settings.shading != Shading::Curvature || renderer->surface().field.empty()) return;
   const ColorMap map = renderer->color_map(settings);
   const std::vector<float> key = {float(geometry_version), float(int(map)), float(settings.field_log),
-                                  float(auto_range)};
+                                  float(auto_range), float(settings.field_percentile)};
   if (key == scale_key) return;
   scale_key = key;
   if (!auto_range && settings.field_scale) return;  // the user's (or --range's) range stays
@@ -307,17 +307,20 @@ void Viewer::update_color_scale() {
   // the renderer's own (that of `render` and `curvature`) when the map suits the field's sign.
   const bool diverging = color_map_diverging(map);
   if (diverging == renderer->surface().field_signed) {
-    settings.field_scale = renderer->auto_field_scale(settings.field_log);
+    settings.field_scale = renderer->auto_field_scale(settings.field_log, settings.field_percentile);
     return;
   }
   ScaleOptions o;
   o.symmetric = diverging;
   o.log = settings.field_log;
-  const std::vector<float>& f = renderer->surface().field;
-  try {
-    settings.field_scale = make_color_scale(std::vector<double>(f.begin(), f.end()), o);
+  o.percentile = settings.field_percentile;
+  const SurfaceMesh& m = renderer->surface();
+  try {  // by area over the limit surface, as the renderer's own
+    settings.field_scale = !m.field_by_area.empty()
+                               ? make_area_color_scale(m.field_by_area, o)
+                               : make_color_scale(std::vector<double>(m.field.begin(), m.field.end()), o, vertex_areas(m));
   } catch (const std::invalid_argument&) {
-    settings.field_scale = renderer->auto_field_scale(settings.field_log);
+    settings.field_scale = renderer->auto_field_scale(settings.field_log, settings.field_percentile);
   }
 }
 

@@ -186,6 +186,9 @@ void Viewer::panel_color_section() {
   ImGui::Checkbox("auto range", &auto_range);
   ImGui::SameLine();
   ImGui::Checkbox(color_map_diverging(shown) ? "log (symmetric)" : "log", &settings.field_log);
+  float pct = float(settings.field_percentile);  // the auto range's [P, 100 - P] (--percentile)
+  if (ImGui::SliderFloat("percentile", &pct, 0.0f, 25.0f, "%.2f") && pct >= 0.0f && pct < 50.0f)
+    settings.field_percentile = double(pct), auto_range = true;
   ColorScale scale = renderer->field_scale(settings);
   float lo = float(scale.lo), hi = float(scale.hi);
   if (ImGui::DragFloatRange2("range", &lo, &hi, 0.01f * std::max(std::abs(hi - lo), 1e-6f))) {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 
@@ -34,6 +35,14 @@ std::pair<double, double> parse_color_range(const std::string& text) {
   if (!ok) throw std::invalid_argument("expected MIN,MAX (two finite numbers), got '" + text + "'");
   if (!(v[0] < v[1])) throw std::invalid_argument("expected MIN < MAX, got '" + text + "'");
   return {v[0], v[1]};
+}
+
+void check_color_percentile(double p) {
+  if (!(p >= 0 && p < 50)) {
+    char text[64];
+    std::snprintf(text, sizeof text, "%g", p);
+    throw std::invalid_argument(std::string("expected a percentile P with 0 <= P < 50, got ") + text);
+  }
 }
 
 namespace {

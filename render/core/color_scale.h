@@ -39,6 +39,22 @@ struct ScaleOptions {
 ColorScale make_color_scale(const std::vector<double>& values, const ScaleOptions& o,
                             const std::vector<double>& weights = {});
 
+//! Values with the weight (surface area) each stands for: a field's distribution over a surface
+//! (limit_field_distribution, field_distribution.h), the input of a range by area.
+struct WeightedValues {
+  std::vector<double> values, weights;  // the same length
+  bool empty() const { return values.empty(); }
+};
+//! \brief make_color_scale(w.values, o, w.weights): the range of a distribution by area.
+inline ColorScale make_area_color_scale(const WeightedValues& w, const ScaleOptions& o) {
+  return make_color_scale(w.values, o, w.weights);
+}
+
+//! \brief Checks a robust range's percentile P as the commands take it (`--percentile`):
+//! 0 <= P < 50 (ScaleOptions::percentile).
+//! \throw std::invalid_argument saying what was expected and what was given
+void check_color_percentile(double p);
+
 //! \brief An explicit range as the commands spell it: "MIN,MAX" (the old `curvature` spelling
 //! "MIN:MAX" is accepted too), two finite numbers with MIN < MAX.
 //! \throw std::invalid_argument saying what was expected and what was given

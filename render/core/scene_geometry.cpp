@@ -1,5 +1,6 @@
 #include "render/core/scene_geometry.h"
 
+#include "render/core/field_distribution.h"
 #include "subdiv/refine/refine.h"
 
 #include <algorithm>
@@ -27,6 +28,7 @@ SceneGeometry build_scene(const Mesh& mesh, const SceneOptions& o) {
     g.surface = std::move(t.surface);
     g.wire = polygon_edges(t.grid);
     if (o.curvature) g.field_label = curvature_field_title(o.field);
+    if (o.curvature && o.field_by_area) g.surface.field_by_area = limit_field_distribution(mesh, o.field);
     if (o.progress) o.progress(1000, 1000);
     return g;
   }

@@ -17,6 +17,9 @@ struct SceneOptions {
   bool curvature = false;  // exact limit tessellation with a curvature field instead
   CurvatureField field = CurvatureField::Mean;
   int grid = 0;  // curvature: samples per face edge (0: max(8, 2^level))
+  // Curvature: also the field's distribution over the limit surface by area
+  // (SurfaceMesh::field_by_area), for the automatic colour range.
+  bool field_by_area = true;
   // > 0: adaptive limit tessellation (subdiv/tessellate/tessellate.h) to this deviation, relative to
   // the control bounding-box diagonal, instead of `level`; normals and curvature exact.
   double tolerance = 0.0;

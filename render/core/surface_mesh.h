@@ -7,6 +7,7 @@
 
 #include "mesh/mesh.h"
 #include "render/core/camera.h"
+#include "render/core/color_scale.h"
 
 #include <glm/glm.hpp>
 
@@ -21,6 +22,9 @@ struct SurfaceMesh {
   std::vector<float> field;              // empty, or one value per vertex
   std::vector<glm::vec3> vertex_rgb;     // empty, or linear RGB per vertex (PRT irradiance)
   bool field_signed = true;              // field has both signs (diverging map, symmetric range)
+  // Empty, or the field's distribution over the limit surface by area (limit_field_distribution,
+  // field_distribution.h): what the automatic colour range is taken from instead of the vertices.
+  WeightedValues field_by_area;
   std::vector<std::uint32_t> triangles;  // 3 indices each
 
   size_t n_triangles() const { return triangles.size() / 3; }

@@ -63,7 +63,7 @@ Renderer::~Renderer() { glDeleteVertexArrays(1, &empty_vao_); }
 
 void Renderer::set_surface(const SurfaceMesh& surface) {
   surface_ = surface;
-  auto_scale_[0].reset(), auto_scale_[1].reset();
+  auto_scale_.clear();
   if (surface_.normals.size() != surface_.positions.size()) compute_vertex_normals(surface_);
   bounds_ = surface_.bounds();
   surface_gpu_.upload(surface_);
@@ -142,16 +142,20 @@ float Renderer::exposure_factor(const RenderSettings& s) const {
   return std::clamp(e_default / e, 1e-3f, 1e3f);
 }
 
-ColorScale Renderer::auto_field_scale(bool log) const {
-  std::optional<ColorScale>& cached = auto_scale_[log];
-  if (!cached) {
-    ScaleOptions o;
-    o.symmetric = surface_.field_signed;
-    o.log = log;  // the robust percentile (ScaleOptions' default) by area, as in `curvature`
-    cached = make_color_scale(std::vector<double>(surface_.field.begin(), surface_.field.end()), o,
-                              vertex_areas(surface_));
-  }
-  return *cached;
+ColorScale Renderer::auto_field_scale(bool log, double percentile) const {
+  const auto key = std::make_pair(log, percentile);
+  auto found = auto_scale_.find(key);
+  if (found != auto_scale_.end()) return found->second;
+  ScaleOptions o;
+  o.symmetric = surface_.field_signed;
+  o.log = log;
+  o.percentile = percentile;  // by area, as in `curvature`
+  const ColorScale scale =
+      !surface_.field_by_area.empty()
+          ? make_area_color_scale(surface_.field_by_area, o)
+          : make_color_scale(std::vector<double>(surface_.field.begin(), surface_.field.end()), o,
+                             vertex_areas(surface_));
+  return auto_scale_.emplace(key, scale).first->second;
 }
 
 ColorMap Renderer::color_map(const RenderSettings& s) const {

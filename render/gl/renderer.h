@@ -73,10 +73,12 @@ struct RenderSettings {
   // horizontal surface receives, so that bright and dim maps give like images.
   bool auto_exposure = true;
   // Curvature shading: the colour map (unset: CoolWarm for a signed field, Viridis for a
-  // magnitude) and the scale (unset: auto_field_scale(field_log), the robust range of the field).
+  // magnitude) and the scale (unset: auto_field_scale(field_log, field_percentile), the robust
+  // range of the field: its [P, 100 - P] percentiles by area, `--percentile P`).
   std::optional<ColorMap> color_map;
   std::optional<ColorScale> field_scale;
   bool field_log = false;
+  double field_percentile = 1;  // 0 <= P < 50 (check_color_percentile)
   bool show_color_bar = true;
   std::string field_label = "field";  // the colour bar's title (curvature_field_title)
   std::string caption;  // optional text at the top left
@@ -150,10 +152,12 @@ class Renderer {
   const Bounds& bounds() const { return frame_bounds_; }
   const Bounds& surface_bounds() const { return bounds_; }
   const SurfaceMesh& surface() const { return surface_; }
-  // The surface field's robust scale: the rule of color_scale.h (1st..99th percentiles of the
-  // drawn vertices, symmetric for a signed field, the same as `curvature`'s default),
-  // logarithmic when asked. Computed once per surface and option.
-  ColorScale auto_field_scale(bool log = false) const;
+  // The surface field's robust scale: the rule of color_scale.h ([P, 100 - P] percentiles by
+  // area, symmetric for a signed field, the same as `curvature`'s), logarithmic when asked. The
+  // distribution is the surface's field_by_area (the field over the limit surface,
+  // field_distribution.h) where build_scene filled it, else the drawn vertices weighted by
+  // vertex_areas. Computed once per surface, scale and percentile.
+  ColorScale auto_field_scale(bool log = false, double percentile = 1) const;
   // The automatic exposure factor of s (1 for curvature shading, whose colours are exact, and
   // without auto_exposure): E_default / E, E the luminance of the irradiance on a surface facing
   // +y (the environment's, times env_intensity, plus the key light's light_intensity * sin of its
@@ -162,7 +166,7 @@ class Renderer {
   // Clamped to [1e-3, 1e3]; 1 when E is 0.
   float exposure_factor(const RenderSettings& s) const;
   ColorScale field_scale(const RenderSettings& s) const {
-    return s.field_scale ? *s.field_scale : auto_field_scale(s.field_log);
+    return s.field_scale ? *s.field_scale : auto_field_scale(s.field_log, s.field_percentile);
   }
   ColorMap color_map(const RenderSettings& s) const;
   int shadow_map_redraws() const { return shadow_.redraw_count(); }
@@ -186,7 +190,7 @@ class Renderer {
   void place_ground(const Bounds& b);
 
   SurfaceMesh surface_;
-  mutable std::optional<ColorScale> auto_scale_[2];  // auto_field_scale(false / true), per surface
+  mutable std::map<std::pair<bool, double>, ColorScale> auto_scale_;  // auto_field_scale(log, percentile)
   Bounds bounds_, frame_bounds_;
   GpuMesh surface_gpu_, ground_gpu_, cage_gpu_, wire_gpu_;
   struct Mark {

@@ -44,11 +44,7 @@ struct Setup {
 };
 
 DirectionSet make_directions(const PrtSettings& s) {
-  if (s.basis == PrtBasis::Haar) {
-    const int texels = 6 * s.haar_size * s.haar_size;
-    const int per_texel = std::max(1, (s.samples + texels - 1) / texels);
-    return cube_stratified(s.haar_size, per_texel, s.seed);
-  }
+  if (s.basis == PrtBasis::Haar) return cube_stratified(s.haar_size, prt_directions_per_texel(s), s.seed);
   return spherical_fibonacci(s.samples, s.seed);
 }
 
@@ -226,6 +222,16 @@ void hash_bytes(std::uint64_t& h, const void* data, size_t n) {
 }
 
 }  // namespace
+
+int prt_directions_per_texel(const PrtSettings& s) {
+  const int texels = 6 * s.haar_size * s.haar_size;
+  return std::max(1, (s.samples + texels - 1) / texels);
+}
+
+long long prt_direction_count(const PrtSettings& s) {
+  if (s.basis == PrtBasis::Haar) return 6LL * s.haar_size * s.haar_size * prt_directions_per_texel(s);
+  return s.samples;
+}
 
 std::vector<glm::vec3> prt_light_directions(const PrtSettings& s) {
   if (!s.light_dirs.empty()) return s.light_dirs;

@@ -69,6 +69,12 @@ std::uint64_t transfer_key(const SurfaceMesh& mesh, const PrtSettings& settings)
 //! \brief Memory the precompute and its result need, in bytes (for the CLI's resource guard).
 double transfer_memory_estimate(size_t n_vertices, const PrtSettings& settings);
 
+//! \brief Directions a vertex integrates over: `samples` (SH, lights), or for Haar
+//! 6 haar_size^2 texels times prt_directions_per_texel (at least one a texel, samples rounded up).
+long long prt_direction_count(const PrtSettings& s);
+//! \brief Haar: the directions in each cube texel, ceil(samples / (6 haar_size^2)), at least 1.
+int prt_directions_per_texel(const PrtSettings& s);
+
 //! The directional lights of the lights basis: `s.light_dirs`, or n_lights spherical Fibonacci
 //! directions (unturned, so that they are the same for every seed).
 std::vector<glm::vec3> prt_light_directions(const PrtSettings& s);

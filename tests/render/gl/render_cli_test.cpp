@@ -155,3 +155,51 @@ TEST(RenderCli, EveryCurvatureFieldRenders) {
   EXPECT_FALSE(fs::exists(dir + "/sheet3.png"));
   fs::remove_all(dir);
 }
+
+// --percentile P (as `curvature` has it): the automatic range is the [P, 100 - P] percentiles by
+// area over the limit surface, said so; a larger P gives a narrower range on the same model; bad
+// values and --percentile with --range are refused with one line naming the option, exit 1, no
+// image. The sheet takes it too.
+TEST(RenderCli, PercentileSetsTheAutomaticRange) {
+  SUBDIV_REQUIRE_GL();
+  std::string dir = test::temp_dir("cli_percentile");
+  const std::string model = test::model("creased_cube.obj");
+  auto range_hi = [&](const std::string& extra, std::string& out) {
+    auto r = test::run_shell(cli() + " render " + model + " -o " + dir + "/p.png --size 64x64 --shading curvature:mean" +
+                                 extra,
+                             test::Stderr::Merge);
+    out = r.out;
+    EXPECT_EQ(r.status, 0) << extra << ": " << r.out;
+    double lo = 0, hi = 0;
+    const size_t at = r.out.find("colour range [");
+    if (at == std::string::npos || std::sscanf(r.out.c_str() + at, "colour range [%lf, %lf]", &lo, &hi) != 2) return 0.0;
+    EXPECT_DOUBLE_EQ(lo, -hi) << "a signed field's range is symmetric";
+    return hi;
+  };
+  std::string out1, out10, out0;
+  const double hi1 = range_hi("", out1), hi10 = range_hi(" --percentile 10", out10), hi0 = range_hi(" --percentile 0", out0);
+  EXPECT_NE(out1.find("percentiles 1 to 99 by area over the limit surface"), std::string::npos) << out1;
+  EXPECT_NE(out10.find("percentiles 10 to 90 by area over the limit surface"), std::string::npos) << out10;
+  EXPECT_GT(hi1, 0.0);
+  EXPECT_LT(hi10, hi1);
+  EXPECT_GE(hi0, hi1);
+  for (const std::string& bad : std::vector<std::string>{" --percentile 50", " --percentile -1", " --percentile abc", " --percentile nan",
+                                " --percentile 5 --range -1,1"}) {
+    const std::string png = dir + "/bad.png";
+    auto r = test::run_shell(cli() + " render " + model + " -o " + png + " --size 32x32 --shading curvature:mean" + bad,
+                             test::Stderr::Merge);
+    EXPECT_EQ(r.status, 1) << bad << ": " << r.out;
+    EXPECT_NE(r.out.find("--percentile"), std::string::npos) << bad << ": " << r.out;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << bad << ": " << r.out;
+    EXPECT_FALSE(fs::exists(png)) << bad;
+    auto s = test::run_shell(cli() + " sheet " + model + " -o " + png + " --tile 32" + bad, test::Stderr::Merge);
+    EXPECT_EQ(s.status, 1) << bad << ": " << s.out;
+    EXPECT_NE(s.out.find("--percentile"), std::string::npos) << bad << ": " << s.out;
+    EXPECT_FALSE(fs::exists(png)) << bad;
+  }
+  auto sheet = test::run_shell(cli() + " sheet " + model + " -o " + dir + "/s.png --tile 48 --percentile 5 -q",
+                               test::Stderr::Merge);
+  EXPECT_EQ(sheet.status, 0) << sheet.out;
+  EXPECT_TRUE(fs::exists(dir + "/s.png"));
+  fs::remove_all(dir);
+}

@@ -95,9 +95,14 @@ TEST(RenderPrt, ForeignTransferAndMissingMapAreRefused) {
   struct Case {
     std::string args, expect;
   };
+  const std::string sky = write_sky(dir);
   for (const Case& c : {Case{"--shading prt", "needs --env"},
-                        Case{"--shading prt --basis lights:4 --prt-samples 64 --transfer " + dir + "/t.prt",
-                             "another mesh or other settings"},
+                        Case{"--shading prt --env " + sky + " --transfer " + dir + "/t.prt",
+                             "computed for another surface"},
+                        Case{"--shading prt --transfer " + dir + "/t.prt", "sh:5 (from " + dir + "/t.prt) needs --env"},
+                        Case{"--shading prt --basis lights:4 --transfer " + dir + "/t.prt", "holds basis sh:5"},
+                        Case{"--shading prt --env " + sky + " --transport unshadowed --transfer " + dir + "/t.prt",
+                             "holds shadowed transport"},
                         Case{"--shading prt --basis lights:4 --transfer " + dir + "/none.prt", "none.prt"},
                         Case{"--shading prt --basis sh:0 --env x.hdr", "--basis"}}) {
     const auto r =
@@ -107,6 +112,59 @@ TEST(RenderPrt, ForeignTransferAndMissingMapAreRefused) {
     EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << c.args << ": " << r.out;
     EXPECT_FALSE(fs::exists(out)) << c.args;
   }
+  fs::remove_all(dir);
+}
+
+// `render --transfer FILE` takes the basis, transport and directions from the file: no --basis
+// needed (the lights basis of the file here, the default being sh:5), and Haar terms may be
+// fewer than the file holds. `prt` says the directions it used: a Haar cube rounds the asked
+// count up to whole texels.
+TEST(RenderPrt, TransferFileGivesTheBasis) {
+  SUBDIV_REQUIRE_GL();
+  const std::string dir = test::temp_dir("render_prt_file"), sky = write_sky(dir);
+  const std::string cube = test::model("cube.obj");
+  auto p = test::run_shell(cli() + " prt " + cube + " --level 1 --basis lights:6 --samples 64 -o " + dir + "/l.prt",
+                           test::Stderr::Merge);
+  ASSERT_EQ(p.status, 0) << p.out;
+  EXPECT_NE(p.out.find("directions: 6 lights (spherical Fibonacci, one ray each)"), std::string::npos) << p.out;
+  auto r = test::run_shell(cli() + " render " + cube + " --level 1 --size 48x48 --shading prt -q --transfer " + dir +
+                               "/l.prt -o " + dir + "/l.png",
+                           test::Stderr::Merge);
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_TRUE(fs::exists(dir + "/l.png"));
+  auto h = test::run_shell(cli() + " prt " + cube + " --level 1 --basis haar:40 --haar-size 8 --samples 100 -o " + dir +
+                               "/h.prt",
+                           test::Stderr::Merge);
+  ASSERT_EQ(h.status, 0) << h.out;
+  // 6 x 8 x 8 = 384 texels: 100 asked directions become one a texel.
+  EXPECT_NE(h.out.find("directions: 384 a vertex (1 in each texel of the 6 x 8 x 8 cube, seed 1; 100 asked)"),
+            std::string::npos)
+      << h.out;
+  for (const std::string& basis : {std::string(""), std::string(" --basis haar:20")}) {
+    auto hr = test::run_shell(cli() + " render " + cube + " --level 1 --size 48x48 --shading prt -q --env " + sky +
+                                  basis + " --transfer " + dir + "/h.prt -o " + dir + "/h.png",
+                              test::Stderr::Merge);
+    EXPECT_EQ(hr.status, 0) << basis << ": " << hr.out;
+  }
+  auto more = test::run_shell(cli() + " render " + cube + " --level 1 --size 48x48 --shading prt -q --env " + sky +
+                                  " --basis haar:385 --transfer " + dir + "/h.prt -o " + dir + "/x.png",
+                              test::Stderr::Merge);
+  EXPECT_EQ(more.status, 1) << more.out;
+  EXPECT_NE(more.out.find("holds a 8x8 cube, 384 Haar terms"), std::string::npos) << more.out;
+  fs::remove_all(dir);
+}
+
+// SIGTERM (as SIGINT) during the precompute: `prt` stops, says "interrupted, nothing written",
+// exits 128 + the signal and leaves no file.
+TEST(RenderPrt, InterruptedPrecomputeWritesNothing) {
+  const std::string dir = test::temp_dir("render_prt_int"), out = dir + "/t.prt";
+  const std::string cmd = cli() + " prt " + test::model("genus2.obj") + " --level 5 --samples 65536 -o " + out;
+  auto r = test::run_shell("( " + cmd + " & pid=$!; sleep 1.5; kill -TERM $pid; wait $pid; echo \"rc=$?\" ) 2>&1",
+                           test::Stderr::Merge);
+  if (r.out.find("rc=0") != std::string::npos) GTEST_SKIP() << "the precompute finished within 1.5 s";
+  EXPECT_NE(r.out.find("interrupted, nothing written"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("rc=143"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(out));
   fs::remove_all(dir);
 }
 
