@@ -146,10 +146,12 @@ int run_render(const RenderArgs& a) {
     scene = build_scene(in.mesh, so);
   }
   std::vector<glm::vec3> prt_irradiance;
+  std::optional<glm::vec3> prt_lights_up;
   if (prt) {
     const PrtTransfer transfer = given ? check_given_transfer(std::move(*given), scene.surface, a.prt)
                                        : obtain_transfer(scene.surface, prt_settings, a.prt, "render");
     prt_irradiance = relight_once(transfer, a.prt, in.env, a.env_rotation);
+    if (transfer.settings.basis == PrtBasis::Lights) prt_lights_up = prt_lights_irradiance_up(transfer, a.prt, in.env, a.env_rotation);
   }
   Renderer renderer;
   renderer.set_surface(scene.surface);
@@ -165,7 +167,8 @@ int run_render(const RenderArgs& a) {
   s.shadows.map_size = a.shadow_map;
   s.shadows.light_size = float(a.light_size);
   s.line_fade = !a.opaque_lines;
-  s.show_cage = a.cage, s.show_wire = a.wire, s.show_ground = !a.no_ground && !prt;  // PRT: no key light
+  s.show_cage = a.cage, s.show_wire = a.wire, s.show_ground = !a.no_ground;
+  s.prt_irradiance_up = prt_lights_up;  // the lights basis lights the ground and sets the exposure
   s.light_azimuth_deg = light[0], s.light_elevation_deg = light[1];
   s.light_intensity = float(a.light_intensity);
   s.env_rotation_deg = float(a.env_rotation);
@@ -254,7 +257,9 @@ SUBDIV_REGISTER_COMMAND(render, "render", "Render a mesh to PNG headlessly (Open
                  "PCSS light size: tangent of its angular radius, 0..1 (default 0.04)")
       ->check(CLI::Range(0.0, 1.0));
   sub.add_option("--light", args->light, "Key light azimuth,elevation in degrees (default -35,55)");
-  sub.add_option("--light-intensity", args->light_intensity, "Key light irradiance, 0..1e6 (default 2.5)")
+  sub.add_option("--light-intensity", args->light_intensity,
+                 "Key light irradiance, 0..1e6 (default 2.5; with --shading prt beside the transferred light, 0: "
+                 "that alone)")
       ->check(CLI::Range(0.0, 1e6));
   sub.add_option("--env", args->env, "Environment map (.hdr, equirectangular)");
   sub.add_option("--env-rotation", args->env_rotation, "Rotate the environment about +y, -3600..3600 degrees")

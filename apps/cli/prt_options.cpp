@@ -207,23 +207,36 @@ render::PrtTransfer obtain_transfer(const render::SurfaceMesh& surface, const re
   return t;
 }
 
-std::vector<glm::vec3> prt_light_intensities(const PrtArgs& a, const render::PrtSettings& s) {
-  const int n = s.n_coefficients();
-  std::vector<glm::vec3> rgb(n, glm::vec3(float(4.0 * M_PI / n)));
+std::vector<glm::vec3> prt_light_intensities(const PrtArgs& a, const render::PrtSettings& s,
+                                             const render::EnvMap& lighting) {
+  std::vector<glm::vec3> rgb = render::light_intensities_from(render::prt_light_directions(s), lighting);
+  rgb.resize(size_t(s.n_coefficients()), glm::vec3(0.0f));
   if (!a.lights_file.empty()) {
     std::vector<glm::vec3> dirs, given;
     read_lights_file(a.lights_file, dirs, given);
-    for (int k = 0; k < n && k < int(given.size()); ++k)
+    for (size_t k = 0; k < rgb.size() && k < given.size(); ++k)
       if (given[k].x >= 0.0f) rgb[k] = given[k];
   }
   return rgb;
+}
+
+namespace {
+render::EnvMap rotated(const render::EnvMap& env, double env_rotation_deg) {
+  return env.width > 0 && env_rotation_deg != 0.0 ? render::rotate_about_up(env, env_rotation_deg * M_PI / 180.0) : env;
+}
+}  // namespace
+
+glm::vec3 prt_lights_irradiance_up(const render::PrtTransfer& t, const PrtArgs& a, const render::EnvMap& env,
+                                   double env_rotation_deg) {
+  const std::vector<glm::vec3> dirs = t.light_dirs.empty() ? render::prt_light_directions(t.settings) : t.light_dirs;
+  return render::lights_irradiance_up(dirs, prt_light_intensities(a, t.settings, rotated(env, env_rotation_deg)));
 }
 
 std::vector<glm::vec3> relight_once(const render::PrtTransfer& t, const PrtArgs& a, const render::EnvMap& env,
                                     double env_rotation_deg) {
   render::PrtRelighter relight(t);
   if (t.settings.basis == render::PrtBasis::Lights) {
-    relight.set_light_intensities(prt_light_intensities(a, t.settings));
+    relight.set_light_intensities(prt_light_intensities(a, t.settings, rotated(env, env_rotation_deg)));
   } else {
     relight.set_environment(env);
     const float r = float(env_rotation_deg * M_PI / 180.0), c = std::cos(r), s = std::sin(r);

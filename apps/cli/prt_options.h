@@ -60,9 +60,16 @@ render::PrtTransfer obtain_transfer(const render::SurfaceMesh& surface, const re
                                     const std::string& what);
 
 // Lights basis: each light's RGB intensity (irradiance at normal incidence): from
-// --lights-file where a line gives one, else 4 pi / N white, which lights a surface about as a
-// uniform sky of radiance 1 would (the mean of max(n.l, 0) over the sphere is 1/4).
-std::vector<glm::vec3> prt_light_intensities(const PrtArgs& a, const render::PrtSettings& s);
+// --lights-file where a line gives one, else the lighting's radiance over the light's cell
+// (render::light_intensities_from): the map (`lighting`, turned by --env-rotation) or, without
+// one, the renderer's default sky, so that lights:N is lit and exposed like the other modes.
+std::vector<glm::vec3> prt_light_intensities(const PrtArgs& a, const render::PrtSettings& s,
+                                             const render::EnvMap& lighting);
+
+// Lights basis: the irradiance its lights give a surface facing +y, unshadowed (what the ground
+// is lit by and the automatic exposure measures, RenderSettings::prt_irradiance_up).
+glm::vec3 prt_lights_irradiance_up(const render::PrtTransfer& t, const PrtArgs& a, const render::EnvMap& env,
+                                   double env_rotation_deg);
 
 // Relights `t` once (environment rotated by `env_rotation_deg` about +y, or the lights) and
 // returns the per-vertex irradiance; `env` is ignored by the lights basis.

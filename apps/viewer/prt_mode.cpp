@@ -85,7 +85,9 @@ unsigned PrtMode::update(Renderer& renderer, const RenderSettings& s) {
     relighter_ = std::make_unique<PrtRelighter>(*transfer_);
     if (lights) {
       if (light_rgb_.size() != size_t(transfer_->n_coefficients))
-        light_rgb_.assign(transfer_->n_coefficients, glm::vec3(float(4.0 * M_PI / transfer_->n_coefficients)));
+        light_rgb_ = light_intensities_from(  // the map (or the default sky) over each light's cell, as `render`
+            transfer_->light_dirs.empty() ? prt_light_directions(transfer_->settings) : transfer_->light_dirs,
+            env_ ? *env_ : EnvMap{});
     } else {
       relighter_->set_environment(*env_);
     }

@@ -265,4 +265,20 @@ CubeMap downsample(const CubeMap& cube) {
   return out;
 }
 
+Eigen::Vector3f default_sky_radiance(const Eigen::Vector3d& w) {
+  const double t = std::clamp((w.y() + 0.3) / 0.9, 0.0, 1.0), k = t * t * (3 - 2 * t);  // smoothstep(-0.3, 0.6)
+  Eigen::Vector3f c;
+  for (int i = 0; i < 3; ++i) c[i] = float(kDefaultSkyLow[i] + k * (kDefaultSkyHigh[i] - kDefaultSkyLow[i]));
+  return c;
+}
+
+EnvMap default_sky_map(int width, int height) {
+  EnvMap m;
+  m.width = width, m.height = height;
+  m.rgb.resize(size_t(width) * height * 3);
+  for (int j = 0; j < height; ++j)
+    for (int i = 0; i < width; ++i) m.set_texel(i, j, default_sky_radiance(equirect_texel_direction(width, height, i, j)));
+  return m;
+}
+
 }  // namespace subdiv::render

@@ -67,6 +67,14 @@ Eigen::Vector3d equirect_texel_direction(int width, int height, int i, int j);
 // Exact solid angle of any texel in row j: (2 pi / W) (cos theta_top - cos theta_bottom).
 double equirect_texel_solid_angle(int width, int height, int j);
 
+// The sky drawn and lit when no map is loaded (the renderer's default, EnvLighting), and the
+// lights basis's default lighting: kDefaultSkyLow below, kDefaultSkyHigh above, blended by
+// smoothstep(-0.3, 0.6, w.y) (w a unit direction, +Y up).
+inline constexpr float kDefaultSkyLow[3] = {0.25f, 0.23f, 0.21f}, kDefaultSkyHigh[3] = {0.55f, 0.65f, 0.85f};
+Eigen::Vector3f default_sky_radiance(const Eigen::Vector3d& w);
+// That sky as a width x height equirect map.
+EnvMap default_sky_map(int width = 128, int height = 64);
+
 // Bilinear lookup of the radiance arriving from direction w (u wraps, v clamps to the poles).
 Eigen::Vector3f sample_equirect(const EnvMap& map, const Eigen::Vector3d& w);
 

@@ -69,8 +69,9 @@ void EnvLighting::bind(ShaderProgram& p, int unit, float rotation, float intensi
 }
 
 namespace {
-// The sky drawn and lit when no map is loaded: kSkyLow below, kSkyHigh above (default_sky()).
-constexpr float kSkyLow[3] = {0.25f, 0.23f, 0.21f}, kSkyHigh[3] = {0.55f, 0.65f, 0.85f};
+// The sky drawn and lit when no map is loaded (default_sky(), env_map.h's default_sky_radiance).
+constexpr const float (&kSkyLow)[3] = kDefaultSkyLow;
+constexpr const float (&kSkyHigh)[3] = kDefaultSkyHigh;
 std::string vec3_glsl(const float* c) {
   return "vec3(" + std::to_string(c[0]) + ", " + std::to_string(c[1]) + ", " + std::to_string(c[2]) + ")";
 }

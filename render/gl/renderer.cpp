@@ -136,8 +136,9 @@ float Renderer::exposure_factor(const RenderSettings& s) const {
   const EnvLighting none;  // the default sky
   const float e_default =
       luminance(none.irradiance_up()) + defaults.light_intensity * std::max(defaults.to_light().y, 0.0f);
-  const float key = s.shading == Shading::Prt ? 0.0f : s.light_intensity;  // PRT: no key light
-  const float e = luminance(env_.irradiance_up()) * s.env_intensity + key * std::max(s.to_light().y, 0.0f);
+  // PRT: the transferred lighting's own irradiance where it is not the environment's (lights).
+  const glm::vec3 sky = s.shading == Shading::Prt && s.prt_irradiance_up ? *s.prt_irradiance_up : env_.irradiance_up();
+  const float e = luminance(sky) * s.env_intensity + s.light_intensity * std::max(s.to_light().y, 0.0f);
   if (!(e > 0.0f) || !std::isfinite(e)) return 1.0f;
   return std::clamp(e_default / e, 1e-3f, 1e3f);
 }
@@ -318,6 +319,8 @@ void Renderer::set_common(ShaderProgram& p, const Camera& camera, const RenderSe
   p.set("u_albedo", s.albedo);
   p.set("u_roughness", std::clamp(s.roughness, 0.02f, 1.0f));
   p.set("u_ground_center", ground_center_);
+  p.set("u_ground_sky", s.shading == Shading::Prt && s.prt_irradiance_up ? glm::vec4(*s.prt_irradiance_up, 1.0f)
+                                                                         : glm::vec4(0.0f));
   p.set("u_ground_radius", ground_radius_);
   p.set("u_ground_albedo", s.ground_albedo);
   if (s.shadows.mode != ShadowMode::None && !surface_gpu_.empty()) {

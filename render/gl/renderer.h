@@ -79,6 +79,10 @@ struct RenderSettings {
   std::optional<ColorScale> field_scale;
   bool field_log = false;
   double field_percentile = 1;  // 0 <= P < 50 (check_color_percentile)
+  // PRT whose lighting is not the environment (the lights basis): the irradiance its lights give
+  // a surface facing +y, unshadowed (intensity 1). The ground is lit by it (plus the key light)
+  // and the automatic exposure measures it. Unset: the environment's, as in the other modes.
+  std::optional<glm::vec3> prt_irradiance_up;
   bool show_color_bar = true;
   std::string field_label = "field";  // the colour bar's title (curvature_field_title)
   std::string caption;  // optional text at the top left
@@ -162,7 +166,8 @@ class Renderer {
   // without auto_exposure): E_default / E, E the luminance of the irradiance on a surface facing
   // +y (the environment's, times env_intensity, plus the key light's light_intensity * sin of its
   // elevation) and E_default that of the default lighting (default sky, default key light), so
-  // that the default scene keeps exposure 1 (PRT: the environment alone, it has no key light).
+  // that the default scene keeps exposure 1 (PRT: the transferred lighting's irradiance,
+  // RenderSettings::prt_irradiance_up where set, in place of the environment's).
   // Clamped to [1e-3, 1e3]; 1 when E is 0.
   float exposure_factor(const RenderSettings& s) const;
   ColorScale field_scale(const RenderSettings& s) const {

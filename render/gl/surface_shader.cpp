@@ -44,6 +44,7 @@ uniform vec3 u_albedo;
 uniform float u_roughness;
 uniform int u_surface_kind;       // 0 object, 1 ground
 uniform vec3 u_ground_center;
+uniform vec4 u_ground_sky;  // w = 1: the ground's sky irradiance (rgb, times u_env_intensity), else env_irradiance_up()
 uniform float u_ground_radius;
 uniform vec3 u_ground_albedo;
 uniform int u_ground_baked;       // 1: key-light visibility from the ground bake
@@ -78,7 +79,8 @@ void shade_main() {
     s.N = vec3(0.0, 1.0, 0.0);
     s.albedo = u_ground_albedo;
     float vis = u_ground_baked == 1 ? baked_ground_visibility(s.P) : key_light_visibility(s.P, s.N);
-    vec3 E = env_irradiance_up() + u_light_radiance * max(u_to_light.y, 0.0) * vis;
+    vec3 sky = u_ground_sky.w > 0.5 ? u_ground_sky.rgb * u_env_intensity : env_irradiance_up();
+    vec3 E = sky + u_light_radiance * max(u_to_light.y, 0.0) * vis;
     float rim = 1.0 - smoothstep(0.55, 1.0, length(v_pos.xz - u_ground_center.xz) / u_ground_radius);
     frag_color = vec4(s.albedo / 3.14159265 * E, rim);
     return;

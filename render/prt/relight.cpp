@@ -19,6 +19,37 @@
 
 namespace subdiv::render {
 
+std::vector<glm::vec3> light_intensities_from(const std::vector<glm::vec3>& dirs, const EnvMap& given) {
+  std::vector<glm::vec3> out(dirs.size(), glm::vec3(0.0f));
+  if (dirs.empty()) return out;
+  EnvMap m = given.width > 0 ? given : default_sky_map();
+  while (m.width > 256 && m.width % 2 == 0 && m.height % 2 == 0) m = downsample(m, 2);
+  std::vector<std::vector<glm::vec3>> rows(size_t(m.height), std::vector<glm::vec3>(dirs.size(), glm::vec3(0.0f)));
+  tbb::parallel_for(0, m.height, [&](int j) {
+    const float dw = float(equirect_texel_solid_angle(m.width, m.height, j));
+    for (int i = 0; i < m.width; ++i) {
+      const Eigen::Vector3d w = equirect_texel_direction(m.width, m.height, i, j);
+      const glm::vec3 d(float(w.x()), float(w.y()), float(w.z()));
+      size_t best = 0;
+      float best_dot = -2.0f;
+      for (size_t k = 0; k < dirs.size(); ++k)
+        if (const float c = glm::dot(d, dirs[k]); c > best_dot) best_dot = c, best = k;
+      const Eigen::Vector3f L = m.texel(i, j);
+      rows[size_t(j)][best] += glm::vec3(L.x(), L.y(), L.z()) * dw;
+    }
+  });
+  for (const auto& row : rows)
+    for (size_t k = 0; k < out.size(); ++k) out[k] += row[k];
+  return out;
+}
+
+glm::vec3 lights_irradiance_up(const std::vector<glm::vec3>& dirs, const std::vector<glm::vec3>& rgb) {
+  glm::vec3 E(0.0f);
+  for (size_t k = 0; k < dirs.size() && k < rgb.size(); ++k) E += rgb[k] * std::max(dirs[k].y, 0.0f);
+  return E;
+}
+
+
 namespace {
 
 // out[3v + c] = sum_k T[v K + k] L[c Kp + k] for v in [first, last): one row of T against the

@@ -22,6 +22,17 @@
 
 namespace subdiv::render {
 
+//! \brief Lights basis: the RGB intensity (irradiance at normal incidence) of each light in
+//! `dirs` that stands for the lighting `map`: the map's radiance integrated over the light's
+//! cell, the directions nearer to it than to any other light (texels of the map, downsampled to
+//! at most 256 wide). So lights:N shows the map discretised, and without a map (`map` empty)
+//! the renderer's default sky (default_sky_map), lit and exposed as the other modes are.
+std::vector<glm::vec3> light_intensities_from(const std::vector<glm::vec3>& dirs, const EnvMap& map);
+
+//! \brief The irradiance lights (dirs, rgb) give a surface facing +y, unshadowed:
+//! sum of rgb_k max(dir_k.y, 0).
+glm::vec3 lights_irradiance_up(const std::vector<glm::vec3>& dirs, const std::vector<glm::vec3>& rgb);
+
 class PrtRelighter {
  public:
   //! \brief Keeps a reference to `transfer`, which must outlive the relighter.

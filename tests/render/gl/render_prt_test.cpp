@@ -168,4 +168,52 @@ TEST(RenderPrt, InterruptedPrecomputeWritesNothing) {
   fs::remove_all(dir);
 }
 
+// Automatic exposure in every PRT basis, as in the other modes (tests/render/gl/exposure_test.cpp
+// for env shading): sh, haar, lights with a map and lights without one give object pixels in
+// the range env shading of the same map gives (lights without a map: the default sky, as Phong
+// shading has it), neither washed out nor flat. The ground is drawn (its pixels below the object
+// differ from a --no-ground render).
+TEST(RenderPrt, EveryBasisIsExposedLikeEnvShading) {
+  SUBDIV_REQUIRE_GL();
+  SUBDIV_REQUIRE_SHARED();
+  const std::string dir = test::temp_dir("render_prt_exposure");
+  const std::string base = cli() + " render " + test::model("cube.obj") + " --size 80x80 --level 2 -q --prt-samples 384";
+  auto mean_of = [&](const std::string& args) {
+    const std::string png = dir + "/e.png";
+    const auto r = test::run_shell(base + " " + args + " -o " + png, test::Stderr::Merge);
+    EXPECT_EQ(r.status, 0) << args << ": " << r.out;
+    const auto [l, rr] = halves(render::read_png(png));
+    return 0.5 * (l + rr);
+  };
+  struct Case {
+    std::string args;
+    double reference;
+  };
+  const double phong = mean_of("--shading phong");
+  std::vector<Case> cases{{"--shading prt --basis lights:20", phong}};
+  for (const char* name : {"studio_small_03_1k.hdr", "lebombo_1k.hdr"}) {
+    const std::string map = " --env " + test::shared_dir() + "/envmaps/" + name;
+    const double env = mean_of("--shading env" + map);
+    for (const std::string basis : {"sh:4", "haar:60 --haar-size 8", "lights:20"})
+      cases.push_back({"--shading prt --basis " + basis + map, env});
+  }
+  for (const Case& c : cases) {
+    const double m = mean_of(c.args);
+    std::printf("%s: object mean %.1f (reference %.1f)\n", c.args.c_str(), m, c.reference);
+    EXPECT_GT(m, 50) << c.args;
+    EXPECT_LT(m, 230) << c.args;  // env shading's own is 210 on lebombo's sunlit face
+    EXPECT_NEAR(m, c.reference, 35) << c.args;
+  }
+  // The ground and its shadow: the bottom rows differ from a render without the ground.
+  const std::string args = base + " --shading prt --basis lights:8 --camera 35,20,1";
+  ASSERT_EQ(test::run_shell(args + " -o " + dir + "/g.png").status, 0);
+  ASSERT_EQ(test::run_shell(args + " --no-ground -o " + dir + "/n.png").status, 0);
+  const render::Image g = render::read_png(dir + "/g.png"), n = render::read_png(dir + "/n.png");
+  size_t differ = 0;
+  for (int y = int(0.85 * g.height); y < g.height; ++y)
+    for (int x = 0; x < g.width; ++x) differ += g.at(x, y)[1] != n.at(x, y)[1];
+  EXPECT_GT(differ, size_t(g.width) * size_t(0.1 * g.height)) << "no ground drawn in PRT mode";
+  fs::remove_all(dir);
+}
+
 }  // namespace
