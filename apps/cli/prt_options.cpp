@@ -32,10 +32,10 @@ void add_prt_options(CLI::App& sub, PrtArgs& a, bool files) {
       ->check(CLI::Range(0.0, 0.99));
   sub.add_option("--haar-size", a.haar_size, "Haar: cube face size 4 | 8 | 16 | 32 | 64 (default 32)")
       ->check(CLI::IsMember({4, 8, 16, 32, 64}));
-  sub.add_option("--haar-bits", a.haar_bits, "Haar: transfer quantisation 8 | 16 | 32 (float) bits (default 16)")
+  sub.add_option("--haar-bits", a.haar_bits, "Haar: transfer quantisation 8 | 16 | 32 (float) bits (default 8)")
       ->check(CLI::IsMember({8, 16, 32}));
   sub.add_option("--haar-threshold", a.haar_threshold,
-                 "Haar: drop transfer terms below this fraction of a vertex's largest, 0..0.5 (default 1e-3)")
+                 "Haar: drop transfer terms below this fraction of a vertex's largest, 0..0.5 (default 1.5e-2; the file holds about 420 bytes a vertex, prt prints the truncation and quantisation errors)")
       ->check(CLI::Range(0.0, 0.5));
   sub.add_option("--lights-file", a.lights_file,
                  "Lights basis: one light a line, 'x y z [r g b]' (direction towards the light, optional RGB "

@@ -19,9 +19,9 @@ namespace subdiv::cli {
 
 struct PrtArgs {
   std::string basis = "sh:5", transport = "shadowed", lights_file, transfer, cache;
-  int samples = 1024, bounces = 2, haar_size = 32, haar_bits = 16;
+  int samples = 1024, bounces = 2, haar_size = 32, haar_bits = render::PrtSettings{}.haar_bits;
   std::uint64_t seed = 1;
-  double albedo = 0.7, haar_threshold = 1e-3;
+  double albedo = 0.7, haar_threshold = render::PrtSettings{}.haar_threshold;
   bool quiet = false;
   const std::atomic<bool>* stop = nullptr;  // raised (by a signal handler): the precompute stops
   const CLI::Option* basis_option = nullptr;  // --basis, to tell whether it was given (add_prt_options)

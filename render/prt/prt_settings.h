@@ -41,8 +41,12 @@ struct PrtSettings {
   double albedo = 0.7;  // interreflected only: grey diffuse albedo of the bounces, in [0, 1)
   // Haar transfer storage (Ng 2003 section 5): per-vertex coefficients below `haar_threshold`
   // of that vertex's largest are dropped, the rest quantised to `haar_bits` bits (8, 16; 32: float).
-  double haar_threshold = 1e-3;
-  int haar_bits = 16;
+  // Defaults chosen so that a 100k-vertex transfer (OpenSubdiv's 1,575-face car at level 2) stays
+  // under 50 MB: 1.5e-2 and 8 bits keep 420 bytes a vertex on Spot (was 5.6 KB at 1e-3 and 16
+  // bits), transfer truncation error 0.11 and quantisation error 0.006 (relative L2), relit image
+  // 1.4 of 255 mean from the 1e-3 / 16-bit one (docs/PRT.md).
+  double haar_threshold = 1.5e-2;
+  int haar_bits = 8;
 
   int n_coefficients() const;  // K: terms of the transfer vector
 };

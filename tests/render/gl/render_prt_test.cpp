@@ -216,4 +216,32 @@ TEST(RenderPrt, EveryBasisIsExposedLikeEnvShading) {
   fs::remove_all(dir);
 }
 
+// Haar transfer files are bounded at the defaults: under 50 MB for a 100k-vertex surface
+// (OpenSubdiv's 1,575-face car at the default level 2 has about 101k), i.e. under 496 bytes a
+// vertex on Spot, shadowed, with the truncation and quantisation errors stated. Minutes of
+// tracing on a 2-core machine: labelled long.
+TEST(RenderPrtLong, HaarFileIsBoundedAtTheDefaults) {
+  SUBDIV_REQUIRE_SHARED();
+  const std::string dir = test::temp_dir("render_prt_haar_size"), out = dir + "/h.bin";
+  const auto r = test::run_shell(cli() + " prt " + test::shared_dir() + "/models/meshes/spot_control_mesh.obj " +
+                                     "--level 0 --basis haar:200 -o " + out,
+                                 test::Stderr::Merge);
+  ASSERT_EQ(r.status, 0) << r.out;
+  size_t vertices = 0;
+  double truncation = -1, quantisation = -1;
+  ASSERT_EQ(std::sscanf(r.out.c_str() + r.out.find("vertices: "), "vertices: %zu", &vertices), 1) << r.out;
+  const size_t at = r.out.find("truncation error ");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  ASSERT_EQ(std::sscanf(r.out.c_str() + at, "truncation error %lf, quantisation error %lf", &truncation, &quantisation),
+            2)
+      << r.out;
+  const double per_vertex = double(fs::file_size(out)) / double(vertices);
+  std::printf("%zu vertices, %.0f bytes a vertex (%.1f MB at 101k vertices), truncation %.3g, quantisation %.3g\n",
+              vertices, per_vertex, per_vertex * 101e3 / 1e6, truncation, quantisation);
+  EXPECT_LT(per_vertex, 50e6 / 101e3);
+  EXPECT_LT(truncation, 0.2);
+  EXPECT_LT(quantisation, 0.02);
+  fs::remove_all(dir);
+}
+
 }  // namespace
