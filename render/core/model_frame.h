@@ -13,10 +13,18 @@
 //   2. resting on a coordinate plane: exactly one axis whose minimum lies within [-1%, +5%] of the
 //      bounding-box diagonal from 0 while the box extends well above it (the Z-up convention of
 //      CAD and Blender exports: the model stands on z = 0);
-//   3. a flat base: the signed axis whose outermost faces, with normals within 20 degrees of it,
-//      hold the most area (at least 2% of the total and twice what -Y holds) points down;
-//   4. rotational symmetry: two extents equal within 2% and the third 10% different: that axis;
-//   5. otherwise +Y (the OBJ/glTF convention).
+//   3. an open rim: the mesh's boundary (at least a quarter of the box's edge sum long) lies
+//      within 10% of the extent at one end of an axis: that end is down (a helmet, bell or dome
+//      stands on its opening; OpenSubdiv's helmet was stood on its crest before this rule);
+//   4. a flat base: the signed axis whose outermost faces, with normals within 20 degrees of it,
+//      hold the most area (at least 2% of the total and twice what -Y holds) points down; when
+//      that end is a ring (no face over the footprint's centre: the rim around a bowl's cavity)
+//      and the other end of the axis is a disc with at least half its area, the disc is the
+//      foot and points down;
+//   5. rotational symmetry: two extents equal within 1% and the third 10% different: that axis;
+//   6. otherwise +Y (the OBJ/glTF convention).
+// The reason (ModelFrame::reason) names the rule that decided, which render, sheet, prt and the
+// viewer print ("framing: up -y, front +z (open rim at +y: ...)").
 // Front (after up): when one horizontal extent is at least 15% longer than the other, the end of
 // that long axis whose half has the higher area-weighted mean height (heads and cabins stand
 // higher than tails and bonnets; Spot faces -Z); else the convention: +Z for Y-up models,

@@ -11,7 +11,10 @@
 
 #include <glm/gtc/matrix_transform.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 using namespace subdiv;
 using namespace subdiv::render;
@@ -107,6 +110,83 @@ TEST(Framing, OpenSubdivPawnIsZUp) {
   // An explicit --up wins over the rule.
   EXPECT_EQ(model_frame(read_mesh(test::shared_dir() + "/models/opensubdiv/catmark_pawn.obj"), UpAxis::NegX).up,
             UpAxis::NegX);
+}
+
+// Generated shapes with a known up (surfaces of revolution about y, outward-facing): a helmet (one
+// open shell, the crown closed by a fan), stored upright and upside down, and a bowl (a closed
+// thick wall with a flat foot disc and a rim ring), upright and upside down; each also turned
+// Z-up and lifted off the coordinate planes, so that no resting rule decides.
+Mesh lathe(const std::vector<std::pair<double, double>>& profile, bool flip, bool close_first, bool close_last) {
+  const int n = 16;
+  Polygons p;
+  for (const auto& [r, h] : profile)
+    for (int j = 0; j < n; ++j) {
+      const double a = 2 * M_PI * j / n;
+      p.points.push_back({r * std::cos(a), (flip ? -h : h) + 0.37, r * std::sin(a)});
+    }
+  auto face = [&](std::vector<int> v) {
+    if (!flip) std::reverse(v.begin(), v.end());
+    p.add_face(v.data(), int(v.size()));
+  };
+  const int rings = int(profile.size());
+  for (int i = 0; i + 1 < rings; ++i)
+    for (int j = 0; j < n; ++j) face({i * n + j, i * n + (j + 1) % n, (i + 1) * n + (j + 1) % n, (i + 1) * n + j});
+  for (const auto& [ring, sgn] : {std::pair{0, 1}, std::pair{rings - 1, -1}}) {
+    if ((ring == 0 && !close_first) || (ring == rings - 1 && !close_last)) continue;
+    const double h = profile[size_t(ring)].second;
+    p.points.push_back({0.0, (flip ? -h : h) + 0.37, 0.0});
+    const int c = int(p.points.size()) - 1;
+    for (int j = 0; j < n; ++j) {
+      std::vector<int> t = sgn > 0 ? std::vector<int>{c, ring * n + (j + 1) % n, ring * n + j}
+                                   : std::vector<int>{c, ring * n + j, ring * n + (j + 1) % n};
+      face(t);
+    }
+  }
+  return build_mesh(p, "lathe");
+}
+
+std::vector<std::pair<double, double>> helmet_profile() {  // crown first, rim last
+  std::vector<std::pair<double, double>> v;
+  for (int i = 8; i >= 0; --i) {
+    const double a = M_PI / 2 * 0.95 * i / 8;
+    v.push_back({std::cos(a), std::sin(a)});
+  }
+  return v;
+}
+
+std::vector<std::pair<double, double>> bowl_profile() {  // foot, outer wall, rim, inner wall
+  std::vector<std::pair<double, double>> v{{0.35, 0.0}, {0.42, 0.1}};
+  for (double a : {0.5, 0.8, 1.1, 1.35, 1.52}) v.push_back({std::sin(a), 1.1 - std::cos(a)});
+  for (double a : {1.52, 1.2, 0.9, 0.6, 0.3}) v.push_back({0.92 * std::sin(a), 1.1 - 0.92 * std::cos(a)});
+  return v;
+}
+
+TEST(Framing, HelmetsStandOnTheirRimBowlsOnTheirFoot) {
+  const glm::dmat3 y_to_z(glm::dvec3(1, 0, 0), glm::dvec3(0, 0, 1), glm::dvec3(0, -1, 0));  // columns
+  struct Case {
+    const char* name;
+    Mesh mesh;
+    UpAxis up;
+    const char* rule;
+  };
+  const Case cases[] = {{"helmet upright", lathe(helmet_profile(), false, true, false), UpAxis::PosY, "open rim"},
+                        {"helmet upside down", lathe(helmet_profile(), true, true, false), UpAxis::NegY, "open rim"},
+                        {"bowl upright", lathe(bowl_profile(), false, true, true), UpAxis::PosY, "flat foot"},
+                        {"bowl upside down", lathe(bowl_profile(), true, true, true), UpAxis::NegY, "flat foot"}};
+  for (const Case& c : cases) {
+    const ModelFrame f = model_frame(c.mesh);
+    EXPECT_EQ(f.up, c.up) << c.name << ": " << f.describe();
+    EXPECT_NE(f.reason.find(c.rule), std::string::npos) << c.name << ": " << f.describe();  // says which rule
+    // Turned Z-up: the same rule, the same display frame.
+    Mesh z = turned(c.mesh, y_to_z);
+    const ModelFrame g = model_frame(z);
+    EXPECT_NE(g.reason.find(c.rule), std::string::npos) << c.name << " (z-up): " << g.describe();
+    Mesh shown = c.mesh, shown_z = z;
+    apply_model_frame(shown, f);
+    apply_model_frame(shown_z, g);
+    const glm::dvec3 up_z = y_to_z * glm::dvec3(0, c.up == UpAxis::PosY ? 1 : -1, 0);
+    EXPECT_EQ(g.up, up_z.z > 0.5 ? UpAxis::PosZ : UpAxis::NegZ) << c.name << " (z-up): " << g.describe();
+  }
 }
 
 // Normalised device x, y of p through the camera (aspect = frame width / height).
