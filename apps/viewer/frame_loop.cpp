@@ -196,9 +196,14 @@ void FrameLoop::run() {
   }
   // The run's screenshot (--screenshot), also when a scripted key quit: the last frame's panel.
   if (o_.final_screenshot && v_.have_mesh && have_image_) take_screenshot(*o_.final_screenshot, false);
-  if (o_.stats && !v_.player.empty())
+  if (o_.stats && !v_.player.empty()) {
     std::printf("subdiv-view run: showing frame %d of %d (%s)\n", v_.player.current() + 1, v_.player.size(),
                 v_.player.name().c_str());
+    if (v_.settings.shading == Shading::Curvature && v_.settings.field_scale)
+      std::printf("subdiv-view run: colour range [%.6g, %.6g] (%s)\n", v_.settings.field_scale->lo,
+                  v_.settings.field_scale->hi,
+                  !v_.auto_range ? "fixed" : v_.range_per_frame ? "this frame" : "all frames");
+  }
   if (o_.stats) print_stats();
 }
 

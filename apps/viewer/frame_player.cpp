@@ -28,6 +28,7 @@ void FramePlayer::load(const std::string& dir) {
                                " vertices, the first frame has " + std::to_string(meshes_.front().n_vertices()));
   }
   current_ = 0;
+  dir_ = dir;
   clock_ = 0;
 }
 
@@ -49,6 +50,11 @@ bool FramePlayer::advance(double seconds) {
   const bool changed = next != current_;
   current_ = next;
   return changed;
+}
+
+std::string FramePlayer::label() const {
+  if (empty()) return "";
+  return name() + " (" + std::to_string(current_ + 1) + " / " + std::to_string(size()) + ")";
 }
 
 }  // namespace subdiv::viewer

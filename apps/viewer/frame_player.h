@@ -20,6 +20,12 @@ class FramePlayer {
   int current() const { return current_; }
   const Mesh& mesh() const { return meshes_[current_]; }
   const std::string& name() const { return names_[current_]; }
+  //! Frame i's mesh (0 <= i < size()).
+  const Mesh& mesh_at(int i) const { return meshes_[size_t(i)]; }
+  //! The folder given to load().
+  const std::string& dir() const { return dir_; }
+  //! "frame_00005.obj (6 / 21)": what the title, the panel and the status line say.
+  std::string label() const;
   //! Go to frame i (clamped); true if the frame changed.
   bool seek(int i);
   //! While playing, advance by the elapsed time at `fps` frames a second (looping); true if
@@ -32,6 +38,7 @@ class FramePlayer {
  private:
   std::vector<Mesh> meshes_;
   std::vector<std::string> names_;
+  std::string dir_;
   int current_ = 0;
   double clock_ = 0;
 };

@@ -169,8 +169,7 @@ bool open_input(Viewer& v, Options& o) {
     return false;
   }
   v.show_frame();
-  v.rebuild();
-  v.auto_range = false;  // one colour range for the whole run (that of its first frame)
+  v.rebuild();  // the colour range: the union over every frame (Viewer::run_color_scale)
   return true;
 }
 

@@ -2,6 +2,7 @@
 
 #include "mesh/mesh_io.h"
 #include "render/core/cage_tags.h"
+#include "render/core/field_distribution.h"
 #include "render/core/scene_geometry.h"
 
 #include <GLFW/glfw3.h>
@@ -43,6 +44,7 @@ void Viewer::open(const std::string& path) {
     picker.reset();
     clear_pick();
     status = "opened " + path;
+    update_title();
     std::printf("subdiv-view: opened %s\n", path.c_str());
     std::fflush(stdout);
   } catch (const std::exception& e) {
@@ -61,7 +63,35 @@ void Viewer::show_frame() {
   dirty_geometry = true;
   picker.reset();  // the surface moved: a pick is rebuilt for it
   clear_pick();
-  status = player.name() + " (" + std::to_string(player.current() + 1) + " / " + std::to_string(player.size()) + ")";
+  status = player.label();  // the title, the panel's path and the slider say the same frame
+  mesh_path = (std::filesystem::path(player.dir()) / player.name()).string();
+  update_title();
+}
+
+void Viewer::update_title() {
+  if (!window || !window->handle()) return;
+  const std::string shown = player.empty() ? mesh_path : player.label();
+  glfwSetWindowTitle(window->handle(), ("subdiv-view: " + shown).c_str());
+}
+
+ColorScale Viewer::run_color_scale() {
+  const std::vector<float> key = {float(int(field)), float(settings.field_log), float(settings.field_percentile),
+                                  float(player.size())};
+  if (run_scale && key == run_scale_key) return *run_scale;
+  ScaleOptions o;
+  o.symmetric = curvature_field_signed(field);
+  o.log = settings.field_log;
+  o.percentile = settings.field_percentile;
+  std::optional<ColorScale> u;
+  for (int i = 0; i < player.size(); ++i) {  // curvature does not depend on the frame's rotation
+    const ColorScale f = make_area_color_scale(limit_field_distribution(player.mesh_at(i), field), o);
+    if (!u) u = f;
+    u->lo = std::min(u->lo, f.lo), u->hi = std::max(u->hi, f.hi);
+  }
+  if (u && u->log && o.symmetric) u->lin = 1e-3 * std::max(std::abs(u->lo), std::abs(u->hi));
+  run_scale = u ? *u : renderer->auto_field_scale(settings.field_log, settings.field_percentile);
+  run_scale_key = key;
+  return *run_scale;
 }
 
 SceneKey Viewer::scene_key(const RenderSettings& s) const {
@@ -134,6 +164,9 @@ void Viewer::rebuild() {
     if (prt && o.exact_limit) prt->set_surface(g.surface);
     ++geometry_version;
     settings.field_label = g.field_label;
+    if (!player.empty() && settings.shading == Shading::Curvature && auto_range)  // the legend says which range
+      settings.field_label += range_per_frame ? " (range: this frame)"
+                                              : " (range: all " + std::to_string(player.size()) + " frames)";
     scale_key.clear();  // a new field: a new automatic range
     marks_dirty = true;
   } catch (const std::exception& e) {
@@ -299,13 +332,17 @@ void Viewer::update_color_scale() {
   if (settings.shading != Shading::Curvature || renderer->surface().field.empty()) return;
   const ColorMap map = renderer->color_map(settings);
   const std::vector<float> key = {float(geometry_version), float(int(map)), float(settings.field_log),
-                                  float(auto_range), float(settings.field_percentile)};
+                                  float(auto_range), float(settings.field_percentile), float(range_per_frame)};
   if (key == scale_key) return;
   scale_key = key;
   if (!auto_range && settings.field_scale) return;  // the user's (or --range's) range stays
   // The robust range of color_scale.h, centred at zero for a diverging map, whatever the field:
   // the renderer's own (that of `render` and `curvature`) when the map suits the field's sign.
   const bool diverging = color_map_diverging(map);
+  if (!player.empty() && !range_per_frame && diverging == renderer->surface().field_signed) {
+    settings.field_scale = run_color_scale();  // the union over the run's frames
+    return;
+  }
   if (diverging == renderer->surface().field_signed) {
     settings.field_scale = renderer->auto_field_scale(settings.field_log, settings.field_percentile);
     return;

@@ -70,6 +70,15 @@ struct Viewer {
   bool camera_framed = false;
   render::RenderSettings settings;
   bool auto_range = true;
+  // Playing a run's frames: the automatic range is the union of every frame's own (its
+  // [P, 100 - P] percentiles by area), so no frame saturates, unless range_per_frame; the legend
+  // says which. Cached per field, scale and percentile (run_scale_key).
+  bool range_per_frame = false;
+  std::optional<render::ColorScale> run_scale;
+  std::vector<float> run_scale_key;
+  render::ColorScale run_color_scale();
+  // The window title: the file shown (the current frame's while playing).
+  void update_title();
 
   // Colour legend: the scale follows the map's kind (diverging: centred at zero), the histogram
   // the scale (cached per geometry and scale).

@@ -150,11 +150,13 @@ void Viewer::panel_view_section() {
   if (!ImGui::CollapsingHeader("view", ImGuiTreeNodeFlags_DefaultOpen)) return;
   if (ImGui::SliderInt("level", &level, 0, 6)) dirty_geometry = true;
   if (!player.empty()) {
-    int f = player.current();
-    if (ImGui::SliderInt("frame", &f, 0, player.size() - 1) && player.seek(f)) show_frame();
+    int f = player.current() + 1;  // 1-based, as the title and the status count frames
+    if (ImGui::SliderInt("frame", &f, 1, player.size()) && player.seek(f - 1)) show_frame();
     if (ImGui::Button(player.playing ? "pause (a)" : "play (a)")) player.playing = !player.playing;
     ImGui::SameLine();
     ImGui::SliderFloat("fps", &player.fps, 1.0f, 60.0f, "%.0f");
+    if (ImGui::Checkbox("colour range per frame", &range_per_frame))  // default: the union of all frames
+      dirty_geometry = true;  // the legend's title says which
   }
   ImGui::Checkbox("cage", &settings.show_cage);
   ImGui::SameLine();

@@ -195,6 +195,45 @@ TEST(Viewer, PlaysTheFramesOfAFairingRun) {
   fs::remove_all(dir);
 }
 
+// Playing a run in curvature shading: the colour range is the union of every frame's own
+// automatic range (that `subdiv render` prints for the frame), so no frame saturates, and the
+// run says so ("all frames"); the status counts frames from 1 as the slider does.
+TEST(Viewer, RunColourRangeIsTheUnionOfItsFrames) {
+  if (!have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed: the GLFW viewer needs an X server";
+  std::string dir = test::temp_dir("viewer_run_range");
+  auto opt = test::run_shell(test::bin_dir() + "/subdiv optimize " + test::model("genus2.obj") +
+                                 " --energy willmore=1 --max-iter 4 --allow-unconverged -q -o " + dir +
+                                 "/out.obj --frames " + dir + "/frames",
+                             test::Stderr::Merge);
+  ASSERT_EQ(opt.status, 0) << opt.out;
+  double lo = 1e300, hi = -1e300;
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(dir + "/frames")) {
+    if (e.path().extension() != ".obj") continue;
+    ++n;
+    auto r = test::run_shell(test::bin_dir() + "/subdiv render " + e.path().string() + " -o " + dir +
+                                 "/f.png --size 32x32 --shading curvature:mean",
+                             test::Stderr::Merge);
+    ASSERT_EQ(r.status, 0) << r.out;
+    double a = 0, b = 0;
+    ASSERT_EQ(std::sscanf(r.out.c_str() + r.out.find("colour range ["), "colour range [%lf, %lf]", &a, &b), 2) << r.out;
+    lo = std::min(lo, a), hi = std::max(hi, b);
+  }
+  ASSERT_GE(n, 3);
+  auto r = run_viewer("--frames " + dir + "/frames --shading curvature:mean --size 160x120 --keys kkq --stats");
+  if (r.out.find("no window") != std::string::npos) GTEST_SKIP() << r.out;
+  ASSERT_EQ(r.status, 0) << r.out;
+  double a = 0, b = 0;
+  const size_t at = r.out.find("colour range [");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  ASSERT_EQ(std::sscanf(r.out.c_str() + at, "colour range [%lf, %lf]", &a, &b), 2) << r.out;
+  EXPECT_NEAR(a, lo, 1e-5 * std::abs(lo)) << r.out;
+  EXPECT_NEAR(b, hi, 1e-5 * std::abs(hi)) << r.out;
+  EXPECT_NE(r.out.find("(all frames)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("showing frame 3 of " + std::to_string(n)), std::string::npos) << r.out;
+  fs::remove_all(dir);
+}
+
 // PRT in the viewer: the precompute runs (synchronously in scripted runs) and the relit surface
 // shows; the lights basis needs no map. A light turned by 'e' (environment rotation) does not
 // apply to lights, so the picture stays; the image is lit, not black.
