@@ -69,6 +69,22 @@ TEST(RenderPrt, RelitByTheMapAndReusedFromTheCache) {
   fs::remove_all(dir);
 }
 
+// lights:N with a map: each light carries the map's radiance over its cell, turned by
+// --env-rotation like the SH lighting: the bright side lights the right, half a turn the left.
+TEST(RenderPrt, LightsFollowTheMapAndItsRotation) {
+  SUBDIV_REQUIRE_GL();
+  const std::string dir = test::temp_dir("render_prt_lights_map"), sky = write_sky(dir);
+  const std::string base = cli() + " render " + test::model("cube.obj") + " --size 96x96 --level 1 --camera 0,0,1 " +
+                           "--env " + sky + " --shading prt --basis lights:40 --light-intensity 0 --no-ground -q";
+  ASSERT_EQ(test::run_shell(base + " -o " + dir + "/a.png").status, 0);
+  ASSERT_EQ(test::run_shell(base + " --env-rotation 180 -o " + dir + "/b.png").status, 0);
+  const auto [l, r] = halves(render::read_png(dir + "/a.png"));
+  const auto [l2, r2] = halves(render::read_png(dir + "/b.png"));
+  EXPECT_GT(r, l + 10) << l << " " << r;
+  EXPECT_GT(l2, r2 + 10) << l2 << " " << r2;
+  fs::remove_all(dir);
+}
+
 TEST(RenderPrt, LightsAndHaarBasesRender) {
   SUBDIV_REQUIRE_GL();
   const std::string dir = test::temp_dir("render_prt_bases"), sky = write_sky(dir);
