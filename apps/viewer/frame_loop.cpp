@@ -75,7 +75,10 @@ void FrameLoop::render_scene(const RenderSettings& s, bool full) {
 void FrameLoop::scene_frame(int fw, int fh) {
   RenderSettings& s = v_.settings;
   s.width = fw, s.height = fh, s.view_left_px = v_.view_left_px(fw);
-  if (s.shading == Shading::Prt) v_.prt_version = v_.prt->update(*v_.renderer, s);
+  if (s.shading == Shading::Prt) {
+    v_.prt_version = v_.prt->update(*v_.renderer, s);
+    s.prt_irradiance_up = v_.prt->lights_irradiance_up();  // the lights light the ground, as in `render`
+  }
   v_.update_derived();
   const SceneKey key = v_.scene_key(s);
   const double t = now();

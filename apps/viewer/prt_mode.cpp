@@ -151,4 +151,10 @@ void PrtMode::panel() {
   ImGui::TextWrapped("%s", status_.c_str());
 }
 
+std::optional<glm::vec3> PrtMode::lights_irradiance_up() const {
+  if (!transfer_ || transfer_->settings.basis != PrtBasis::Lights || light_rgb_.empty()) return std::nullopt;
+  return render::lights_irradiance_up(
+      transfer_->light_dirs.empty() ? prt_light_directions(transfer_->settings) : transfer_->light_dirs, light_rgb_);
+}
+
 }  // namespace subdiv::viewer

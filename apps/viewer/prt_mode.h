@@ -14,6 +14,7 @@
 
 #include <atomic>
 #include <memory>
+#include <optional>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -36,6 +37,9 @@ class PrtMode {
   //! Once a frame: adopts a finished transfer, relights when the lighting changed and uploads.
   //! Returns a counter that changes whenever the uploaded irradiance changed (for the scene key).
   unsigned update(render::Renderer& renderer, const render::RenderSettings& s);
+  //! Lights basis: the irradiance the lights give a surface facing +y (what the ground is lit by
+  //! and the exposure measures, RenderSettings::prt_irradiance_up); unset for the other bases.
+  std::optional<glm::vec3> lights_irradiance_up() const;
   //! The PRT widgets of the panel.
   void panel();
   //! One line for the panel and the log: what is running or what was computed.
