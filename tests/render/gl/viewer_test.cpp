@@ -170,15 +170,22 @@ TEST(Viewer, ScreenshotIsFullMsaa) {
   fs::remove_all(dir);
 }
 
+namespace {
+// Four Willmore iterations of genus2 with their frames in DIR/frames.
+test::CliRun fairing_frames(const std::string& dir) {
+  return test::run_shell(test::bin_dir() + "/subdiv optimize " + test::model("genus2.obj") +
+                             " --energy willmore=1 --max-iter 4 --allow-unconverged -q -o " + dir + "/out.obj --frames " +
+                             dir + "/frames",
+                         test::Stderr::Merge);
+}
+}  // namespace
+
 // `subdiv-view --frames DIR` plays the iterates of `subdiv optimize --frames DIR`: k steps
 // forward, j back, with curvature colours.
 TEST(Viewer, PlaysTheFramesOfAFairingRun) {
   if (!have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed: the GLFW viewer needs an X server";
   std::string dir = test::temp_dir("viewer_run");
-  auto opt = test::run_shell(test::bin_dir() + "/subdiv optimize " + test::model("genus2.obj") +
-                                 " --energy willmore=1 --max-iter 4 --allow-unconverged -q -o " + dir +
-                                 "/out.obj --frames " + dir + "/frames",
-                             test::Stderr::Merge);
+  const test::CliRun opt = fairing_frames(dir);
   ASSERT_EQ(opt.status, 0) << opt.out;
   int n = 0;
   for (const auto& e : fs::directory_iterator(dir + "/frames")) n += e.path().extension() == ".obj";
@@ -201,10 +208,7 @@ TEST(Viewer, PlaysTheFramesOfAFairingRun) {
 TEST(Viewer, RunColourRangeIsTheUnionOfItsFrames) {
   if (!have_xvfb()) GTEST_SKIP() << "xvfb-run is not installed: the GLFW viewer needs an X server";
   std::string dir = test::temp_dir("viewer_run_range");
-  auto opt = test::run_shell(test::bin_dir() + "/subdiv optimize " + test::model("genus2.obj") +
-                                 " --energy willmore=1 --max-iter 4 --allow-unconverged -q -o " + dir +
-                                 "/out.obj --frames " + dir + "/frames",
-                             test::Stderr::Merge);
+  const test::CliRun opt = fairing_frames(dir);
   ASSERT_EQ(opt.status, 0) << opt.out;
   double lo = 1e300, hi = -1e300;
   int n = 0;
