@@ -85,7 +85,9 @@ unsigned PrtMode::update(Renderer& renderer, const RenderSettings& s) {
     relighter_ = std::make_unique<PrtRelighter>(*transfer_);
     if (lights) {
       if (light_rgb_.size() != size_t(transfer_->n_coefficients))
-        light_rgb_.assign(transfer_->n_coefficients, glm::vec3(float(4.0 * M_PI / transfer_->n_coefficients)));
+        light_rgb_ = light_intensities_from(  // the map (or the default sky) over each light's cell, as `render`
+            transfer_->light_dirs.empty() ? prt_light_directions(transfer_->settings) : transfer_->light_dirs,
+            env_ ? *env_ : EnvMap{});
     } else {
       relighter_->set_environment(*env_);
     }
@@ -147,6 +149,12 @@ void PrtMode::panel() {
   if (changed) ImGui::TextWrapped("settings changed: press recompute");
   if (transfer_) ImGui::Text("relight %.2f ms", relight_ms_);
   ImGui::TextWrapped("%s", status_.c_str());
+}
+
+std::optional<glm::vec3> PrtMode::lights_irradiance_up() const {
+  if (!transfer_ || transfer_->settings.basis != PrtBasis::Lights || light_rgb_.empty()) return std::nullopt;
+  return render::lights_irradiance_up(
+      transfer_->light_dirs.empty() ? prt_light_directions(transfer_->settings) : transfer_->light_dirs, light_rgb_);
 }
 
 }  // namespace subdiv::viewer

@@ -150,11 +150,13 @@ void Viewer::panel_view_section() {
   if (!ImGui::CollapsingHeader("view", ImGuiTreeNodeFlags_DefaultOpen)) return;
   if (ImGui::SliderInt("level", &level, 0, 6)) dirty_geometry = true;
   if (!player.empty()) {
-    int f = player.current();
-    if (ImGui::SliderInt("frame", &f, 0, player.size() - 1) && player.seek(f)) show_frame();
+    int f = player.current() + 1;  // 1-based, as the title and the status count frames
+    if (ImGui::SliderInt("frame", &f, 1, player.size()) && player.seek(f - 1)) show_frame();
     if (ImGui::Button(player.playing ? "pause (a)" : "play (a)")) player.playing = !player.playing;
     ImGui::SameLine();
     ImGui::SliderFloat("fps", &player.fps, 1.0f, 60.0f, "%.0f");
+    if (ImGui::Checkbox("colour range per frame", &range_per_frame))  // default: the union of all frames
+      dirty_geometry = true;  // the legend's title says which
   }
   ImGui::Checkbox("cage", &settings.show_cage);
   ImGui::SameLine();
@@ -186,6 +188,9 @@ void Viewer::panel_color_section() {
   ImGui::Checkbox("auto range", &auto_range);
   ImGui::SameLine();
   ImGui::Checkbox(color_map_diverging(shown) ? "log (symmetric)" : "log", &settings.field_log);
+  float pct = float(settings.field_percentile);  // the auto range's [P, 100 - P] (--percentile)
+  if (ImGui::SliderFloat("percentile", &pct, 0.0f, 25.0f, "%.2f") && pct >= 0.0f && pct < 50.0f)
+    settings.field_percentile = double(pct), auto_range = true;
   ColorScale scale = renderer->field_scale(settings);
   float lo = float(scale.lo), hi = float(scale.hi);
   if (ImGui::DragFloatRange2("range", &lo, &hi, 0.01f * std::max(std::abs(hi - lo), 1e-6f))) {

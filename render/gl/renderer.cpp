@@ -63,7 +63,7 @@ Renderer::~Renderer() { glDeleteVertexArrays(1, &empty_vao_); }
 
 void Renderer::set_surface(const SurfaceMesh& surface) {
   surface_ = surface;
-  auto_scale_[0].reset(), auto_scale_[1].reset();
+  auto_scale_.clear();
   if (surface_.normals.size() != surface_.positions.size()) compute_vertex_normals(surface_);
   bounds_ = surface_.bounds();
   surface_gpu_.upload(surface_);
@@ -136,22 +136,27 @@ float Renderer::exposure_factor(const RenderSettings& s) const {
   const EnvLighting none;  // the default sky
   const float e_default =
       luminance(none.irradiance_up()) + defaults.light_intensity * std::max(defaults.to_light().y, 0.0f);
-  const float key = s.shading == Shading::Prt ? 0.0f : s.light_intensity;  // PRT: no key light
-  const float e = luminance(env_.irradiance_up()) * s.env_intensity + key * std::max(s.to_light().y, 0.0f);
+  // PRT: the transferred lighting's own irradiance where it is not the environment's (lights).
+  const glm::vec3 sky = s.shading == Shading::Prt && s.prt_irradiance_up ? *s.prt_irradiance_up : env_.irradiance_up();
+  const float e = luminance(sky) * s.env_intensity + s.light_intensity * std::max(s.to_light().y, 0.0f);
   if (!(e > 0.0f) || !std::isfinite(e)) return 1.0f;
   return std::clamp(e_default / e, 1e-3f, 1e3f);
 }
 
-ColorScale Renderer::auto_field_scale(bool log) const {
-  std::optional<ColorScale>& cached = auto_scale_[log];
-  if (!cached) {
-    ScaleOptions o;
-    o.symmetric = surface_.field_signed;
-    o.log = log;  // the robust percentile (ScaleOptions' default) by area, as in `curvature`
-    cached = make_color_scale(std::vector<double>(surface_.field.begin(), surface_.field.end()), o,
-                              vertex_areas(surface_));
-  }
-  return *cached;
+ColorScale Renderer::auto_field_scale(bool log, double percentile) const {
+  const auto key = std::make_pair(log, percentile);
+  auto found = auto_scale_.find(key);
+  if (found != auto_scale_.end()) return found->second;
+  ScaleOptions o;
+  o.symmetric = surface_.field_signed;
+  o.log = log;
+  o.percentile = percentile;  // by area, as in `curvature`
+  const ColorScale scale =
+      !surface_.field_by_area.empty()
+          ? make_area_color_scale(surface_.field_by_area, o)
+          : make_color_scale(std::vector<double>(surface_.field.begin(), surface_.field.end()), o,
+                             vertex_areas(surface_));
+  return auto_scale_.emplace(key, scale).first->second;
 }
 
 ColorMap Renderer::color_map(const RenderSettings& s) const {
@@ -314,6 +319,8 @@ void Renderer::set_common(ShaderProgram& p, const Camera& camera, const RenderSe
   p.set("u_albedo", s.albedo);
   p.set("u_roughness", std::clamp(s.roughness, 0.02f, 1.0f));
   p.set("u_ground_center", ground_center_);
+  p.set("u_ground_sky", s.shading == Shading::Prt && s.prt_irradiance_up ? glm::vec4(*s.prt_irradiance_up, 1.0f)
+                                                                         : glm::vec4(0.0f));
   p.set("u_ground_radius", ground_radius_);
   p.set("u_ground_albedo", s.ground_albedo);
   if (s.shadows.mode != ShadowMode::None && !surface_gpu_.empty()) {

@@ -69,6 +69,22 @@ TEST(RenderPrt, RelitByTheMapAndReusedFromTheCache) {
   fs::remove_all(dir);
 }
 
+// lights:N with a map: each light carries the map's radiance over its cell, turned by
+// --env-rotation like the SH lighting: the bright side lights the right, half a turn the left.
+TEST(RenderPrt, LightsFollowTheMapAndItsRotation) {
+  SUBDIV_REQUIRE_GL();
+  const std::string dir = test::temp_dir("render_prt_lights_map"), sky = write_sky(dir);
+  const std::string base = cli() + " render " + test::model("cube.obj") + " --size 96x96 --level 1 --camera 0,0,1 " +
+                           "--env " + sky + " --shading prt --basis lights:40 --light-intensity 0 --no-ground -q";
+  ASSERT_EQ(test::run_shell(base + " -o " + dir + "/a.png").status, 0);
+  ASSERT_EQ(test::run_shell(base + " --env-rotation 180 -o " + dir + "/b.png").status, 0);
+  const auto [l, r] = halves(render::read_png(dir + "/a.png"));
+  const auto [l2, r2] = halves(render::read_png(dir + "/b.png"));
+  EXPECT_GT(r, l + 10) << l << " " << r;
+  EXPECT_GT(l2, r2 + 10) << l2 << " " << r2;
+  fs::remove_all(dir);
+}
+
 TEST(RenderPrt, LightsAndHaarBasesRender) {
   SUBDIV_REQUIRE_GL();
   const std::string dir = test::temp_dir("render_prt_bases"), sky = write_sky(dir);
@@ -95,9 +111,14 @@ TEST(RenderPrt, ForeignTransferAndMissingMapAreRefused) {
   struct Case {
     std::string args, expect;
   };
+  const std::string sky = write_sky(dir);
   for (const Case& c : {Case{"--shading prt", "needs --env"},
-                        Case{"--shading prt --basis lights:4 --prt-samples 64 --transfer " + dir + "/t.prt",
-                             "another mesh or other settings"},
+                        Case{"--shading prt --env " + sky + " --transfer " + dir + "/t.prt",
+                             "computed for another surface"},
+                        Case{"--shading prt --transfer " + dir + "/t.prt", "sh:5 (from " + dir + "/t.prt) needs --env"},
+                        Case{"--shading prt --basis lights:4 --transfer " + dir + "/t.prt", "holds basis sh:5"},
+                        Case{"--shading prt --env " + sky + " --transport unshadowed --transfer " + dir + "/t.prt",
+                             "holds shadowed transport"},
                         Case{"--shading prt --basis lights:4 --transfer " + dir + "/none.prt", "none.prt"},
                         Case{"--shading prt --basis sh:0 --env x.hdr", "--basis"}}) {
     const auto r =
@@ -107,6 +128,135 @@ TEST(RenderPrt, ForeignTransferAndMissingMapAreRefused) {
     EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << c.args << ": " << r.out;
     EXPECT_FALSE(fs::exists(out)) << c.args;
   }
+  fs::remove_all(dir);
+}
+
+// `render --transfer FILE` takes the basis, transport and directions from the file: no --basis
+// needed (the lights basis of the file here, the default being sh:5), and Haar terms may be
+// fewer than the file holds. `prt` says the directions it used: a Haar cube rounds the asked
+// count up to whole texels.
+TEST(RenderPrt, TransferFileGivesTheBasis) {
+  SUBDIV_REQUIRE_GL();
+  const std::string dir = test::temp_dir("render_prt_file"), sky = write_sky(dir);
+  const std::string cube = test::model("cube.obj");
+  auto p = test::run_shell(cli() + " prt " + cube + " --level 1 --basis lights:6 --samples 64 -o " + dir + "/l.prt",
+                           test::Stderr::Merge);
+  ASSERT_EQ(p.status, 0) << p.out;
+  EXPECT_NE(p.out.find("directions: 6 lights (spherical Fibonacci, one ray each)"), std::string::npos) << p.out;
+  auto r = test::run_shell(cli() + " render " + cube + " --level 1 --size 48x48 --shading prt -q --transfer " + dir +
+                               "/l.prt -o " + dir + "/l.png",
+                           test::Stderr::Merge);
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_TRUE(fs::exists(dir + "/l.png"));
+  auto h = test::run_shell(cli() + " prt " + cube + " --level 1 --basis haar:40 --haar-size 8 --samples 100 -o " + dir +
+                               "/h.prt",
+                           test::Stderr::Merge);
+  ASSERT_EQ(h.status, 0) << h.out;
+  // 6 x 8 x 8 = 384 texels: 100 asked directions become one a texel.
+  EXPECT_NE(h.out.find("directions: 384 a vertex (1 in each texel of the 6 x 8 x 8 cube, seed 1; 100 asked)"),
+            std::string::npos)
+      << h.out;
+  for (const std::string& basis : {std::string(""), std::string(" --basis haar:20")}) {
+    auto hr = test::run_shell(cli() + " render " + cube + " --level 1 --size 48x48 --shading prt -q --env " + sky +
+                                  basis + " --transfer " + dir + "/h.prt -o " + dir + "/h.png",
+                              test::Stderr::Merge);
+    EXPECT_EQ(hr.status, 0) << basis << ": " << hr.out;
+  }
+  auto more = test::run_shell(cli() + " render " + cube + " --level 1 --size 48x48 --shading prt -q --env " + sky +
+                                  " --basis haar:385 --transfer " + dir + "/h.prt -o " + dir + "/x.png",
+                              test::Stderr::Merge);
+  EXPECT_EQ(more.status, 1) << more.out;
+  EXPECT_NE(more.out.find("holds a 8x8 cube, 384 Haar terms"), std::string::npos) << more.out;
+  fs::remove_all(dir);
+}
+
+// SIGTERM (as SIGINT) during the precompute: `prt` stops, says "interrupted, nothing written",
+// exits 128 + the signal and leaves no file.
+TEST(RenderPrt, InterruptedPrecomputeWritesNothing) {
+  const std::string dir = test::temp_dir("render_prt_int"), out = dir + "/t.prt";
+  const std::string cmd = cli() + " prt " + test::model("genus2.obj") + " --level 5 --samples 65536 -o " + out;
+  auto r = test::run_shell("( " + cmd + " & pid=$!; sleep 1.5; kill -TERM $pid; wait $pid; echo \"rc=$?\" ) 2>&1",
+                           test::Stderr::Merge);
+  if (r.out.find("rc=0") != std::string::npos) GTEST_SKIP() << "the precompute finished within 1.5 s";
+  EXPECT_NE(r.out.find("interrupted, nothing written"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("rc=143"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(out));
+  fs::remove_all(dir);
+}
+
+// Automatic exposure in every PRT basis, as in the other modes (tests/render/gl/exposure_test.cpp
+// for env shading): sh, haar, lights with a map and lights without one give object pixels in
+// the range env shading of the same map gives (lights without a map: the default sky, as Phong
+// shading has it), neither washed out nor flat. The ground is drawn (its pixels below the object
+// differ from a --no-ground render).
+TEST(RenderPrt, EveryBasisIsExposedLikeEnvShading) {
+  SUBDIV_REQUIRE_GL();
+  SUBDIV_REQUIRE_SHARED();
+  const std::string dir = test::temp_dir("render_prt_exposure");
+  const std::string base = cli() + " render " + test::model("cube.obj") + " --size 80x80 --level 2 -q --prt-samples 384";
+  auto mean_of = [&](const std::string& args) {
+    const std::string png = dir + "/e.png";
+    const auto r = test::run_shell(base + " " + args + " -o " + png, test::Stderr::Merge);
+    EXPECT_EQ(r.status, 0) << args << ": " << r.out;
+    const auto [l, rr] = halves(render::read_png(png));
+    return 0.5 * (l + rr);
+  };
+  struct Case {
+    std::string args;
+    double reference;
+  };
+  const double phong = mean_of("--shading phong");
+  std::vector<Case> cases{{"--shading prt --basis lights:20", phong}};
+  for (const char* name : {"studio_small_03_1k.hdr", "lebombo_1k.hdr"}) {
+    const std::string map = " --env " + test::shared_dir() + "/envmaps/" + name;
+    const double env = mean_of("--shading env" + map);
+    for (const std::string basis : {"sh:4", "haar:60 --haar-size 8", "lights:20"})
+      cases.push_back({"--shading prt --basis " + basis + map, env});
+  }
+  for (const Case& c : cases) {
+    const double m = mean_of(c.args);
+    std::printf("%s: object mean %.1f (reference %.1f)\n", c.args.c_str(), m, c.reference);
+    EXPECT_GT(m, 50) << c.args;
+    EXPECT_LT(m, 230) << c.args;  // env shading's own is 210 on lebombo's sunlit face
+    EXPECT_NEAR(m, c.reference, 35) << c.args;
+  }
+  // The ground and its shadow: the bottom rows differ from a render without the ground.
+  const std::string args = base + " --shading prt --basis lights:8 --camera 35,20,1";
+  ASSERT_EQ(test::run_shell(args + " -o " + dir + "/g.png").status, 0);
+  ASSERT_EQ(test::run_shell(args + " --no-ground -o " + dir + "/n.png").status, 0);
+  const render::Image g = render::read_png(dir + "/g.png"), n = render::read_png(dir + "/n.png");
+  size_t differ = 0;
+  for (int y = int(0.85 * g.height); y < g.height; ++y)
+    for (int x = 0; x < g.width; ++x) differ += g.at(x, y)[1] != n.at(x, y)[1];
+  EXPECT_GT(differ, size_t(g.width) * size_t(0.1 * g.height)) << "no ground drawn in PRT mode";
+  fs::remove_all(dir);
+}
+
+// Haar transfer files are bounded at the defaults: under 50 MB for a 100k-vertex surface
+// (OpenSubdiv's 1,575-face car at the default level 2 has about 101k), i.e. under 496 bytes a
+// vertex on Spot, shadowed, with the truncation and quantisation errors stated. Minutes of
+// tracing on a 2-core machine: labelled long.
+TEST(RenderPrtLong, HaarFileIsBoundedAtTheDefaults) {
+  SUBDIV_REQUIRE_SHARED();
+  const std::string dir = test::temp_dir("render_prt_haar_size"), out = dir + "/h.bin";
+  const auto r = test::run_shell(cli() + " prt " + test::shared_dir() + "/models/meshes/spot_control_mesh.obj " +
+                                     "--level 0 --basis haar:200 -o " + out,
+                                 test::Stderr::Merge);
+  ASSERT_EQ(r.status, 0) << r.out;
+  size_t vertices = 0;
+  double truncation = -1, quantisation = -1;
+  ASSERT_EQ(std::sscanf(r.out.c_str() + r.out.find("vertices: "), "vertices: %zu", &vertices), 1) << r.out;
+  const size_t at = r.out.find("truncation error ");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  ASSERT_EQ(std::sscanf(r.out.c_str() + at, "truncation error %lf, quantisation error %lf", &truncation, &quantisation),
+            2)
+      << r.out;
+  const double per_vertex = double(fs::file_size(out)) / double(vertices);
+  std::printf("%zu vertices, %.0f bytes a vertex (%.1f MB at 101k vertices), truncation %.3g, quantisation %.3g\n",
+              vertices, per_vertex, per_vertex * 101e3 / 1e6, truncation, quantisation);
+  EXPECT_LT(per_vertex, 50e6 / 101e3);
+  EXPECT_LT(truncation, 0.2);
+  EXPECT_LT(quantisation, 0.02);
   fs::remove_all(dir);
 }
 
