@@ -44,6 +44,12 @@ void expect_same_points(const Polygons& file, const Polygons& ref) {
 
 TEST_F(RefineCli, WritesTheRefinedMesh) {
   const std::string out = (dir_ / "sub" / "cube2.obj").string();
+  // -o into a directory that does not exist is refused (not created), naming it
+  CliRun missing = run("refine '" + input_ + "' -l 2 -o '" + out + "'");
+  EXPECT_EQ(missing.status, 1);
+  EXPECT_NE(missing.err.find("does not exist"), std::string::npos) << missing.err;
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "sub"));
+  std::filesystem::create_directories(dir_ / "sub");
   CliRun r = run("refine '" + input_ + "' -l 2 -o '" + out + "'");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("wrote"), std::string::npos);

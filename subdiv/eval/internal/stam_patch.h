@@ -109,7 +109,15 @@ inline double pow2(int e) {
   return x;
 }
 
-inline Vec3 ldexp3(const Vec3& v, int e) { return Vec3(std::ldexp(v[0], e), std::ldexp(v[1], e), std::ldexp(v[2], e)); }
+// v * 2^e: one multiplication by an exact power of two when 2^e is a normal double (correctly
+// rounded, so bit-identical to std::ldexp, which was a quarter of iterated evaluation's time).
+inline Vec3 ldexp3(const Vec3& v, int e) {
+  if (e >= -1022 && e <= 1023) {
+    const double f = pow2(e);
+    return Vec3(v[0] * f, v[1] * f, v[2] * f);
+  }
+  return Vec3(std::ldexp(v[0], e), std::ldexp(v[1], e), std::ldexp(v[2], e));
+}
 inline bool finite3(const Vec3& v) { return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]); }
 
 constexpr int kCachedLevels = 6;  // Stam levels 1..6 kept as B-spline control points
