@@ -13,6 +13,52 @@
 
 namespace subdiv {
 
+namespace {
+
+// Face-varying channels and vertex attributes of `polys` onto `mesh` (built from `p`: polys or
+// its manifold repair). Corners follow the Mesh's fv_ccw_range order (a face's first corner is
+// found by its vertex, should OpenMesh start a face elsewhere).
+void carry_data(const Polygons& polys, const Polygons& p, const ManifoldRepair& origin, Mesh& mesh,
+                const std::string& name, const ReadOptions& opts) {
+  check_mesh_data(polys, name);
+  if (polys.data.empty()) return;
+  const PolyMesh& m = mesh.poly;
+  mesh.data.vertex_attributes = polys.data.vertex_attributes;
+  for (auto& a : mesh.data.vertex_attributes) {
+    std::vector<double> v(m.n_vertices());
+    for (size_t i = 0; i < v.size(); ++i) v[i] = a.values[origin.vertex_origin[i]];
+    a.values = std::move(v);
+  }
+  if (polys.data.fvar.empty()) return;
+  // A repair that split or dropped faces loses the corner correspondence.
+  bool same_faces = p.n_faces() == polys.n_faces() && p.face_vertices.size() == polys.face_vertices.size();
+  for (size_t f = 0; same_faces && f < p.n_faces(); ++f) same_faces = origin.face_origin[f] == static_cast<int>(f);
+  if (!same_faces) {
+    auto warn = opts.warn ? opts.warn : [](const std::string& s) { std::cerr << "warning: " << s << "\n"; };
+    warn(name + ": the non-manifold repair split or removed faces: face-varying data (texture coordinates, normals) dropped");
+    return;
+  }
+  // Rotation of each face between the Polygons corner order and fv_ccw_range.
+  std::vector<int> order;
+  order.reserve(p.face_vertices.size());
+  for (auto f : m.faces()) {
+    const int b = p.face_offsets[f.idx()], n = p.face_size(f.idx());
+    const int first = m.fv_ccw_range(f).begin()->idx();
+    int r = 0;
+    while (r < n && p.face_vertices[b + r] != first) ++r;
+    if (r == n) r = 0;
+    for (int i = 0; i < n; ++i) order.push_back(b + (r + i) % n);
+  }
+  mesh.data.fvar = polys.data.fvar;
+  for (auto& c : mesh.data.fvar) {
+    std::vector<int> corners(order.size());
+    for (size_t k = 0; k < order.size(); ++k) corners[k] = c.corners[order[k]];
+    c.corners = std::move(corners);
+  }
+}
+
+}  // namespace
+
 Mesh build_mesh(const Polygons& polys, const std::string& name, const ReadOptions& opts) {
   check_tag_indices(polys, name);
   for (size_t f = 0; f < polys.n_faces(); ++f)
@@ -90,6 +136,9 @@ Mesh build_mesh(const Polygons& polys, const std::string& name, const ReadOption
   mesh.boundary = p.boundary;
   mesh.crease_method = p.crease_method;
   mesh.triangle_subdivision = p.triangle_subdivision;
+  mesh.fvar_interpolation = p.fvar_interpolation;
+  mesh.fvar_interpolation_given = p.fvar_interpolation_given;
+  carry_data(polys, p, origin, mesh, name, opts);
   return mesh;
 }
 

@@ -57,6 +57,9 @@ Polygons to_polygons(const Mesh& mesh) {
   out.crease_method = mesh.crease_method;
   out.triangle_subdivision = mesh.triangle_subdivision;
   out.boundary_tag_given = mesh.boundary != BoundaryInterpolation::EdgeOnly;
+  out.data = mesh.data;  // corners are in the same face order as face_vertices above
+  out.fvar_interpolation = mesh.fvar_interpolation;
+  out.fvar_interpolation_given = mesh.fvar_interpolation_given;
   return out;
 }
 

@@ -31,6 +31,56 @@ enum class BoundaryInterpolation { None = 0, EdgeAndCorner = 1, EdgeOnly = 2 };
 enum class CreaseMethod { Uniform, Chaikin };        // `t creasemethod normal|chaikin`
 enum class TriangleSubdivision { Catmark, Smooth };  // `t smoothtriangles catmark|smooth`
 
+//! \brief One face-varying channel (texture coordinates, OBJ normals): a value array and, per
+//! face corner, the index of its value, as OpenSubdiv Far's face-varying channels hold them
+//! (Far::TopologyDescriptor::FVarChannel). Seams are explicit: two faces sharing a vertex use
+//! different value indices there; equal values under different indices are still a seam.
+//! Corners are listed face by face, each face's corners in its vertex order (Polygons:
+//! parallel to face_vertices; Mesh: faces in handle order, corners in fv_ccw_range order).
+struct FaceVarying {
+  std::string name = "uv";     //!< "uv" (OBJ vt, PLY texcoord), "normal" (OBJ vn)
+  int dim = 2;                 //!< components per value (1..4)
+  std::vector<double> values;  //!< dim * n_values()
+  std::vector<int> corners;    //!< value index per face corner
+  bool single_precision = false;  //!< PLY: stored as float in the file (written back as float)
+  int n_values() const { return dim > 0 ? static_cast<int>(values.size()) / dim : 0; }
+};
+
+//! PLY scalar types, as the file declares them (kept so that a read-write round trip of a PLY
+//! file writes every property back with its own type).
+enum class PlyType { Int8, UInt8, Int16, UInt16, Int32, UInt32, Float32, Float64 };
+
+//! \brief A per-vertex attribute kept by name (PLY vertex properties other than x, y, z:
+//! colours red/green/blue, normals nx/ny/nz, texture u/v, s/t, texture_u/texture_v, any scalar).
+struct VertexAttribute {
+  std::string name;
+  std::vector<double> values;  //!< one per vertex
+  PlyType type = PlyType::Float32;
+};
+
+//! The data a mesh carries besides positions and tags (issue 25): face-varying channels and
+//! per-vertex attributes. Kept through read, build, refine and write.
+struct MeshData {
+  std::vector<FaceVarying> fvar;
+  std::vector<VertexAttribute> vertex_attributes;
+  //! The channel called `name`, or nullptr.
+  const FaceVarying* channel(const std::string& name) const {
+    for (const auto& c : fvar)
+      if (c.name == name) return &c;
+    return nullptr;
+  }
+  const VertexAttribute* attribute(const std::string& name) const {
+    for (const auto& a : vertex_attributes)
+      if (a.name == name) return &a;
+    return nullptr;
+  }
+  bool empty() const { return fvar.empty() && vertex_attributes.empty(); }
+};
+
+//! OpenSubdiv's Sdc::Options::FVarLinearInterpolation (same values; the OBJ tag
+//! `t facevaryinginterpolateboundary 1/0/0 N` reads N as these, as Far's regression harness does).
+enum class FVarInterpolation { None = 0, CornersOnly = 1, CornersPlus1 = 2, CornersPlus2 = 3, Boundaries = 4, All = 5 };
+
 struct Mesh {
   PolyMesh poly;
   std::vector<double> edge_sharpness;    // by edge index; 0 = smooth
@@ -40,6 +90,9 @@ struct Mesh {
   CreaseMethod crease_method = CreaseMethod::Uniform;
   TriangleSubdivision triangle_subdivision = TriangleSubdivision::Catmark;
   std::string source;  // file the mesh came from (for messages)
+  MeshData data;       // face-varying channels (corners in face order) and vertex attributes
+  FVarInterpolation fvar_interpolation = FVarInterpolation::All;  // OpenSubdiv's default
+  bool fvar_interpolation_given = false;  // the file had `t facevaryinginterpolateboundary`
 
   // Resize the tag arrays to the current element counts (new entries are 0).
   void sync_tags();
@@ -63,6 +116,9 @@ struct Polygons {
   CreaseMethod crease_method = CreaseMethod::Uniform;
   TriangleSubdivision triangle_subdivision = TriangleSubdivision::Catmark;
   bool boundary_tag_given = false;  // write `t interpolateboundary` only when set or non-default
+  MeshData data;  // face-varying channels (corners parallel to face_vertices), vertex attributes
+  FVarInterpolation fvar_interpolation = FVarInterpolation::All;
+  bool fvar_interpolation_given = false;  // write `t facevaryinginterpolateboundary` only then
 
   // 1-based lines of the file each element came from, for error messages. Empty (or
   // shorter than the element list) for polygons not read from a file.

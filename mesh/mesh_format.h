@@ -14,6 +14,10 @@ void check_tag_indices(const Polygons& p, const std::string& name);
 // Face indices in range, finite points: what every writer needs.
 void check_writable(const Polygons& p, const std::string& name);
 
+// Face-varying channels (corner counts, value indices, finite values, dim 1..4) and vertex
+// attributes (one finite value per vertex, names unique) against the polygons.
+void check_mesh_data(const Polygons& p, const std::string& name);
+
 // Shortest text that reads back to the same double.
 void write_number(std::ostream& out, double x);
 

@@ -51,6 +51,36 @@ void check_tag_indices(const Polygons& p, const std::string& name) {
           "hole face " + std::to_string(p.holes[i]) + " (0-based) is out of range (" + std::to_string(nf) + " faces)");
 }
 
+void check_mesh_data(const Polygons& p, const std::string& name) {
+  for (const auto& c : p.data.fvar) {
+    if (c.dim < 1 || c.dim > 4 || c.values.size() % size_t(c.dim))
+      throw MeshError(name + ": face-varying channel '" + c.name + "' has dimension " + std::to_string(c.dim) +
+                      " and " + std::to_string(c.values.size()) + " numbers");
+    if (c.corners.size() != p.face_vertices.size())
+      throw MeshError(name + ": face-varying channel '" + c.name + "' has " + std::to_string(c.corners.size()) +
+                      " corner indices for " + std::to_string(p.face_vertices.size()) + " face corners");
+    const int nv = c.n_values();
+    for (size_t k = 0; k < c.corners.size(); ++k)
+      if (c.corners[k] < 0 || c.corners[k] >= nv) {
+        size_t f = std::upper_bound(p.face_offsets.begin(), p.face_offsets.end(), int(k)) - p.face_offsets.begin() - 1;
+        throw mesh_error(name, p.face_line(f),
+                         "face-varying '" + c.name + "' index " + std::to_string(c.corners[k]) + " is out of range (" +
+                             std::to_string(nv) + " values)");
+      }
+    for (double x : c.values)
+      if (!std::isfinite(x)) throw MeshError(name + ": face-varying channel '" + c.name + "' has a non-finite value");
+  }
+  for (size_t i = 0; i < p.data.vertex_attributes.size(); ++i) {
+    const auto& a = p.data.vertex_attributes[i];
+    if (a.values.size() != p.points.size())
+      throw MeshError(name + ": vertex attribute '" + a.name + "' has " + std::to_string(a.values.size()) +
+                      " values for " + std::to_string(p.points.size()) + " vertices");
+    for (size_t j = 0; j < i; ++j)
+      if (p.data.vertex_attributes[j].name == a.name)
+        throw MeshError(name + ": vertex attribute '" + a.name + "' is given twice");
+  }
+}
+
 void write_number(std::ostream& out, double x) {
   char buf[32];
   auto res = std::to_chars(buf, buf + sizeof buf, x);
@@ -72,6 +102,7 @@ void check_writable(const Polygons& p, const std::string& name) {
     for (double x : p.points[v])
       if (!std::isfinite(x)) throw MeshError(name + ": vertex " + std::to_string(v) + " has a non-finite coordinate");
   check_tag_indices(p, name);
+  check_mesh_data(p, name);
 }
 
 Polygons read_polygons(const std::string& path, const ReadOptions& opts) {

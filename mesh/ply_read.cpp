@@ -1,9 +1,11 @@
 // PLY reading (http://paulbourke.net/dataformats/ply/): ASCII, binary little- and big-endian.
 // What is kept: the vertex positions (properties x, y, z of any numeric type, in any order among
-// other vertex properties) and the faces (the list property vertex_indices or vertex_index).
-// Every other property and element is read past: per-vertex scalars and colours, as
-// write_ply() writes them (so what the project writes reads back), normals, texture
-// coordinates, edges, materials. PLY has no OpenSubdiv tags. Errors name the file and the
+// other vertex properties), the faces (the list property vertex_indices or vertex_index), every
+// other scalar vertex property by name with its type (colours, normals, u v / s t / texture_u
+// texture_v, curvature, any scalar: Polygons::data.vertex_attributes) and the per-corner texture
+// coordinates of a face list property `texcoord` (2 numbers a corner; equal pairs at one vertex
+// share a value, so seams are where the pairs differ). Lists on vertices and other elements
+// (edges, materials) are read past. PLY has no OpenSubdiv tags. Errors name the file and the
 // header line, or the element and its index in the body (binary) / the line (ASCII).
 #include "mesh/line_reader.h"
 #include "mesh/mesh_format.h"
@@ -273,6 +275,32 @@ long long min_element_bytes(const Element& e, Format f) {
   return std::max<long long>(n, 1);
 }
 
+// The face-varying channel of per-corner (u, v) pairs: pairs equal at one vertex share a value.
+FaceVarying weld_corner_values(const Polygons& p, const std::vector<double>& uv, bool single) {
+  FaceVarying c;
+  c.name = "uv";
+  c.dim = 2;
+  c.single_precision = single;
+  c.corners.resize(p.face_vertices.size());
+  std::vector<int> first(p.points.size(), -1), next;  // per vertex: its values, chained
+  std::vector<int> owner;
+  for (size_t k = 0; k < p.face_vertices.size(); ++k) {
+    const int v = p.face_vertices[k];
+    const double a = uv[2 * k], b = uv[2 * k + 1];
+    int found = -1;
+    for (int i = first[v]; i >= 0 && found < 0; i = next[i])
+      if (c.values[2 * size_t(i)] == a && c.values[2 * size_t(i) + 1] == b) found = i;
+    if (found < 0) {
+      found = c.n_values();
+      c.values.push_back(a), c.values.push_back(b);
+      next.push_back(first[v]);
+      first[v] = found;
+    }
+    c.corners[k] = found;
+  }
+  return c;
+}
+
 }  // namespace
 
 Polygons read_ply_polygons(std::istream& in, const std::string& name, const ReadOptions& opts) {
@@ -301,46 +329,80 @@ Polygons read_ply_polygons(std::istream& in, const std::string& name, const Read
   if (size >= 0 && body_min > size)
     fail(name, h.lines,
          "the header declares more elements than the file (" + std::to_string(size) + " bytes) can hold");
-  int ix = -1, iy = -1, iz = -1, iface = -1;
+  int ix = -1, iy = -1, iz = -1, iface = -1, itex = -1;
+  // What each vertex property feeds: 0..2 the position, 3 + k attribute k, -1 nothing (lists).
+  std::vector<int> vslot(vertex->props.size(), -1);
+  Polygons p;
   for (size_t i = 0; i < vertex->props.size(); ++i) {
-    const Property& p = vertex->props[i];
-    int* slot = p.name == "x" ? &ix : p.name == "y" ? &iy : p.name == "z" ? &iz : nullptr;
-    if (slot && p.list) fail(name, vertex->header_line, "vertex property " + p.name + " is a list");
-    if (slot) *slot = static_cast<int>(i);
+    const Property& pr = vertex->props[i];
+    for (size_t j = 0; j < i; ++j)
+      if (vertex->props[j].name == pr.name)
+        fail(name, vertex->header_line, "vertex property '" + pr.name.substr(0, 40) + "' is declared twice");
+    int* slot = pr.name == "x" ? &ix : pr.name == "y" ? &iy : pr.name == "z" ? &iz : nullptr;
+    if (slot && pr.list) fail(name, vertex->header_line, "vertex property " + pr.name + " is a list");
+    if (slot) {
+      *slot = static_cast<int>(i);
+      vslot[i] = slot == &ix ? 0 : slot == &iy ? 1 : 2;
+    } else if (!pr.list) {
+      vslot[i] = 3 + static_cast<int>(p.data.vertex_attributes.size());
+      p.data.vertex_attributes.push_back({pr.name, {}, static_cast<PlyType>(pr.type)});
+    }
   }
   if (ix < 0 || iy < 0 || iz < 0) fail(name, vertex->header_line, "the vertex element has no x, y and z properties");
-  for (size_t i = 0; i < face->props.size(); ++i)
+  for (size_t i = 0; i < face->props.size(); ++i) {
     if (face->props[i].list && (face->props[i].name == "vertex_indices" || face->props[i].name == "vertex_index"))
       iface = static_cast<int>(i);
+    if (face->props[i].list && face->props[i].name == "texcoord") {
+      if (is_integer(face->props[i].type)) fail(name, face->header_line, "face texcoord values are not floating point");
+      itex = static_cast<int>(i);
+    }
+  }
   if (iface < 0) fail(name, face->header_line, "the face element has no vertex_indices list");
   if (!is_integer(face->props[iface].type)) fail(name, face->header_line, "face vertex indices are not integers");
 
-  Polygons p;
   const size_t cap = size >= 0 ? SIZE_MAX : size_t{1} << 20;
   p.points.reserve(std::min(static_cast<size_t>(vertex->count), cap));
   p.face_offsets.reserve(std::min(static_cast<size_t>(face->count) + 1, cap));
+  for (auto& a : p.data.vertex_attributes) a.values.reserve(std::min(static_cast<size_t>(vertex->count), cap));
   BodyReader body(in, name, h.format, h.lines);
   std::vector<int> indices;
+  std::vector<double> tex, corner_tex;  // this face's texcoord list; all corners' pairs
+  bool tex_float = itex >= 0 && face->props[itex].type == Type::Float32;
   for (const Element& e : h.elements) {
+    const bool is_vertex = &e == vertex;
     for (long long k = 0; k < e.count; ++k) {
       body.begin(e, k);
       std::array<double, 3> xyz{0, 0, 0};
       indices.clear();
+      tex.clear();
       int line = body.line();
       for (size_t i = 0; i < e.props.size(); ++i) {
         const Property& pr = e.props[i];
         if (!pr.list) {
           const double x = body.value(pr.type);
-          if (&e == vertex && (static_cast<int>(i) == ix || static_cast<int>(i) == iy || static_cast<int>(i) == iz)) {
+          if (!is_vertex) continue;
+          const int slot = vslot[i];
+          if (slot >= 0 && slot < 3) {
             if (!std::isfinite(x) || std::abs(x) > kMaxCoordinate)
               body.where_fail("vertex coordinate " + std::to_string(x) + " is not finite or above " +
                               std::to_string(kMaxCoordinate) + " in magnitude");
-            xyz[static_cast<int>(i) == ix ? 0 : static_cast<int>(i) == iy ? 1 : 2] = x;
+            xyz[slot] = x;
+          } else if (slot >= 3) {
+            // A float property holds a float: as the binary reader sees it (positions keep the text's double).
+            p.data.vertex_attributes[slot - 3].values.push_back(pr.type == Type::Float32 ? double(float(x)) : x);
           }
           continue;
         }
         const double n = body.value(pr.count_type);
         if (n < 0 || n > 1e6) body.where_fail("list length " + std::to_string(n) + " is not in 0..10^6");
+        if (&e == face && static_cast<int>(i) == itex) {
+          for (long long j = 0; j < static_cast<long long>(n); ++j) {
+            const double v = body.value(pr.type);
+            if (!std::isfinite(v)) body.where_fail("face texcoord value is not finite");
+            tex.push_back(pr.type == Type::Float32 ? double(float(v)) : v);
+          }
+          continue;
+        }
         const bool keep = &e == face && static_cast<int>(i) == iface;
         if (keep && n < 3) body.where_fail("face needs at least 3 vertices, got " + std::to_string(static_cast<long long>(n)));
         for (long long j = 0; j < static_cast<long long>(n); ++j) {
@@ -355,11 +417,16 @@ Polygons read_ply_polygons(std::istream& in, const std::string& name, const Read
       body.end();
       if (&e == vertex) p.points.push_back(xyz);
       if (&e == face) {
+        if (itex >= 0 && tex.size() != 2 * indices.size())
+          body.where_fail("face texcoord list has " + std::to_string(tex.size()) + " values for " +
+                          std::to_string(indices.size()) + " corners (2 a corner)");
         p.add_face(indices.data(), static_cast<int>(indices.size()));
         p.lines.faces.push_back(line);
+        corner_tex.insert(corner_tex.end(), tex.begin(), tex.end());
       }
     }
   }
+  if (itex >= 0) p.data.fvar.push_back(weld_corner_values(p, corner_tex, tex_float));
   if (body.ascii_has_more()) fail(name, body.line(), "data after the last element declared in the header");
   if (body.binary_has_more()) fail(name, 0, "bytes after the last element declared in the header");
   return p;

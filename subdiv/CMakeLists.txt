@@ -5,7 +5,7 @@
 # (docs/ARCHITECTURE.md). Like OpenSubdiv's bfr/CMakeLists.txt, both lists are spelled out.
 set(SUBDIV_PUBLIC_HEADERS
   refine/topology.h        # Level: the CSR form of one subdivision level
-  refine/refine_level.h    # one uniform refinement step on a Level
+  refine/refine_level.h refine/fvar_refine.h    # one uniform refinement step on a Level
   refine/refine.h          # uniform refinement of a Mesh (tags, levels, limit positions)
   refine/limit_mask.h      # exact limit positions of the vertices of a level
   eval/limit_point.h       # one evaluated point (position, derivatives, chart exponent)
@@ -32,6 +32,7 @@ set(SUBDIV_PRIVATE_HEADERS
 )
 set(SUBDIV_SOURCES
   refine/topology.cpp refine/refine_level.cpp refine/refine.cpp refine/limit_mask.cpp
+  refine/fvar_refine.cpp
   refine/internal/local_level.cpp
   eval/limit_eval.cpp eval/limit_eval_build.cpp eval/differential.cpp eval/limit_stencil.cpp
   eval/internal/bspline_patch.cpp eval/internal/face_neighborhood.cpp eval/internal/limit_iterate.cpp

@@ -3,7 +3,10 @@
 // OpenSubdiv Far; --limit moves the last level's vertices to their limit positions
 // (-l 0 --limit: limit positions of the control vertices). OUT's extension picks the
 // format (.obj keeps the remaining crease/corner tags; .off/.ply drop them). Hole faces
-// are not written; vertices keep Far's numbering, so vertices only holes used remain.
+// are not written; vertices keep Far's numbering, so vertices only holes used remain. Texture
+// coordinates (OBJ vt, PLY texcoord) are refined as Far's face-varying data (--fvar-interp),
+// vertex attributes (PLY properties) as vertex data or, named by --varying, linearly; with
+// --limit they are the last level's refined values.
 #include "apps/cli/commands.h"
 #include "apps/cli/progress_bar.h"
 #include "apps/cli/guards.h"
@@ -22,7 +25,17 @@ struct RefineArgs {
   std::string input, output;
   int level = 1;
   bool limit = false, binary = false, split = false, quiet = false;
+  std::string fvar_interp;  // "" = the file's tag, else OpenSubdiv's default (all)
+  std::vector<std::string> varying;
 };
+
+FVarInterpolation parse_fvar_interp(const std::string& s) {
+  static const char* names[] = {"none", "corners-only", "corners-plus1", "corners-plus2", "boundaries", "all"};
+  for (int i = 0; i < 6; ++i)
+    if (s == names[i]) return static_cast<FVarInterpolation>(i);
+  throw CliError("--fvar-interp must be none, corners-only, corners-plus1, corners-plus2, boundaries or all, got '" +
+                 s + "'");
+}
 
 int run_refine(const RefineArgs& a) {
   const std::string ext = lower_extension(a.output);
@@ -30,6 +43,8 @@ int run_refine(const RefineArgs& a) {
     throw CliError(a.output + ": unsupported output format '" + ext + "' (use .obj, .off or .ply)");
   if (a.level < 0) throw CliError("-l/--level must be >= 0, got " + std::to_string(a.level));
   check_binary_applies(a.binary, a.output);
+  RefineOptions opts;
+  if (!a.fvar_interp.empty()) opts.fvar_interpolation = parse_fvar_interp(a.fvar_interp);
   std::vector<std::string> repairs;
   ReadOptions ro;
   ro.split_nonmanifold = a.split;
@@ -39,7 +54,11 @@ int run_refine(const RefineArgs& a) {
   // Memory (counts saturate, so -l 99 is refused too) and output size, before any refinement.
   check_refine_memory(level_from_mesh(mesh), a.level);
   check_refine_output(mesh, a.level, a.output, ext == ".ply" && a.binary);
-  RefineOptions opts;
+  for (const auto& name : a.varying)
+    if (!mesh.data.attribute(name))
+      throw CliError("--varying: '" + name + "' is not a vertex attribute of " + a.input +
+                     (mesh.data.vertex_attributes.empty() ? std::string(" (it has none)") : std::string()));
+  opts.varying = a.varying;
   opts.limit = a.limit;
   ProgressBar bar = ProgressBar::for_terminal("refine", "faces", a.quiet);
   opts.progress = bar.callback();
@@ -58,6 +77,9 @@ int run_refine(const RefineArgs& a) {
   if (!out.creases.empty() || !out.corners.empty())
     std::cout << ", " << out.creases.size() << " crease edges, " << out.corners.size() << " corners";
   if (unused) std::cout << " (" << unused << " vertices used only by hole faces, kept for Far's numbering)";
+  for (const auto& c : out.data.fvar)
+    std::cout << ", face-varying '" << c.name << "' (" << c.n_values() << " values)";
+  if (!out.data.vertex_attributes.empty()) std::cout << ", " << out.data.vertex_attributes.size() << " vertex attributes";
   std::cout << "\n";
   return 0;
 }
@@ -74,6 +96,12 @@ SUBDIV_REGISTER_COMMAND(
       sub.add_flag("--binary", a->binary, "Binary PLY");
       sub.add_flag("--split-nonmanifold", a->split, "Make non-manifold input manifold by duplicating vertices");
       sub.add_flag("-q,--quiet", a->quiet, "No progress bar (the 'wrote' line stays)");
+      sub.add_option("--fvar-interp", a->fvar_interp,
+                     "Face-varying (texture coordinate) interpolation: none|corners-only|corners-plus1|"
+                     "corners-plus2|boundaries|all (default: the file's facevaryinginterpolateboundary tag, else all)");
+      sub.add_option("--varying", a->varying,
+                     "Vertex attributes (PLY property names) refined linearly; the others are refined like positions")
+          ->delimiter(',');
       return [a]() { return run_refine(*a); };
     });
 

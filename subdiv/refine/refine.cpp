@@ -4,6 +4,7 @@
 
 #include <tbb/parallel_invoke.h>
 
+#include <algorithm>
 #include <climits>
 #include <cstdio>
 #include <fstream>
@@ -108,6 +109,91 @@ void UniformRefiner::refine(const Level& base, const std::vector<Vec3>& points, 
   }
 }
 
+void UniformRefiner::refine(const Level& base, const std::vector<Vec3>& points, const SchemeOptions& options,
+                            int levels, RefineData& data, ProgressCounter* progress) {
+  last_ = &base;
+  last_points_ = &points;
+  std::vector<FVarLevel> next(data.channels.size());
+  std::vector<double> next_vertex;
+  for (int k = 0; k < levels; ++k) {
+    Level& child = levels_[k & 1];
+    std::vector<Vec3>& q = points_[k & 1];
+    const Level& parent = *last_;
+    refine_topology(parent, options, child, scratch_);
+    q.resize(child.n_vertices);
+    refine_points(parent, options, last_points_->data(), child, q.data(), scratch_);
+    for (size_t c = 0; c < data.channels.size(); ++c) {
+      refine_fvar(parent, data.channels[c], options, child, next[c], fvar_scratch_);
+      std::swap(next[c], data.channels[c]);
+    }
+    for (auto& b : data.vertex) {
+      next_vertex.resize(size_t(child.n_vertices) * b.dim);
+      refine_vertex_data(parent, options, b.values.data(), b.dim, b.smooth, child, next_vertex.data(), scratch_);
+      std::swap(next_vertex, b.values);
+    }
+    last_ = &child;
+    last_points_ = &q;
+    if (progress) progress->add(size_t(child.n_faces()));
+  }
+}
+
+RefineData refine_data(const Mesh& mesh, const Level& base, const RefineOptions& opts) {
+  RefineData d;
+  const FVarInterpolation mode = opts.fvar_interpolation ? *opts.fvar_interpolation : mesh.fvar_interpolation;
+  for (const auto& c : mesh.data.fvar)
+    d.channels.push_back(fvar_base_level(base, mesh.boundary, mode, c.corners, c.values, c.dim));
+  for (const auto& name : opts.varying)
+    if (!mesh.data.attribute(name))
+      throw std::runtime_error("refine: --varying names '" + name + "', which is not a vertex attribute of the mesh");
+  // Two blocks: the smooth attributes together and the varying ones together.
+  const auto& attrs = mesh.data.vertex_attributes;
+  const size_t nv = mesh.n_vertices();
+  for (int smooth = 1; smooth >= 0; --smooth) {
+    std::vector<const VertexAttribute*> in;
+    for (const auto& a : attrs) {
+      const bool is_varying = std::find(opts.varying.begin(), opts.varying.end(), a.name) != opts.varying.end();
+      if (is_varying != bool(smooth)) in.push_back(&a);
+    }
+    if (in.empty()) continue;
+    RefineData::Block b;
+    b.smooth = smooth;
+    b.dim = static_cast<int>(in.size());
+    for (const auto* a : in) b.names.push_back(a->name);
+    b.values.resize(nv * in.size());
+    for (size_t v = 0; v < nv; ++v)
+      for (size_t i = 0; i < in.size(); ++i) b.values[v * in.size() + i] = in[i]->values[v];
+    d.vertex.push_back(std::move(b));
+  }
+  return d;
+}
+
+void attach_refined_data(const Level& L, const RefineData& d, const Mesh& mesh, Polygons& out) {
+  for (size_t c = 0; c < d.channels.size(); ++c) {
+    const FVarLevel& F = d.channels[c];
+    FaceVarying ch;
+    ch.name = mesh.data.fvar[c].name;
+    ch.dim = F.dim;
+    ch.single_precision = mesh.data.fvar[c].single_precision;
+    ch.values = F.values;
+    ch.corners.reserve(out.face_vertices.size());
+    for (int f = 0; f < L.n_faces(); ++f) {
+      if (L.is_hole(f)) continue;
+      for (int k = L.face_begin(f), e = k + L.face_size(f); k < e; ++k) ch.corners.push_back(F.corner_value(L, k));
+    }
+    out.data.fvar.push_back(std::move(ch));
+  }
+  for (const auto& a : mesh.data.vertex_attributes) {
+    VertexAttribute r{a.name, {}, a.type};
+    for (const auto& blk : d.vertex)
+      for (size_t i = 0; i < blk.names.size(); ++i)
+        if (blk.names[i] == a.name) {
+          r.values.resize(size_t(L.n_vertices));
+          for (int v = 0; v < L.n_vertices; ++v) r.values[v] = blk.values[size_t(v) * blk.dim + i];
+        }
+    out.data.vertex_attributes.push_back(std::move(r));
+  }
+}
+
 Polygons level_polygons(const Level& L, const std::vector<Vec3>& points, const Mesh& mesh) {
   Polygons out;
   out.points.resize(points.size());
@@ -150,12 +236,24 @@ Polygons refine_uniform(const Mesh& mesh, int levels, const RefineOptions& opts)
   for (int k = 1; k <= levels; ++k) total += size_t(level_counts(base, k).faces);
   ProgressCounter progress(opts.progress, total);
   UniformRefiner refiner;
-  refiner.refine(base, points, options, levels, false, &progress);
+  RefineData data = refine_data(mesh, base, opts);
+  if (data.empty())
+    refiner.refine(base, points, options, levels, false, &progress);
+  else
+    refiner.refine(base, points, options, levels, data, &progress);
   progress.finish();
-  if (!opts.limit) return level_polygons(refiner.level(), refiner.points(), mesh);
-  std::vector<Vec3> limit;
-  limit_positions(refiner.level(), options, refiner.points(), limit);
-  return level_polygons(refiner.level(), limit, mesh);
+  Polygons out;
+  if (!opts.limit) {
+    out = level_polygons(refiner.level(), refiner.points(), mesh);
+  } else {
+    std::vector<Vec3> limit;
+    limit_positions(refiner.level(), options, refiner.points(), limit);
+    out = level_polygons(refiner.level(), limit, mesh);
+  }
+  attach_refined_data(refiner.level(), data, mesh, out);
+  out.fvar_interpolation = opts.fvar_interpolation ? *opts.fvar_interpolation : mesh.fvar_interpolation;
+  out.fvar_interpolation_given = mesh.fvar_interpolation_given || opts.fvar_interpolation.has_value();
+  return out;
 }
 
 }  // namespace subdiv

@@ -20,10 +20,13 @@
 #include "mesh/mesh.h"
 #include "mesh/progress.h"
 #include "mesh/resource.h"
+#include "subdiv/refine/fvar_refine.h"
 #include "subdiv/refine/refine_level.h"
 #include "subdiv/refine/topology.h"
 
 #include <cstdint>
+#include <optional>
+#include <string>
 #include <vector>
 
 namespace subdiv {
@@ -33,6 +36,12 @@ struct RefineOptions {
   bool limit = false;  //!< move the last level's vertices to their exact limit positions (limit_mask.h)
   //! Reports the faces produced, summed over the levels (level k counts its faces when done).
   ProgressFn progress{};
+  //! Face-varying interpolation of the mesh's channels (texture coordinates); unset: the mesh's
+  //! `t facevaryinginterpolateboundary` tag where it has one, else OpenSubdiv's default (ALL).
+  std::optional<FVarInterpolation> fvar_interpolation;
+  //! Vertex attributes (by name) refined linearly (Far's InterpolateVarying); the others are
+  //! refined as vertex data, like the positions (Far's Interpolate).
+  std::vector<std::string> varying;
 };
 
 //! \brief Refine `mesh` uniformly `levels` times and return the last level.
@@ -41,6 +50,8 @@ struct RefineOptions {
 //! \param levels  number of refinement steps; 0 returns the control mesh itself (with
 //!                limit=true: the control vertices moved to their limit positions).
 //! \param opts    see RefineOptions.
+//! The mesh's face-varying channels and vertex attributes (Mesh::data) are refined too, exactly as
+//! Far refines them (fvar_refine.h); with limit=true they stay the refined values of the last level.
 //! \return the last level as Polygons: hole faces omitted (all vertices kept, so indices match
 //!         Far's), the remaining explicit sharpness of creases/corners carried as tags, the
 //!         mesh's boundary, crease-method and triangle tags copied.
@@ -97,6 +108,10 @@ class UniformRefiner {
   //! own level()/points().
   void refine(const Level& base, const std::vector<Vec3>& points, const SchemeOptions& options, int levels,
               bool two_tasks = false, ProgressCounter* progress = nullptr);
+  //! \brief refine() with face-varying channels and vertex data refined along (`data`: level 0 on
+  //! input, the last level on output).
+  void refine(const Level& base, const std::vector<Vec3>& points, const SchemeOptions& options, int levels,
+              RefineData& data, ProgressCounter* progress = nullptr);
   //! \brief The last level. \pre refine() was called.
   const Level& level() const { return *last_; }
   //! \brief The points of the last level. \pre refine() was called.
@@ -108,7 +123,16 @@ class UniformRefiner {
   const Level* last_ = nullptr;
   const std::vector<Vec3>* last_points_ = nullptr;
   RefineScratch scratch_;
+  FVarScratch fvar_scratch_;
 };
+
+//! \brief The level-0 RefineData of `mesh`: its face-varying channels (mode: opts.fvar_interpolation,
+//! else the mesh's tag, else ALL) and its vertex attributes (varying where opts.varying names them).
+//! \throw std::runtime_error when opts.varying names an attribute the mesh does not have.
+RefineData refine_data(const Mesh& mesh, const Level& base, const RefineOptions& opts);
+//! \brief Put refined data on `out` (level_polygons of `level`): channels with the corners of the
+//! non-hole faces, vertex attributes by name, as the mesh holds them.
+void attach_refined_data(const Level& level, const RefineData& data, const Mesh& mesh, Polygons& out);
 
 //! \brief A level as Polygons: all vertices (at `points`), the non-hole faces, the remaining
 //! explicit sharpness as crease and corner tags (boundary edges and the corners the boundary

@@ -53,14 +53,20 @@ TEST(ObjRead, AllFaceForms) {
   EXPECT_EQ(face(p, 2), (std::vector<int>{0, 1, 3}));
   EXPECT_EQ(face(p, 3), (std::vector<int>{2, 5, 3}));
   EXPECT_EQ(p.lines.faces, (std::vector<int>{12, 13, 14, 15}));
-  EXPECT_TRUE(warnings.empty());
+  // Faces disagree on having texture coordinates and normals: both are dropped, with a warning each.
+  EXPECT_TRUE(p.data.fvar.empty());
+  ASSERT_EQ(warnings.size(), 2u);
+  EXPECT_NE(warnings[0].find("texture coordinates dropped"), std::string::npos) << warnings[0];
 }
 
 TEST(ObjRead, NegativeIndicesAreRelativeToVerticesSoFar) {
-  Polygons p = parse("v 0 0 0\nv 1 0 0\nv 1 1 0\nf -3 -2 -1\nv 0 1 0\nf -4/-1 -2 -1\n");
+  Polygons p = parse("v 0 0 0\nv 1 0 0\nv 1 1 0\nvt 0 0\nvt 1 0\nf -3/1 -2/-1 -1/-2\nv 0 1 0\nvt 0.5 1\n"
+                     "f -4/-1 -2/-2 -1/1\n");
   ASSERT_EQ(p.n_faces(), 2u);
   EXPECT_EQ(face(p, 0), (std::vector<int>{0, 1, 2}));
   EXPECT_EQ(face(p, 1), (std::vector<int>{0, 2, 3}));
+  ASSERT_EQ(p.data.fvar.size(), 1u);
+  EXPECT_EQ(p.data.fvar[0].corners, (std::vector<int>{0, 1, 0, 2, 1, 0}));
 }
 
 TEST(ObjRead, NgonsCoordinatesCommentsAndIgnoredElements) {

@@ -1,0 +1,680 @@
+// Face-varying refinement as OpenSubdiv Far does it (see fvar_refine.h). The rules are Far's
+// (Vtr::FVarLevel::completeTopologyFromFaceValues, Vtr::FVarRefinement, PrimvarRefiner::
+// interpFVarFrom{Faces,Edges,Verts}); the implementation is ours, on the CSR Level: the value
+// topology is carried as per-corner sibling numbers and per-value crease spans given by corner
+// indices, so no vertex rings are needed after level 0.
+#include "subdiv/refine/fvar_refine.h"
+
+#include "subdiv/refine/refine_level.h"
+
+#include <algorithm>
+#include <cstring>
+
+namespace subdiv {
+namespace {
+
+// Value tags (Vtr::FVarLevel::ValueTag): a mismatched value without kCrease is a corner.
+constexpr std::uint8_t kMismatch = 1, kCrease = 2, kSemiSharp = 4, kDepSharp = 8;
+// Edge tags (Vtr::FVarLevel::ETag).
+constexpr std::uint8_t kSeam = 1, kLinear = 2;
+
+bool is_corner_tag(std::uint8_t t) { return !(t & kCrease); }
+bool is_inf_sharp_tag(std::uint8_t t) { return !(t & (kCrease | kSemiSharp)); }
+
+struct ModeFlags {
+  bool linear, linear_boundaries, dependent, smooth_corners_sharp, corners_sharp, sharpen_both, sharpen_darts;
+  ModeFlags(FVarInterpolation m, BoundaryInterpolation b) {
+    linear = m == FVarInterpolation::All;
+    linear_boundaries = linear || m == FVarInterpolation::Boundaries;
+    dependent = m == FVarInterpolation::CornersPlus1 || m == FVarInterpolation::CornersPlus2;
+    corners_sharp = m != FVarInterpolation::None;
+    smooth_corners_sharp = b != BoundaryInterpolation::EdgeAndCorner && corners_sharp;
+    sharpen_both = m == FVarInterpolation::CornersPlus2;
+    sharpen_darts = sharpen_both || linear_boundaries;
+  }
+};
+
+// Corner navigation within faces (level 0 may hold any polygons; refined levels hold quads).
+struct CornerNav {
+  const Level& L;
+  std::vector<int> face_of;
+  explicit CornerNav(const Level& level) : L(level) {
+    if (L.all_quads()) return;
+    face_of.resize(L.face_verts.size());
+    for (int f = 0; f < L.n_faces(); ++f)
+      for (int i = L.face_begin(f), e = i + L.face_size(f); i < e; ++i) face_of[i] = f;
+  }
+  int face(int k) const { return face_of.empty() ? k >> 2 : face_of[k]; }
+  int next(int k) const {
+    if (face_of.empty()) return (k & ~3) | ((k + 1) & 3);
+    const int f = face_of[k];
+    return k + 1 < L.face_begin(f) + L.face_size(f) ? k + 1 : L.face_begin(f);
+  }
+  int prev(int k) const {
+    if (face_of.empty()) return (k & ~3) | ((k + 3) & 3);
+    const int f = face_of[k];
+    return k > L.face_begin(f) ? k - 1 : L.face_begin(f) + L.face_size(f) - 1;
+  }
+  bool quad(int k) const { return L.face_size(face(k)) == 4; }
+  int local(int k) const { return k - L.face_begin(face(k)); }
+};
+
+// Far's Level::VTag bits we need, per vertex of a level: boundary, inf-sharp, semi-sharp
+// (the vertex), semi-sharp edges.
+constexpr std::uint8_t kVBoundary = 1, kVInfSharp = 2, kVSemiSharp = 4, kVSemiEdges = 8;
+void vertex_flags(const Level& L, std::vector<std::uint8_t>& out) {
+  out.assign(L.n_vertices, 0);
+  for (int v = 0; v < L.n_vertices; ++v) {
+    const Sharpness s = L.vertex_sharp(v);
+    out[v] = static_cast<std::uint8_t>((L.vertex_n_faces[v] < L.vertex_n_edges[v] ? kVBoundary : 0) |
+                                       (is_infinite(s) ? kVInfSharp : 0) | (is_semi_sharp(s) ? kVSemiSharp : 0));
+  }
+  if (!L.edge_sharpness.empty())
+    for (int e = 0; e < L.n_edges(); ++e)
+      if (is_semi_sharp(L.edge_sharpness[e])) out[L.edge_verts[2 * e]] |= kVSemiEdges, out[L.edge_verts[2 * e + 1]] |= kVSemiEdges;
+}
+
+// A vertex's faces in Far's rotation: face i+1 lies across face i's trailing edge; ring edge i
+// is face i's leading edge (from the vertex to the next corner), plus, at a boundary, the last
+// face's trailing edge. A boundary ring starts at the face whose leading edge is the boundary,
+// an interior one at the vertex's first corner (in face order, as Far's vertex-face lists).
+struct Ring {
+  std::vector<int> corners, edges;
+  bool boundary = false;
+};
+
+struct BaseBuilder {
+  const Level& L;
+  CornerNav nav;
+  std::vector<int> edge_corners;  // 2 per edge (-1 when absent)
+  std::vector<int> first_corner;  // per vertex: its first corner in face order
+  std::vector<int> boundary_corner;  // per vertex: the corner whose leading edge is a boundary, or -1
+
+  explicit BaseBuilder(const Level& level) : L(level), nav(level) {
+    edge_corners.assign(2 * size_t(L.n_edges()), -1);
+    first_corner.assign(L.n_vertices, -1);
+    boundary_corner.assign(L.n_vertices, -1);
+    for (int k = 0; k < static_cast<int>(L.face_verts.size()); ++k) {
+      const int e = L.face_edges[k];
+      edge_corners[2 * e + (edge_corners[2 * e] >= 0)] = k;
+      if (first_corner[L.face_verts[k]] < 0) first_corner[L.face_verts[k]] = k;
+    }
+    for (int k = 0; k < static_cast<int>(L.face_verts.size()); ++k)
+      if (L.edge_n_faces[L.face_edges[k]] == 1) boundary_corner[L.face_verts[k]] = k;
+  }
+  // The corner at the same vertex across corner k's trailing edge, or -1 at a boundary.
+  int across_trailing(int k) const {
+    const int p = nav.prev(k), e = L.face_edges[p];
+    const int a = edge_corners[2 * e], b = edge_corners[2 * e + 1];
+    return a == p ? b : a;
+  }
+  void ring(int v, Ring& r) const {
+    r.corners.clear(), r.edges.clear();
+    r.boundary = boundary_corner[v] >= 0;
+    const int start = r.boundary ? boundary_corner[v] : first_corner[v];
+    if (start < 0) return;
+    int k = start;
+    do {
+      r.corners.push_back(k);
+      r.edges.push_back(L.face_edges[k]);
+      const int n = across_trailing(k);
+      if (n < 0) {
+        r.edges.push_back(L.face_edges[nav.prev(k)]);
+        break;
+      }
+      k = n;
+    } while (k != start && r.corners.size() <= L.face_verts.size());
+  }
+};
+
+// Far's ValueSpan: the faces (ring positions) of one value and what interrupts them.
+struct Span {
+  int size = 0, start = 0, disjoint = 0, semi = 0;
+};
+
+void gather_spans(const Level& L, const Ring& r, const std::vector<int>& sib, int n_values,
+                  const std::vector<std::uint8_t>& edge_tag, std::vector<Span>& spans) {
+  spans.assign(n_values, Span{});
+  const int nf = static_cast<int>(r.corners.size());
+  auto inf = [&](int e) { return is_infinite(L.edge_sharp(e)); };
+  auto semi = [&](int e) { return is_semi_sharp(L.edge_sharp(e)); };
+  if (n_values == 1) {
+    for (size_t i = 0; i < r.edges.size(); ++i) {
+      const int e = r.edges[i];
+      if (edge_tag[e] & kSeam) {
+        if (spans[0].size) {
+          spans[0].disjoint = 1;
+          break;
+        }
+        spans[0].size = nf, spans[0].start = static_cast<int>(i);
+      } else if (inf(e)) {
+        spans[0].disjoint = 1;
+        break;
+      } else if (semi(e)) {
+        ++spans[0].semi;
+      }
+    }
+    return;
+  }
+  spans[0].size = 1, spans[0].start = 0;
+  const bool wraps = !r.boundary && sib[nf - 1] == 0;
+  if (wraps) {
+    const int e = r.edges[0];
+    if (edge_tag[e] & kSeam) spans[0].disjoint = 1;
+    else if (inf(e)) spans[0].disjoint = 1;
+    else if (semi(e)) ++spans[0].semi;
+  }
+  for (int i = 1; i < nf; ++i) {
+    Span& s = spans[sib[i]];
+    const int e = r.edges[i];
+    if (sib[i] == sib[i - 1]) {
+      if (edge_tag[e] & kSeam) ++s.disjoint;
+      else if (inf(e)) s.disjoint = 1;  // Far assigns (not adds) here
+      else if (semi(e)) ++s.semi;
+    } else {
+      if (s.size > 0) ++s.disjoint;
+      s.start = i;
+    }
+    ++s.size;
+  }
+  if (wraps) --spans[0].disjoint;
+}
+
+// Pass 1 of Far's completeTopologyFromFaceValues: seams, mismatched vertices and the vertices'
+// distinct values (in ring order), the vertices taken in index order as Far does (a boundary
+// edge's linear tag depends on it).
+struct BaseTopology {
+  std::vector<char> mismatch;
+  std::vector<std::vector<int>> uniq;  // per vertex: distinct user values in ring order
+};
+
+}  // namespace
+
+FVarLevel fvar_base_level(const Level& L, BoundaryInterpolation boundary, FVarInterpolation mode,
+                          const std::vector<int>& corners, const std::vector<double>& values, int dim) {
+  const ModeFlags m(mode, boundary);
+  BaseBuilder B(L);
+  const int nV = L.n_vertices;
+  FVarLevel F;
+  F.mode = mode;
+  F.dim = dim;
+  F.edge_tag.assign(L.n_edges(), 0);
+  F.corner_sibling.assign(L.face_verts.size(), 0);
+  std::vector<char> mismatch(nV, 0);
+  std::vector<int> count(nV, 1);
+  Ring r;
+  // Pass 1.
+  std::vector<std::vector<int>> uniq(nV);
+  for (int v = 0; v < nV; ++v) {
+    B.ring(v, r);
+    const int nf = static_cast<int>(r.corners.size());
+    if (nf == 0) {
+      uniq[v].push_back(-1);
+      continue;
+    }
+    for (int i = r.boundary ? 1 : 0; i < nf; ++i) {
+      const int prev = i ? i - 1 : nf - 1;
+      if (corners[r.corners[i]] != corners[r.corners[prev]]) {
+        const int e = r.edges[i];
+        mismatch[L.edge_verts[2 * e]] = mismatch[L.edge_verts[2 * e + 1]] = 1;
+        F.edge_tag[e] = static_cast<std::uint8_t>(kSeam | (m.linear_boundaries ? kLinear : 0));
+      }
+    }
+    if (r.boundary && !mismatch[v]) {
+      if (m.linear_boundaries) {
+        mismatch[v] = 1;
+        F.edge_tag[r.edges.front()] |= kLinear;
+        F.edge_tag[r.edges.back()] |= kLinear;
+      } else if (nf == 1 && m.smooth_corners_sharp) {
+        mismatch[v] = 1;
+      }
+    }
+    for (int i = 0; i < nf; ++i) {
+      const int val = corners[r.corners[i]];
+      auto it = std::find(uniq[v].begin(), uniq[v].end(), val);
+      F.corner_sibling[r.corners[i]] = static_cast<std::uint8_t>(it - uniq[v].begin());
+      if (it == uniq[v].end()) uniq[v].push_back(val);
+    }
+    count[v] = static_cast<int>(uniq[v].size());
+  }
+  F.value_offset.assign(nV + 1, 0);
+  for (int v = 0; v < nV; ++v) F.value_offset[v + 1] = F.value_offset[v] + count[v];
+  const int nvals = F.value_offset[nV];
+  F.values.assign(size_t(nvals) * dim, 0.0);
+  for (int v = 0; v < nV; ++v)
+    for (int s = 0; s < count[v]; ++s)
+      if (uniq[v][s] >= 0)
+        std::copy_n(values.begin() + size_t(uniq[v][s]) * dim, dim, F.values.begin() + size_t(F.value_offset[v] + s) * dim);
+  F.value_tag.assign(nvals, 0);
+  F.span_start.assign(nvals, -1);
+  F.span_end.assign(nvals, -1);
+  F.interior_offset.assign(nvals + 1, 0);
+  std::vector<std::vector<int>> interior(nvals);
+
+  // Pass 2: tags of the mismatched vertices' values.
+  std::vector<std::uint8_t> vf;
+  vertex_flags(L, vf);
+  std::vector<Span> spans;
+  std::vector<int> sib;
+  for (int v = 0; v < nV; ++v) {
+    if (!mismatch[v]) continue;
+    const int off = F.value_offset[v], nval = count[v];
+    for (int s = 0; s < nval; ++s) F.value_tag[off + s] = kMismatch;
+    const bool all_sharp = m.linear_boundaries || (vf[v] & kVInfSharp) || (m.dependent && nval > 2) ||
+                           (m.sharpen_darts && nval == 1 && !(vf[v] & kVBoundary));
+    if (all_sharp) continue;
+    B.ring(v, r);
+    const int nf = static_cast<int>(r.corners.size());
+    sib.resize(nf);
+    for (int i = 0; i < nf; ++i) sib[i] = F.corner_sibling[r.corners[i]];
+    gather_spans(L, r, sib, nval, F.edge_tag, spans);
+    bool sharp = false, dep = false;
+    if (m.dependent && nval == 2) {
+      sharp = spans[0].disjoint || spans[1].disjoint;
+      if (m.sharpen_both) sharp = sharp || spans[0].size == 1 || spans[1].size == 1;
+      dep = spans[0].semi != spans[1].semi;
+    }
+    if (sharp) continue;
+    for (int s = 0; s < nval; ++s) {
+      const Span& sp = spans[s];
+      if (sp.disjoint || (sp.size == 1 && m.corners_sharp)) continue;
+      std::uint8_t t = kMismatch;
+      if (sp.semi > 0 || (vf[v] & kVSemiSharp)) t |= kSemiSharp;
+      else if (dep) t |= kSemiSharp | kDepSharp;
+      else t |= kCrease;
+      F.value_tag[off + s] = t;
+      F.span_start[off + s] = r.corners[sp.start % nf];
+      F.span_end[off + s] = r.corners[(sp.start + sp.size - 1) % nf];
+      for (int i = 1; i < sp.size; ++i) interior[off + s].push_back(r.edges[(sp.start + i) % nf]);
+    }
+  }
+  for (int i = 0; i < nvals; ++i) F.interior_offset[i + 1] = F.interior_offset[i] + static_cast<int>(interior[i].size());
+  F.interior_edges.reserve(F.interior_offset[nvals]);
+  for (const auto& e : interior) F.interior_edges.insert(F.interior_edges.end(), e.begin(), e.end());
+  return F;
+}
+
+namespace {
+
+// Sdc::Crease::ComputeFractionalWeightAtVertex with the child sharpness given.
+float fractional_weight(Sharpness pv, Sharpness cv, const int* pe, const int* ce, int n, const Level& P,
+                        const Level& C) {
+  int count = 0;
+  float sum = 0.0f;
+  if (pv > 0.0f && cv <= 0.0f) count = 1, sum = pv;
+  for (int i = 0; i < n; ++i) {
+    const Sharpness a = P.edge_sharp(pe[i]), b = C.edge_sharp(ce[i]);
+    if (a > 0.0f && b <= 0.0f) ++count, sum += a;
+  }
+  if (!count) return 0.0f;
+  const float w = sum / static_cast<float>(count);
+  return w > 1.0f ? 1.0f : w;
+}
+
+// The child's value topology: counts, corner siblings, edge and value tags, crease spans,
+// interior edges, semi-sharp reclassification (Vtr::FVarRefinement::applyRefinement).
+void refine_fvar_topology(const Level& p, const FVarLevel& pf, const Level& c, FVarLevel& cf, const CornerNav& nav,
+                          FVarScratch& S) {
+  const ModeFlags m(pf.mode, BoundaryInterpolation::EdgeOnly);
+  const bool smooth = !m.linear_boundaries;
+  const int nV = p.n_vertices, nF = p.n_faces(), nE = p.n_edges();
+  const int nFV = static_cast<int>(p.face_verts.size());
+  const int VF = nV, VE = nV + nF;
+  const int* fe = p.face_edges.data();
+  const int* ev = p.edge_verts.data();
+  cf.mode = pf.mode;
+  cf.dim = pf.dim;
+  auto mismatched = [&](int v) { return (pf.value_tag[pf.value_offset[v]] & kMismatch) != 0; };
+  S.first_corner.assign(2 * size_t(nE), -1);
+  for (int k = 0; k < nFV; ++k) S.first_corner[2 * fe[k] + (S.first_corner[2 * fe[k]] >= 0)] = k;
+  const int* ec = S.first_corner.data();
+  // Counts: vertex-vertices, face-vertices, edge-vertices (Far's order).
+  cf.value_offset.resize(size_t(c.n_vertices) + 1);
+  int* off = cf.value_offset.data();
+  off[0] = 0;
+  for (int v = 0; v < nV; ++v) off[v + 1] = off[v] + (mismatched(v) ? pf.value_offset[v + 1] - pf.value_offset[v] : 1);
+  for (int f = 0; f < nF; ++f) off[VF + f + 1] = off[VF + f] + 1;
+  for (int e = 0; e < nE; ++e) off[VE + e + 1] = off[VE + e] + ((pf.edge_tag[e] & kSeam) ? p.edge_n_faces[e] : 1);
+  const int nvals = off[c.n_vertices];
+  // Corner siblings.
+  cf.corner_sibling.resize(4 * size_t(nFV));
+  auto side = [&](int k) { return static_cast<std::uint8_t>(ec[2 * fe[k]] == k ? 0 : 1); };
+  for (int k = 0; k < nFV; ++k) {
+    const int r = nav.face_of.empty() || nav.quad(k) ? nav.local(k) : 0;
+    const int kp = nav.prev(k);
+    std::uint8_t* q = cf.corner_sibling.data() + 4 * size_t(k);
+    q[r] = pf.corner_sibling[k];
+    q[(r + 1) & 3] = (pf.edge_tag[fe[k]] & kSeam) ? side(k) : 0;
+    q[(r + 2) & 3] = 0;
+    q[(r + 3) & 3] = (pf.edge_tag[fe[kp]] & kSeam) ? side(kp) : 0;
+  }
+  // Edge tags: face edges continuous, edge halves inherit.
+  cf.edge_tag.assign(c.n_edges(), 0);
+  for (int e = 0; e < nE; ++e) cf.edge_tag[nFV + 2 * e] = cf.edge_tag[nFV + 2 * e + 1] = pf.edge_tag[e];
+  // Value tags and crease spans.
+  cf.value_tag.assign(nvals, 0);
+  cf.span_start.assign(nvals, -1);
+  cf.span_end.assign(nvals, -1);
+  auto child_corner = [&](int k, int shift) {
+    const int r = nav.face_of.empty() || nav.quad(k) ? nav.local(k) : 0;
+    return 4 * k + ((r + shift) & 3);
+  };
+  for (int v = 0; v < nV; ++v) {
+    if (!mismatched(v)) continue;
+    for (int s = 0, n = off[v + 1] - off[v]; s < n; ++s) {
+      const int pv = pf.value_offset[v] + s, cv = off[v] + s;
+      cf.value_tag[cv] = pf.value_tag[pv];
+      if (smooth && !is_inf_sharp_tag(pf.value_tag[pv])) {
+        cf.span_start[cv] = child_corner(pf.span_start[pv], 0);
+        cf.span_end[cv] = child_corner(pf.span_end[pv], 0);
+      }
+    }
+  }
+  const std::uint8_t split = smooth ? (kMismatch | kCrease) : kMismatch;
+  for (int e = 0; e < nE; ++e) {
+    if (!(pf.edge_tag[e] & (kSeam | kLinear))) continue;
+    for (int i = off[VE + e]; i < off[VE + e + 1]; ++i) {
+      cf.value_tag[i] = split;
+      if (!smooth) continue;
+      const int k = ec[2 * e + (i - off[VE + e])], kn = nav.next(k);
+      cf.span_start[i] = child_corner(kn, 3);
+      cf.span_end[i] = child_corner(k, 1);
+    }
+  }
+  // Interior edges of the level-0 vertices' spans: the child halves at the vertex.
+  const int nint = static_cast<int>(pf.interior_offset.size()) - 1;
+  cf.interior_offset = pf.interior_offset;
+  cf.interior_edges.resize(pf.interior_edges.size());
+  for (int v = 0; v < nV && pf.value_offset[v] < nint; ++v)
+    for (int i = pf.interior_offset[pf.value_offset[v]]; i < pf.interior_offset[pf.value_offset[v + 1]]; ++i) {
+      const int e = pf.interior_edges[i];
+      cf.interior_edges[i] = nFV + 2 * e + (ev[2 * e] != v);
+    }
+  if (!smooth || !p.has_sharpness() || pf.interior_edges.empty()) return;
+  // Semi-sharp values that became creases (FVarRefinement::reclassifySemisharpValues).
+  std::vector<std::uint8_t> pflag, cflag;
+  vertex_flags(p, pflag);
+  vertex_flags(c, cflag);
+  for (int v = 0; v < nV && pf.value_offset[v] < nint; ++v) {
+    if (!mismatched(v) || !(pflag[v] & (kVSemiSharp | kVSemiEdges)) || (cflag[v] & (kVSemiSharp | kVInfSharp))) continue;
+    std::uint8_t* t = cf.value_tag.data() + off[v];
+    const int n = off[v + 1] - off[v];
+    if (!(cflag[v] & kVSemiEdges)) {
+      for (int s = 0; s < n; ++s)
+        if (t[s] & kSemiSharp) t[s] = kMismatch | kCrease;
+      continue;
+    }
+    for (int s = 0; s < n; ++s) {
+      if (!(t[s] & kSemiSharp) || (t[s] & kDepSharp)) continue;
+      bool still = false;
+      for (int i = cf.interior_offset[off[v] + s]; i < cf.interior_offset[off[v] + s + 1] && !still; ++i)
+        still = is_semi_sharp(c.edge_sharp(cf.interior_edges[i]));
+      if (!still) t[s] = kMismatch | kCrease;
+    }
+    if (n == 2 && m.dependent) {
+      if ((t[0] & kDepSharp) && !(t[1] & kSemiSharp)) t[0] &= ~kDepSharp;
+      else if ((t[1] & kDepSharp) && !(t[0] & kSemiSharp)) t[1] &= ~kDepSharp;
+    }
+  }
+}
+
+// Child values of the parent's vertices (PrimvarRefiner::interpFVarFromVerts). Face values of
+// the child (dst) must be done.
+void refine_fvar_vertices(const Level& p, const FVarLevel& pf, const Level& c, FVarLevel& cf, const CornerNav& nav,
+                          const ModeFlags& m, FVarScratch& S) {
+  const int D = pf.dim;
+  const int nV = p.n_vertices, nE = p.n_edges();
+  const int nFV = static_cast<int>(p.face_verts.size());
+  const int VF = nV;
+  const int* fv = p.face_verts.data();
+  const int* ev = p.edge_verts.data();
+  const int* ec = S.first_corner.data();
+  const int* poff = pf.value_offset.data();
+  const int* coff = cf.value_offset.data();
+  const double* src = pf.values.data();
+  double* dst = cf.values.data();
+  auto pval = [&](int k) { return src + size_t(poff[fv[k]] + pf.corner_sibling[k]) * D; };
+  auto matched = [&](int v) { return (pf.value_tag[poff[v]] & kMismatch) == 0; };
+
+  if (!m.linear) {
+    S.acc.assign(size_t(nV) * D, 0.0);
+    double* acc = S.acc.data();
+    for (int k = 0; k < nFV; ++k) {
+      const int v = fv[k];
+      if (!matched(v)) continue;
+      const double* F = dst + size_t(coff[VF + nav.face(k)]) * D;
+      for (int d = 0; d < D; ++d) acc[size_t(v) * D + d] += F[d];
+    }
+    const bool sharp = p.has_sharpness();
+    if (sharp) {
+      S.sharp_acc.assign(2 * size_t(nV) * D, 0.0);
+      S.sharp_count.assign(3 * size_t(nV), 0);
+      S.transition_sum.assign(nV, 0.0f);
+    }
+    for (int e = 0; e < nE; ++e) {
+      const int k0 = ec[2 * e];
+      const int x = fv[k0], y = fv[nav.next(k0)];
+      const double *vx = pval(k0), *vy = pval(nav.next(k0));
+      const bool mx = matched(x), my = matched(y);
+      if (!mx && !my) continue;
+      if (mx)
+        for (int d = 0; d < D; ++d) acc[size_t(x) * D + d] += vy[d];
+      if (my)
+        for (int d = 0; d < D; ++d) acc[size_t(y) * D + d] += vx[d];
+      if (!sharp) continue;
+      const Sharpness s = p.edge_sharp(e);
+      if (s <= 0.0f) continue;
+      for (int end = 0; end < 2; ++end) {
+        const int v = end ? y : x;
+        if (!(end ? my : mx)) continue;
+        const double* o = end ? vx : vy;
+        const int half = nFV + 2 * e + (ev[2 * e] != v);
+        const Sharpness cs = c.edge_sharp(half);
+        ++S.sharp_count[3 * size_t(v)];
+        for (int d = 0; d < D; ++d) S.sharp_acc[2 * size_t(v) * D + d] += o[d];
+        if (cs > 0.0f) {
+          ++S.sharp_count[3 * size_t(v) + 1];
+          for (int d = 0; d < D; ++d) S.sharp_acc[(2 * size_t(v) + 1) * D + d] += o[d];
+        }
+        if (cs <= 0.0f) {
+          ++S.sharp_count[3 * size_t(v) + 2];
+          S.transition_sum[v] += s;
+        }
+      }
+    }
+  }
+
+  for (int v = 0; v < nV; ++v) {
+    const double* P = src + size_t(poff[v]) * D;
+    double* Q = dst + size_t(coff[v]) * D;
+    if (matched(v)) {
+      if (m.linear) {
+        std::copy_n(P, D, Q);
+        continue;
+      }
+      const double n = p.vertex_n_edges[v];
+      const double* A = S.acc.data() + size_t(v) * D;
+      auto smooth = [&](double* out) {
+        for (int d = 0; d < D; ++d) out[d] = ((n - 2.0) / n) * P[d] + (1.0 / (n * n)) * A[d];
+      };
+      if (!p.has_sharpness()) {
+        smooth(Q);
+        continue;
+      }
+      const int* cnt = S.sharp_count.data() + 3 * size_t(v);
+      const Sharpness vs = p.vertex_sharp(v);
+      const VertexRule pr = vertex_rule(vs, cnt[0]);
+      if (pr == VertexRule::Smooth || pr == VertexRule::Dart) {
+        smooth(Q);
+        continue;
+      }
+      double pp[4], cp[4];
+      const double* ps = S.sharp_acc.data() + 2 * size_t(v) * D;
+      for (int d = 0; d < D; ++d) pp[d] = pr == VertexRule::Crease ? 0.75 * P[d] + 0.125 * ps[d] : P[d];
+      const VertexRule cr = vertex_rule(c.vertex_sharp(v), cnt[1]);
+      if (cr == pr) {
+        std::copy_n(pp, D, Q);
+        continue;
+      }
+      if (cr == VertexRule::Smooth || cr == VertexRule::Dart) smooth(cp);
+      else
+        for (int d = 0; d < D; ++d) cp[d] = cr == VertexRule::Crease ? 0.75 * P[d] + 0.125 * ps[D + d] : P[d];
+      int count = cnt[2];
+      float sum = S.transition_sum[v];
+      if (vs > 0.0f && c.vertex_sharp(v) <= 0.0f) ++count, sum += vs;
+      float wf = count ? sum / static_cast<float>(count) : 0.0f;
+      if (wf > 1.0f) wf = 1.0f;
+      const double pw = wf, cw = 1.0 - pw;
+      for (int d = 0; d < D; ++d) Q[d] = pw * pp[d] + cw * cp[d];
+      continue;
+    }
+    // Mismatched: each value by its own tag (corner, crease, semi-sharp crease).
+    const int n = poff[v + 1] - poff[v];
+    for (int s = 0; s < n; ++s) {
+      const int pv = poff[v] + s, cv = coff[v] + s;
+      const double* Ps = src + size_t(pv) * D;
+      double* Qs = dst + size_t(cv) * D;
+      if (m.linear || is_corner_tag(cf.value_tag[cv])) {
+        std::copy_n(Ps, D, Qs);
+        continue;
+      }
+      const double* e0 = pval(nav.next(pf.span_start[pv]));
+      const double* e1 = pval(nav.prev(pf.span_end[pv]));
+      double vw = 0.75, ew = 0.125;
+      if (pf.value_tag[pv] & kSemiSharp) {
+        const int w = (pf.value_tag[pv] & kDepSharp) ? poff[v] + (1 - s) : pv;
+        const int b = pf.interior_offset[w], len = pf.interior_offset[w + 1] - b;
+        const double corner = fractional_weight(p.vertex_sharp(v), c.vertex_sharp(v), pf.interior_edges.data() + b,
+                                                cf.interior_edges.data() + b, len, p, c);
+        const double crease = 1.0 - corner;
+        vw = crease * 0.75 + corner;
+        ew = crease * 0.125;
+      }
+      for (int d = 0; d < D; ++d) Qs[d] = ew * e0[d] + ew * e1[d] + vw * Ps[d];
+    }
+  }
+}
+
+}  // namespace
+
+void refine_fvar(const Level& p, const FVarLevel& pf, const SchemeOptions& options, const Level& c, FVarLevel& cf,
+                 FVarScratch& S) {
+  const CornerNav nav(p);
+  refine_fvar_topology(p, pf, c, cf, nav, S);
+  const ModeFlags m(pf.mode, BoundaryInterpolation::EdgeOnly);
+  const int D = pf.dim;
+  const int nV = p.n_vertices, nF = p.n_faces(), nE = p.n_edges();
+  const int nFV = static_cast<int>(p.face_verts.size());
+  const int VF = nV, VE = nV + nF;
+  const int* fv = p.face_verts.data();
+  const int* fe = p.face_edges.data();
+  const int* ec = S.first_corner.data();
+  const int* poff = pf.value_offset.data();
+  const int* coff = cf.value_offset.data();
+  const double* src = pf.values.data();
+  cf.values.assign(size_t(cf.n_values()) * D, 0.0);
+  double* dst = cf.values.data();
+  auto pval = [&](int k) { return src + size_t(poff[fv[k]] + pf.corner_sibling[k]) * D; };
+
+  // Face values: the average of the corners'.
+  for (int f = 0; f < nF; ++f) {
+    const int b = p.face_begin(f), n = p.face_size(f);
+    double* q = dst + size_t(coff[VF + f]) * D;
+    const double w = 1.0 / n;
+    for (int i = 0; i < n; ++i) {
+      const double* a = pval(b + i);
+      for (int d = 0; d < D; ++d) q[d] += w * a[d];
+    }
+  }
+  auto face_value = [&](int k) { return dst + size_t(coff[VF + nav.face(k)]) * D; };
+
+  // Edge values.
+  const bool tri_rule = options.triangle_subdivision == TriangleSubdivision::Smooth && !p.all_quads();
+  if (tri_rule) {
+    S.edge_triangles.assign(nE, 0);
+    for (int f = 0; f < nF; ++f)
+      if (p.face_size(f) == 3)
+        for (int i = p.face_begin(f); i < p.face_begin(f) + 3; ++i) ++S.edge_triangles[fe[i]];
+  }
+  for (int e = 0; e < nE; ++e) {
+    const int k0 = ec[2 * e], k1 = ec[2 * e + 1];
+    double* q = dst + size_t(coff[VE + e]) * D;
+    if (pf.edge_tag[e] & (kSeam | kLinear)) {
+      for (int i = 0, n = coff[VE + e + 1] - coff[VE + e]; i < n; ++i) {
+        const int k = i ? k1 : k0;
+        const double *a = pval(k), *b = pval(nav.next(k));
+        for (int d = 0; d < D; ++d) q[size_t(i) * D + d] = 0.5 * (a[d] + b[d]);
+      }
+      continue;
+    }
+    const double *a = pval(k0), *b = pval(nav.next(k0));
+    const Sharpness s = p.edge_sharp(e);
+    const int nf = p.edge_n_faces[e];
+    if (m.linear || (s > 0.0f && c.edge_sharp(nFV + 2 * e) > 0.0f && c.edge_sharp(nFV + 2 * e + 1) > 0.0f)) {
+      for (int d = 0; d < D; ++d) q[d] = 0.5 * (a[d] + b[d]);
+      continue;
+    }
+    double vw = 0.25, fw = nf == 2 ? 0.25 : 0.5 / nf;
+    if (tri_rule && nf == 2 && S.edge_triangles[e] > 0) {
+      const double kTri = 0.470;  // Sdc CATMARK_SMOOTH_TRI_EDGE_WEIGHT
+      const double f0 = kTri, f1 = S.edge_triangles[e] == 2 ? kTri : 0.25;
+      fw = 0.5 * (f0 + f1);
+      vw = 0.5 * (1.0 - 2.0 * fw);
+    }
+    if (s > 0.0f) {
+      const double pw = s, cw = 1.0 - pw;
+      vw = pw * 0.5 + cw * vw;
+      fw *= cw;
+    }
+    const double* F0 = face_value(k0);
+    const double* F1 = k1 >= 0 ? face_value(k1) : nullptr;
+    for (int d = 0; d < D; ++d) q[d] = vw * (a[d] + b[d]) + fw * (F0[d] + (F1 ? F1[d] : 0.0));
+  }
+
+  // Vertex values. Matching vertices: the position mask on their neighbours' values, gathered
+  // by scattering faces and edges into per-vertex sums as refine_points does.
+  refine_fvar_vertices(p, pf, c, cf, nav, m, S);
+}
+
+}  // namespace subdiv
+
+namespace subdiv {
+
+void refine_vertex_data(const Level& p, const SchemeOptions& options, const double* P, int dim, bool smooth,
+                        const Level& c, double* Q, RefineScratch& scratch) {
+  const int nV = p.n_vertices, nF = p.n_faces(), nE = p.n_edges();
+  const size_t D = size_t(dim);
+  if (smooth) {
+    // Three components at a time through the position kernel (the same masks, bit for bit).
+    std::vector<Vec3> a(nV), b(c.n_vertices);
+    for (size_t g = 0; g < D; g += 3) {
+      const size_t w = std::min<size_t>(3, D - g);
+      for (int v = 0; v < nV; ++v) {
+        Vec3 x(0, 0, 0);
+        for (size_t i = 0; i < w; ++i) x[int(i)] = P[size_t(v) * D + g + i];
+        a[v] = x;
+      }
+      refine_points(p, options, a.data(), c, b.data(), scratch);
+      for (int v = 0; v < c.n_vertices; ++v)
+        for (size_t i = 0; i < w; ++i) Q[size_t(v) * D + g + i] = b[v][int(i)];
+    }
+    return;
+  }
+  // Varying (Far::PrimvarRefiner::InterpolateVarying): linear on faces and edges.
+  std::copy_n(P, size_t(nV) * D, Q);
+  for (int f = 0; f < nF; ++f) {
+    const int bgn = p.face_begin(f), n = p.face_size(f);
+    double* q = Q + size_t(nV + f) * D;
+    std::fill_n(q, D, 0.0);
+    const double w = 1.0 / n;
+    for (int i = 0; i < n; ++i)
+      for (size_t d = 0; d < D; ++d) q[d] += w * P[size_t(p.face_verts[bgn + i]) * D + d];
+  }
+  for (int e = 0; e < nE; ++e) {
+    double* q = Q + size_t(nV + nF + e) * D;
+    const double *x = P + size_t(p.edge_verts[2 * e]) * D, *y = P + size_t(p.edge_verts[2 * e + 1]) * D;
+    for (size_t d = 0; d < D; ++d) q[d] = 0.5 * (x[d] + y[d]);
+  }
+}
+
+}  // namespace subdiv
