@@ -5,7 +5,8 @@
 // Inputs: a 24,576-face quad sphere (cube faces split 64x64, projected to the unit
 // sphere) at levels 1..4, and ../shared/models/meshes/spot_control_mesh.obj at level 6.
 // Timed: from the control mesh's face lists to the last level's topology and positions
-// (our Level build + refinement; Far's factory + refinement + interpolation). Output
+// (our Level build + refinement; Far's factory + refinement + interpolation). The BM_SphereUV rows
+// add a texture-coordinate channel with seams (see sphere_uv) to both engines. Output
 // buffers are reused between iterations and repetitions for ours and Far's primvars; OpenMesh refines a
 // fresh copy of the mesh each iteration (the copy is not timed).
 //
@@ -211,6 +212,140 @@ void BM_Spot(benchmark::State& s) {
   }
   RUN(s, *spot(), static_cast<int>(s.range(0)));
 }
+
+// ---- Face-varying data (issue 25): positions plus one UV channel. ----
+// The quad sphere with a texture chart per cube face (so seams along the cube's 12 edges, a UV
+// value at every corner, 6 (n+1)^2 values). Ours: fvar_base_level + UniformRefiner with the
+// channel; Far: a descriptor with the channel, RefineUniform, Interpolate and
+// InterpolateFaceVarying. The UV cost of each engine is its (P + UV) time minus its P time.
+struct UvInput {
+  std::vector<int> corners;
+  std::vector<double> values;
+};
+
+const UvInput& sphere_uv() {
+  static const UvInput uv = [] {
+    const Input& in = sphere();
+    const int n = 64;
+    // Chart of each face and the (u, v) grid position of each corner, recomputed from positions:
+    // the cube face is the dominant axis of the face centre, (u, v) the other two cube coordinates.
+    UvInput out;
+    std::vector<int> index(6 * (n + 1) * (n + 1), -1);
+    size_t k = 0;
+    for (size_t f = 0; f < in.face_sizes.size(); ++f) {
+      Vec3 c(0, 0, 0);
+      for (int i = 0; i < 4; ++i) c += in.points[in.face_verts[k + i]];
+      int a = 0;
+      for (int d = 1; d < 3; ++d)
+        if (std::abs(c[d]) > std::abs(c[a])) a = d;
+      const int chart = 2 * a + (c[a] > 0);
+      for (int i = 0; i < 4; ++i, ++k) {
+        const Vec3& p = in.points[in.face_verts[k]];
+        // Back to the cube: scale so that the dominant coordinate is +-1.
+        const Vec3 q = p / std::abs(p[a]);
+        const int u = static_cast<int>(std::lround((q[(a + 1) % 3] + 1) * n / 2));
+        const int v = static_cast<int>(std::lround((q[(a + 2) % 3] + 1) * n / 2));
+        int& id = index[(chart * (n + 1) + u) * (n + 1) + v];
+        if (id < 0) {
+          id = static_cast<int>(out.values.size() / 2);
+          out.values.push_back((chart + static_cast<double>(u) / n) / 6.0);
+          out.values.push_back(static_cast<double>(v) / n);
+        }
+        out.corners.push_back(id);
+      }
+    }
+    return out;
+  }();
+  return uv;
+}
+
+FVarInterpolation bench_mode(int m) { return static_cast<FVarInterpolation>(m); }
+
+void BM_SphereUV_Ours(benchmark::State& state) {
+  const Input& in = sphere();
+  const UvInput& uv = sphere_uv();
+  const int levels = static_cast<int>(state.range(0));
+  static UniformRefiner refiner;
+  static Level base;
+  const SchemeOptions options;
+  static RefineData data;  // reused like the refiner's buffers
+  for (auto _ : state) {
+    base.n_vertices = static_cast<int>(in.points.size());
+    base.face_verts = in.face_verts;
+    base.face_offsets.clear();  // all quads
+    base.build_edges();
+    data.channels.resize(1);
+    fvar_base_level(base, BoundaryInterpolation::EdgeOnly, bench_mode(int(state.range(1))), uv.corners, uv.values, 2,
+                    data.channels[0]);
+    refiner.refine(base, in.points, options, levels, data);
+    benchmark::DoNotOptimize(data.channels[0].values.data());
+  }
+  set_counters(state, refiner.level().n_faces());
+}
+
+struct FarUv {
+  double p[2];
+  void Clear(void* = nullptr) { p[0] = p[1] = 0; }
+  void AddWithWeight(const FarUv& s, double w) {
+    p[0] += w * s.p[0];
+    p[1] += w * s.p[1];
+  }
+};
+
+void BM_SphereUV_Far(benchmark::State& state) {
+  const Input& in = sphere();
+  const UvInput& uv = sphere_uv();
+  const int levels = static_cast<int>(state.range(0));
+  Far::TopologyDescriptor::FVarChannel ch;
+  ch.numValues = static_cast<int>(uv.values.size() / 2);
+  ch.valueIndices = uv.corners.data();
+  Far::TopologyDescriptor desc;
+  desc.numVertices = static_cast<int>(in.points.size());
+  desc.numFaces = static_cast<int>(in.face_sizes.size());
+  desc.numVertsPerFace = in.face_sizes.data();
+  desc.vertIndicesPerFace = in.face_verts.data();
+  desc.numFVarChannels = 1;
+  desc.fvarChannels = &ch;
+  Sdc::Options so;
+  so.SetVtxBoundaryInterpolation(Sdc::Options::VTX_BOUNDARY_EDGE_ONLY);
+  so.SetFVarLinearInterpolation(static_cast<Sdc::Options::FVarLinearInterpolation>(state.range(1)));
+  using Factory = Far::TopologyRefinerFactory<Far::TopologyDescriptor>;
+  static std::vector<std::vector<FarPoint>> P;
+  static std::vector<std::vector<FarUv>> U;
+  P.resize(std::max<size_t>(P.size(), levels + 1));
+  U.resize(std::max<size_t>(U.size(), levels + 1));
+  P[0].resize(in.points.size());
+  for (size_t i = 0; i < in.points.size(); ++i)
+    for (int k = 0; k < 3; ++k) P[0][i].p[k] = in.points[i][k];
+  U[0].resize(uv.values.size() / 2);
+  for (size_t i = 0; i < U[0].size(); ++i) U[0][i].p[0] = uv.values[2 * i], U[0][i].p[1] = uv.values[2 * i + 1];
+  long faces = 0;
+  for (auto _ : state) {
+    std::unique_ptr<Far::TopologyRefiner> r(Factory::Create(desc, Factory::Options(Sdc::SCHEME_CATMARK, so)));
+    Far::TopologyRefiner::UniformOptions uo(levels);
+    uo.fullTopologyInLastLevel = true;
+    r->RefineUniform(uo);
+    Far::PrimvarRefinerReal<double> pr(*r);
+    for (int k = 1; k <= levels; ++k) {
+      P[k].resize(r->GetLevel(k).GetNumVertices());
+      U[k].resize(r->GetLevel(k).GetNumFVarValues(0));
+      FarPoint* dst = P[k].data();
+      pr.Interpolate(k, P[k - 1].data(), dst);
+      FarUv* udst = U[k].data();
+      pr.InterpolateFaceVarying(k, U[k - 1].data(), udst, 0);
+    }
+    benchmark::DoNotOptimize(U[levels].data());
+    faces = r->GetLevel(levels).GetNumFaces();
+  }
+  set_counters(state, faces);
+}
+
+// Positions only, in the same run as the UV rows (the baseline of the ratios).
+BENCHMARK(BM_Sphere_Ours)->Name("BM_SphereP_Ours")->Arg(4)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Sphere_Far)->Name("BM_SphereP_Far")->Arg(4)->Unit(benchmark::kMillisecond)->UseRealTime();
+// (level, FVarLinearInterpolation): 5 = ALL (OpenSubdiv's default), 0 = NONE (smooth UVs).
+BENCHMARK(BM_SphereUV_Ours)->Args({4, 5})->Args({4, 0})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SphereUV_Far)->Args({4, 5})->Args({4, 0})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK(BM_Sphere_Ours)->DenseRange(1, 4)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Sphere_OursTBB)->DenseRange(1, 4)->Unit(benchmark::kMillisecond)->UseRealTime();

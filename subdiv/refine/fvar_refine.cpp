@@ -133,7 +133,7 @@ struct Span {
 };
 
 void gather_spans(const Level& L, const Ring& r, const std::vector<int>& sib, int n_values,
-                  const std::vector<std::uint8_t>& edge_tag, std::vector<Span>& spans) {
+                  const LevelArray<std::uint8_t>& edge_tag, std::vector<Span>& spans) {
   spans.assign(n_values, Span{});
   const int nf = static_cast<int>(r.corners.size());
   auto inf = [&](int e) { return is_infinite(L.edge_sharp(e)); };
@@ -192,10 +192,19 @@ struct BaseTopology {
 
 FVarLevel fvar_base_level(const Level& L, BoundaryInterpolation boundary, FVarInterpolation mode,
                           const std::vector<int>& corners, const std::vector<double>& values, int dim) {
+  FVarLevel F;
+  fvar_base_level(L, boundary, mode, corners, values, dim, F);
+  return F;
+}
+
+void fvar_base_level(const Level& L, BoundaryInterpolation boundary, FVarInterpolation mode,
+                     const std::vector<int>& corners, const std::vector<double>& values, int dim, FVarLevel& F) {
   const ModeFlags m(mode, boundary);
   BaseBuilder B(L);
   const int nV = L.n_vertices;
-  FVarLevel F;
+  F.special.clear();
+  F.multi_corners.clear();
+  F.interior_edges.clear();
   F.mode = mode;
   F.dim = dim;
   F.edge_tag.assign(L.n_edges(), 0);
@@ -288,10 +297,13 @@ FVarLevel fvar_base_level(const Level& L, BoundaryInterpolation boundary, FVarIn
       for (int i = 1; i < sp.size; ++i) interior[off + s].push_back(r.edges[(sp.start + i) % nf]);
     }
   }
+  for (int k = 0; k < static_cast<int>(L.face_verts.size()); ++k) {
+    if (F.edge_tag[L.face_edges[k]]) F.special.push_back(k);
+    if (count[L.face_verts[k]] > 1) F.multi_corners.push_back(k);
+  }
   for (int i = 0; i < nvals; ++i) F.interior_offset[i + 1] = F.interior_offset[i] + static_cast<int>(interior[i].size());
   F.interior_edges.reserve(F.interior_offset[nvals]);
   for (const auto& e : interior) F.interior_edges.insert(F.interior_edges.end(), e.begin(), e.end());
-  return F;
 }
 
 namespace {
@@ -311,8 +323,14 @@ float fractional_weight(Sharpness pv, Sharpness cv, const int* pe, const int* ce
   return w > 1.0f ? 1.0f : w;
 }
 
+// Which side of edge fe[k] face corner k is on: 0 when its face runs along the edge from the
+// edge's first vertex (each face of a manifold edge runs it one way), 1 otherwise. The child
+// values of a seam's edge vertex are numbered by side.
+inline int side_of(const int* fv, const int* fe, const int* ev, int k) { return fv[k] != ev[2 * fe[k]]; }
+
 // The child's value topology: counts, corner siblings, edge and value tags, crease spans,
-// interior edges, semi-sharp reclassification (Vtr::FVarRefinement::applyRefinement).
+// interior edges, semi-sharp reclassification (Vtr::FVarRefinement::applyRefinement). Only the
+// corners on seams (and linear boundaries) are visited one by one (S.special).
 void refine_fvar_topology(const Level& p, const FVarLevel& pf, const Level& c, FVarLevel& cf, const CornerNav& nav,
                           FVarScratch& S) {
   const ModeFlags m(pf.mode, BoundaryInterpolation::EdgeOnly);
@@ -320,73 +338,91 @@ void refine_fvar_topology(const Level& p, const FVarLevel& pf, const Level& c, F
   const int nV = p.n_vertices, nF = p.n_faces(), nE = p.n_edges();
   const int nFV = static_cast<int>(p.face_verts.size());
   const int VF = nV, VE = nV + nF;
+  const int* fv = p.face_verts.data();
   const int* fe = p.face_edges.data();
   const int* ev = p.edge_verts.data();
+  const int* poff = pf.value_offset.data();
   cf.mode = pf.mode;
   cf.dim = pf.dim;
-  auto mismatched = [&](int v) { return (pf.value_tag[pf.value_offset[v]] & kMismatch) != 0; };
-  S.first_corner.assign(2 * size_t(nE), -1);
-  for (int k = 0; k < nFV; ++k) S.first_corner[2 * fe[k] + (S.first_corner[2 * fe[k]] >= 0)] = k;
-  const int* ec = S.first_corner.data();
-  // Counts: vertex-vertices, face-vertices, edge-vertices (Far's order).
+  S.multi.resize(nV);
+  for (int v = 0; v < nV; ++v) S.multi[v] = poff[v + 1] - poff[v] > 1;
+  // Counts: vertex-vertices (a parent vertex's values, so the same offsets), face-vertices,
+  // edge-vertices (one a face of a seam).
   cf.value_offset.resize(size_t(c.n_vertices) + 1);
   int* off = cf.value_offset.data();
-  off[0] = 0;
-  for (int v = 0; v < nV; ++v) off[v + 1] = off[v] + (mismatched(v) ? pf.value_offset[v + 1] - pf.value_offset[v] : 1);
+  std::memcpy(off, poff, (size_t(nV) + 1) * sizeof(int));
   for (int f = 0; f < nF; ++f) off[VF + f + 1] = off[VF + f] + 1;
   for (int e = 0; e < nE; ++e) off[VE + e + 1] = off[VE + e] + ((pf.edge_tag[e] & kSeam) ? p.edge_n_faces[e] : 1);
   const int nvals = off[c.n_vertices];
-  // Corner siblings.
-  cf.corner_sibling.resize(4 * size_t(nFV));
-  auto side = [&](int k) { return static_cast<std::uint8_t>(ec[2 * fe[k]] == k ? 0 : 1); };
-  for (int k = 0; k < nFV; ++k) {
-    const int r = nav.face_of.empty() || nav.quad(k) ? nav.local(k) : 0;
-    const int kp = nav.prev(k);
-    std::uint8_t* q = cf.corner_sibling.data() + 4 * size_t(k);
-    q[r] = pf.corner_sibling[k];
-    q[(r + 1) & 3] = (pf.edge_tag[fe[k]] & kSeam) ? side(k) : 0;
-    q[(r + 2) & 3] = 0;
-    q[(r + 3) & 3] = (pf.edge_tag[fe[kp]] & kSeam) ? side(kp) : 0;
-  }
-  // Edge tags: face edges continuous, edge halves inherit.
-  cf.edge_tag.assign(c.n_edges(), 0);
-  for (int e = 0; e < nE; ++e) cf.edge_tag[nFV + 2 * e] = cf.edge_tag[nFV + 2 * e + 1] = pf.edge_tag[e];
-  // Value tags and crease spans.
-  cf.value_tag.assign(nvals, 0);
-  cf.span_start.assign(nvals, -1);
-  cf.span_end.assign(nvals, -1);
   auto child_corner = [&](int k, int shift) {
     const int r = nav.face_of.empty() || nav.quad(k) ? nav.local(k) : 0;
     return 4 * k + ((r + shift) & 3);
   };
-  for (int v = 0; v < nV; ++v) {
-    if (!mismatched(v)) continue;
-    for (int s = 0, n = off[v + 1] - off[v]; s < n; ++s) {
-      const int pv = pf.value_offset[v] + s, cv = off[v] + s;
-      cf.value_tag[cv] = pf.value_tag[pv];
-      if (smooth && !is_inf_sharp_tag(pf.value_tag[pv])) {
-        cf.span_start[cv] = child_corner(pf.span_start[pv], 0);
-        cf.span_end[cv] = child_corner(pf.span_end[pv], 0);
-      }
+  // Corner siblings: the vertex's own, 0 elsewhere but at the edge vertices of seams.
+  std::uint8_t* cs;
+  if (nav.face_of.empty()) {
+    cf.corner_sibling.resize(4 * size_t(nFV));
+    cs = cf.corner_sibling.data();
+    for (int k = 0; k < nFV; ++k) {
+      const std::uint32_t word = std::uint32_t(pf.corner_sibling[k]) << (8 * (k & 3));
+      std::uint8_t b[4];
+      for (int i = 0; i < 4; ++i) b[i] = static_cast<std::uint8_t>(word >> (8 * i));  // byte order independent
+      std::memcpy(cs + 4 * size_t(k), b, 4);
     }
+  } else {
+    cf.corner_sibling.assign(4 * size_t(nFV), 0);
+    cs = cf.corner_sibling.data();
+    for (int k = 0; k < nFV; ++k) cs[child_corner(k, 0)] = pf.corner_sibling[k];
+  }
+  // The child's sparse corner lists (their edge and vertex counterparts in the child).
+  cf.special.clear();
+  cf.multi_corners.clear();
+  for (int k : pf.special) cf.special.push_back(child_corner(k, 0)), cf.special.push_back(child_corner(nav.next(k), 3));
+  for (int k : pf.multi_corners) cf.multi_corners.push_back(child_corner(k, 0));
+  for (int k : pf.special)
+    if ((pf.edge_tag[fe[k]] & kSeam) && p.edge_n_faces[fe[k]] == 2)
+      cf.multi_corners.push_back(child_corner(k, 1)), cf.multi_corners.push_back(child_corner(nav.next(k), 3));
+  for (int k : pf.special)
+    if (pf.edge_tag[fe[k]] & kSeam) {
+      const auto sd = static_cast<std::uint8_t>(side_of(fv, fe, ev, k));
+      cs[child_corner(k, 1)] = sd;
+      cs[child_corner(nav.next(k), 3)] = sd;
+    }
+  // Edge tags: face edges continuous, edge halves inherit.
+  cf.edge_tag.resize(c.n_edges());
+  std::memset(cf.edge_tag.data(), 0, size_t(nFV));
+  for (int e = 0; e < nE; ++e) cf.edge_tag[nFV + 2 * e] = cf.edge_tag[nFV + 2 * e + 1] = pf.edge_tag[e];
+  // Value tags (vertex values inherit) and crease spans.
+  cf.value_tag.resize(nvals);
+  std::memcpy(cf.value_tag.data(), pf.value_tag.data(), size_t(poff[nV]));
+  std::memset(cf.value_tag.data() + poff[nV], 0, size_t(nvals - poff[nV]));
+  if (smooth) {
+    cf.span_start.assign(nvals, -1);
+    cf.span_end.assign(nvals, -1);
+    for (int i = 0; i < poff[nV]; ++i)
+      if ((pf.value_tag[i] & kMismatch) && !is_inf_sharp_tag(pf.value_tag[i])) {
+        cf.span_start[i] = child_corner(pf.span_start[i], 0);
+        cf.span_end[i] = child_corner(pf.span_end[i], 0);
+      }
+  } else {
+    cf.span_start.clear();
+    cf.span_end.clear();
   }
   const std::uint8_t split = smooth ? (kMismatch | kCrease) : kMismatch;
-  for (int e = 0; e < nE; ++e) {
-    if (!(pf.edge_tag[e] & (kSeam | kLinear))) continue;
-    for (int i = off[VE + e]; i < off[VE + e + 1]; ++i) {
-      cf.value_tag[i] = split;
-      if (!smooth) continue;
-      const int k = ec[2 * e + (i - off[VE + e])], kn = nav.next(k);
-      cf.span_start[i] = child_corner(kn, 3);
-      cf.span_end[i] = child_corner(k, 1);
-    }
+  for (int k : pf.special) {
+    const int e = fe[k];
+    const int i = off[VE + e] + ((pf.edge_tag[e] & kSeam) ? side_of(fv, fe, ev, k) : 0);
+    cf.value_tag[i] = split;
+    if (!smooth) continue;
+    cf.span_start[i] = child_corner(nav.next(k), 3);
+    cf.span_end[i] = child_corner(k, 1);
   }
   // Interior edges of the level-0 vertices' spans: the child halves at the vertex.
   const int nint = static_cast<int>(pf.interior_offset.size()) - 1;
   cf.interior_offset = pf.interior_offset;
   cf.interior_edges.resize(pf.interior_edges.size());
-  for (int v = 0; v < nV && pf.value_offset[v] < nint; ++v)
-    for (int i = pf.interior_offset[pf.value_offset[v]]; i < pf.interior_offset[pf.value_offset[v + 1]]; ++i) {
+  for (int v = 0; v < nV && poff[v] < nint; ++v)
+    for (int i = pf.interior_offset[poff[v]]; i < pf.interior_offset[poff[v + 1]]; ++i) {
       const int e = pf.interior_edges[i];
       cf.interior_edges[i] = nFV + 2 * e + (ev[2 * e] != v);
     }
@@ -395,8 +431,10 @@ void refine_fvar_topology(const Level& p, const FVarLevel& pf, const Level& c, F
   std::vector<std::uint8_t> pflag, cflag;
   vertex_flags(p, pflag);
   vertex_flags(c, cflag);
-  for (int v = 0; v < nV && pf.value_offset[v] < nint; ++v) {
-    if (!mismatched(v) || !(pflag[v] & (kVSemiSharp | kVSemiEdges)) || (cflag[v] & (kVSemiSharp | kVInfSharp))) continue;
+  for (int v = 0; v < nV && poff[v] < nint; ++v) {
+    if (!(pf.value_tag[poff[v]] & kMismatch) || !(pflag[v] & (kVSemiSharp | kVSemiEdges)) ||
+        (cflag[v] & (kVSemiSharp | kVInfSharp)))
+      continue;
     std::uint8_t* t = cf.value_tag.data() + off[v];
     const int n = off[v + 1] - off[v];
     if (!(cflag[v] & kVSemiEdges)) {
@@ -418,70 +456,127 @@ void refine_fvar_topology(const Level& p, const FVarLevel& pf, const Level& c, F
   }
 }
 
-// Child values of the parent's vertices (PrimvarRefiner::interpFVarFromVerts). Face values of
-// the child (dst) must be done.
-void refine_fvar_vertices(const Level& p, const FVarLevel& pf, const Level& c, FVarLevel& cf, const CornerNav& nav,
-                          const ModeFlags& m, FVarScratch& S) {
+// Child values of the parent's edges and vertices (PrimvarRefiner::interpFVarFromEdges and
+// interpFVarFromVerts); the face values (dst) must be done. Matching vertices and edges take the
+// position masks; their neighbours' values are gathered by scattering faces and edges into
+// per-vertex and per-edge sums, as refine_points does. An edge's end values are its vertices'
+// only value where they have one; at vertices with several, they are read from a face corner.
+void refine_fvar_edges_vertices(const Level& p, const FVarLevel& pf, const SchemeOptions& options, const Level& c,
+                                FVarLevel& cf, const CornerNav& nav, const ModeFlags& m, FVarScratch& S) {
   const int D = pf.dim;
-  const int nV = p.n_vertices, nE = p.n_edges();
+  const int nV = p.n_vertices, nF = p.n_faces(), nE = p.n_edges();
   const int nFV = static_cast<int>(p.face_verts.size());
-  const int VF = nV;
+  const int VF = nV, VE = nV + nF;
   const int* fv = p.face_verts.data();
+  const int* fe = p.face_edges.data();
   const int* ev = p.edge_verts.data();
-  const int* ec = S.first_corner.data();
   const int* poff = pf.value_offset.data();
   const int* coff = cf.value_offset.data();
   const double* src = pf.values.data();
   double* dst = cf.values.data();
+  const std::uint8_t* multi = S.multi.data();
   auto pval = [&](int k) { return src + size_t(poff[fv[k]] + pf.corner_sibling[k]) * D; };
+  auto face_value = [&](int k) { return dst + size_t(coff[VF + nav.face(k)]) * D; };
   auto matched = [&](int v) { return (pf.value_tag[poff[v]] & kMismatch) == 0; };
+  const bool sharp = p.has_sharpness();
+  const bool tri_rule = options.triangle_subdivision == TriangleSubdivision::Smooth && !p.all_quads();
 
   if (!m.linear) {
     S.acc.assign(size_t(nV) * D, 0.0);
-    double* acc = S.acc.data();
+    S.edge_acc.assign(size_t(nE) * D, 0.0);
     for (int k = 0; k < nFV; ++k) {
-      const int v = fv[k];
-      if (!matched(v)) continue;
-      const double* F = dst + size_t(coff[VF + nav.face(k)]) * D;
-      for (int d = 0; d < D; ++d) acc[size_t(v) * D + d] += F[d];
+      const double* F = face_value(k);
+      double* ea = S.edge_acc.data() + size_t(fe[k]) * D;
+      double* va = S.acc.data() + size_t(fv[k]) * D;
+      for (int d = 0; d < D; ++d) ea[d] += F[d], va[d] += F[d];
     }
-    const bool sharp = p.has_sharpness();
     if (sharp) {
       S.sharp_acc.assign(2 * size_t(nV) * D, 0.0);
       S.sharp_count.assign(3 * size_t(nV), 0);
       S.transition_sum.assign(nV, 0.0f);
     }
-    for (int e = 0; e < nE; ++e) {
-      const int k0 = ec[2 * e];
-      const int x = fv[k0], y = fv[nav.next(k0)];
-      const double *vx = pval(k0), *vy = pval(nav.next(k0));
-      const bool mx = matched(x), my = matched(y);
-      if (!mx && !my) continue;
-      if (mx)
-        for (int d = 0; d < D; ++d) acc[size_t(x) * D + d] += vy[d];
-      if (my)
-        for (int d = 0; d < D; ++d) acc[size_t(y) * D + d] += vx[d];
-      if (!sharp) continue;
-      const Sharpness s = p.edge_sharp(e);
-      if (s <= 0.0f) continue;
+    if (tri_rule) {
+      S.edge_triangles.assign(nE, 0);
+      for (int f = 0; f < nF; ++f)
+        if (p.face_size(f) == 3)
+          for (int i = p.face_begin(f); i < p.face_begin(f) + 3; ++i) ++S.edge_triangles[fe[i]];
+    }
+  }
+  // One continuous edge e from x (value vx) to y (value vy): its child value and, smooth, the
+  // ends' contributions to the vertex masks.
+  auto continuous_edge = [&](int e, int x, const double* vx, int y, const double* vy) {
+    double* q = dst + size_t(coff[VE + e]) * D;
+    if (m.linear) {
+      for (int d = 0; d < D; ++d) q[d] = 0.5 * (vx[d] + vy[d]);
+      return;
+    }
+    double* ax = S.acc.data() + size_t(x) * D;
+    double* ay = S.acc.data() + size_t(y) * D;
+    for (int d = 0; d < D; ++d) ax[d] += vy[d], ay[d] += vx[d];
+    const Sharpness s = sharp ? p.edge_sharp(e) : 0.0f;
+    const double* FS = S.edge_acc.data() + size_t(e) * D;
+    const int nf = p.edge_n_faces[e];
+    if (s > 0.0f) {
       for (int end = 0; end < 2; ++end) {
         const int v = end ? y : x;
-        if (!(end ? my : mx)) continue;
         const double* o = end ? vx : vy;
-        const int half = nFV + 2 * e + (ev[2 * e] != v);
-        const Sharpness cs = c.edge_sharp(half);
+        const Sharpness chs = c.edge_sharp(nFV + 2 * e + (ev[2 * e] != v));
         ++S.sharp_count[3 * size_t(v)];
         for (int d = 0; d < D; ++d) S.sharp_acc[2 * size_t(v) * D + d] += o[d];
-        if (cs > 0.0f) {
+        if (chs > 0.0f) {
           ++S.sharp_count[3 * size_t(v) + 1];
           for (int d = 0; d < D; ++d) S.sharp_acc[(2 * size_t(v) + 1) * D + d] += o[d];
-        }
-        if (cs <= 0.0f) {
+        } else {
           ++S.sharp_count[3 * size_t(v) + 2];
           S.transition_sum[v] += s;
         }
       }
     }
+    if (s <= 0.0f && nf == 2 && !tri_rule) {
+      for (int d = 0; d < D; ++d) q[d] = 0.25 * (vx[d] + vy[d] + FS[d]);
+      return;
+    }
+    if (s > 0.0f && c.edge_sharp(nFV + 2 * e) > 0.0f && c.edge_sharp(nFV + 2 * e + 1) > 0.0f) {
+      for (int d = 0; d < D; ++d) q[d] = 0.5 * (vx[d] + vy[d]);
+      return;
+    }
+    double vw = 0.25, fw = nf == 2 ? 0.25 : 0.5 / nf;
+    if (tri_rule && nf == 2 && S.edge_triangles[e] > 0) {
+      const double kTri = 0.470;  // Sdc CATMARK_SMOOTH_TRI_EDGE_WEIGHT
+      const double f0 = kTri, f1 = S.edge_triangles[e] == 2 ? kTri : 0.25;
+      fw = 0.5 * (f0 + f1);
+      vw = 0.5 * (1.0 - 2.0 * fw);
+    }
+    if (s > 0.0f) {
+      const double pw = s, cw = 1.0 - pw;
+      vw = pw * 0.5 + cw * vw;
+      fw *= cw;
+    }
+    for (int d = 0; d < D; ++d) q[d] = vw * (vx[d] + vy[d]) + fw * FS[d];
+  };
+  for (int e = 0; e < nE; ++e) {
+    const int x = ev[2 * e], y = ev[2 * e + 1];
+    if (pf.edge_tag[e] || multi[x] || multi[y]) continue;
+    continuous_edge(e, x, src + size_t(poff[x]) * D, y, src + size_t(poff[y]) * D);
+  }
+  // Continuous edges at vertices with several values, from the corners there: corner j's
+  // leading edge, seen from the face on side 0 (or the only face), once.
+  auto from_corner = [&](int j) {
+    const int jn = nav.next(j), e = fe[j];
+    if (pf.edge_tag[e] || (side_of(fv, fe, ev, j) && p.edge_n_faces[e] == 2)) return;
+    continuous_edge(e, fv[j], pval(j), fv[jn], pval(jn));
+  };
+  for (int k : pf.multi_corners) {
+    from_corner(k);                                    // the edge leaving the vertex
+    const int kp = nav.prev(k);
+    if (!multi[fv[kp]]) from_corner(kp);               // the edge arriving (else its start has it)
+  }
+  // Seams and linear boundaries: each value the midpoint of its face's edge.
+  for (int k : pf.special) {
+    const int e = fe[k];
+    double* q = dst + size_t(coff[VE + e] + ((pf.edge_tag[e] & kSeam) ? side_of(fv, fe, ev, k) : 0)) * D;
+    const double *a = pval(k), *b = pval(nav.next(k));
+    for (int d = 0; d < D; ++d) q[d] = 0.5 * (a[d] + b[d]);
   }
 
   for (int v = 0; v < nV; ++v) {
@@ -497,7 +592,7 @@ void refine_fvar_vertices(const Level& p, const FVarLevel& pf, const Level& c, F
       auto smooth = [&](double* out) {
         for (int d = 0; d < D; ++d) out[d] = ((n - 2.0) / n) * P[d] + (1.0 / (n * n)) * A[d];
       };
-      if (!p.has_sharpness()) {
+      if (!sharp) {
         smooth(Q);
         continue;
       }
@@ -563,77 +658,25 @@ void refine_fvar(const Level& p, const FVarLevel& pf, const SchemeOptions& optio
   refine_fvar_topology(p, pf, c, cf, nav, S);
   const ModeFlags m(pf.mode, BoundaryInterpolation::EdgeOnly);
   const int D = pf.dim;
-  const int nV = p.n_vertices, nF = p.n_faces(), nE = p.n_edges();
-  const int nFV = static_cast<int>(p.face_verts.size());
-  const int VF = nV, VE = nV + nF;
+  const int nV = p.n_vertices, nF = p.n_faces();
   const int* fv = p.face_verts.data();
-  const int* fe = p.face_edges.data();
-  const int* ec = S.first_corner.data();
   const int* poff = pf.value_offset.data();
   const int* coff = cf.value_offset.data();
   const double* src = pf.values.data();
-  cf.values.assign(size_t(cf.n_values()) * D, 0.0);
+  cf.values.resize(size_t(cf.n_values()) * D);
   double* dst = cf.values.data();
-  auto pval = [&](int k) { return src + size_t(poff[fv[k]] + pf.corner_sibling[k]) * D; };
-
   // Face values: the average of the corners'.
   for (int f = 0; f < nF; ++f) {
     const int b = p.face_begin(f), n = p.face_size(f);
-    double* q = dst + size_t(coff[VF + f]) * D;
+    double* q = dst + size_t(coff[nV + f]) * D;
     const double w = 1.0 / n;
+    for (int d = 0; d < D; ++d) q[d] = 0.0;
     for (int i = 0; i < n; ++i) {
-      const double* a = pval(b + i);
+      const double* a = src + size_t(poff[fv[b + i]] + pf.corner_sibling[b + i]) * D;
       for (int d = 0; d < D; ++d) q[d] += w * a[d];
     }
   }
-  auto face_value = [&](int k) { return dst + size_t(coff[VF + nav.face(k)]) * D; };
-
-  // Edge values.
-  const bool tri_rule = options.triangle_subdivision == TriangleSubdivision::Smooth && !p.all_quads();
-  if (tri_rule) {
-    S.edge_triangles.assign(nE, 0);
-    for (int f = 0; f < nF; ++f)
-      if (p.face_size(f) == 3)
-        for (int i = p.face_begin(f); i < p.face_begin(f) + 3; ++i) ++S.edge_triangles[fe[i]];
-  }
-  for (int e = 0; e < nE; ++e) {
-    const int k0 = ec[2 * e], k1 = ec[2 * e + 1];
-    double* q = dst + size_t(coff[VE + e]) * D;
-    if (pf.edge_tag[e] & (kSeam | kLinear)) {
-      for (int i = 0, n = coff[VE + e + 1] - coff[VE + e]; i < n; ++i) {
-        const int k = i ? k1 : k0;
-        const double *a = pval(k), *b = pval(nav.next(k));
-        for (int d = 0; d < D; ++d) q[size_t(i) * D + d] = 0.5 * (a[d] + b[d]);
-      }
-      continue;
-    }
-    const double *a = pval(k0), *b = pval(nav.next(k0));
-    const Sharpness s = p.edge_sharp(e);
-    const int nf = p.edge_n_faces[e];
-    if (m.linear || (s > 0.0f && c.edge_sharp(nFV + 2 * e) > 0.0f && c.edge_sharp(nFV + 2 * e + 1) > 0.0f)) {
-      for (int d = 0; d < D; ++d) q[d] = 0.5 * (a[d] + b[d]);
-      continue;
-    }
-    double vw = 0.25, fw = nf == 2 ? 0.25 : 0.5 / nf;
-    if (tri_rule && nf == 2 && S.edge_triangles[e] > 0) {
-      const double kTri = 0.470;  // Sdc CATMARK_SMOOTH_TRI_EDGE_WEIGHT
-      const double f0 = kTri, f1 = S.edge_triangles[e] == 2 ? kTri : 0.25;
-      fw = 0.5 * (f0 + f1);
-      vw = 0.5 * (1.0 - 2.0 * fw);
-    }
-    if (s > 0.0f) {
-      const double pw = s, cw = 1.0 - pw;
-      vw = pw * 0.5 + cw * vw;
-      fw *= cw;
-    }
-    const double* F0 = face_value(k0);
-    const double* F1 = k1 >= 0 ? face_value(k1) : nullptr;
-    for (int d = 0; d < D; ++d) q[d] = vw * (a[d] + b[d]) + fw * (F0[d] + (F1 ? F1[d] : 0.0));
-  }
-
-  // Vertex values. Matching vertices: the position mask on their neighbours' values, gathered
-  // by scattering faces and edges into per-vertex sums as refine_points does.
-  refine_fvar_vertices(p, pf, c, cf, nav, m, S);
+  refine_fvar_edges_vertices(p, pf, options, c, cf, nav, m, S);
 }
 
 }  // namespace subdiv

@@ -24,24 +24,51 @@
 #include "subdiv/refine/topology.h"
 
 #include <cstdint>
+#include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace subdiv {
+
+//! std::allocator that default-initialises (leaves scalars uninitialised) on resize: the large
+//! per-level arrays below are written in full by the refinement, so zero-filling them first would
+//! only cost a pass over memory.
+template <class T>
+struct DefaultInitAllocator : std::allocator<T> {
+  using std::allocator<T>::allocator;
+  template <class U>
+  struct rebind {
+    using other = DefaultInitAllocator<U>;
+  };
+  template <class U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... A>
+  void construct(U* p, A&&... a) {
+    ::new (static_cast<void*>(p)) U(std::forward<A>(a)...);
+  }
+};
+template <class T>
+using LevelArray = std::vector<T, DefaultInitAllocator<T>>;
 
 //! \brief One face-varying channel at one level, in Far's form.
 struct FVarLevel {
   FVarInterpolation mode = FVarInterpolation::All;
   int dim = 2;
-  std::vector<int> value_offset;             //!< n_vertices + 1: values of v are [value_offset[v], value_offset[v+1])
-  std::vector<std::uint8_t> corner_sibling;  //!< per face corner: which value of its vertex
-  std::vector<std::uint8_t> value_tag;       //!< per value: internal tag bits (fvar_refine.cpp)
+  LevelArray<int> value_offset;              //!< n_vertices + 1: values of v are [value_offset[v], value_offset[v+1])
+  LevelArray<std::uint8_t> corner_sibling;   //!< per face corner: which value of its vertex
+  LevelArray<std::uint8_t> value_tag;        //!< per value: internal tag bits (fvar_refine.cpp)
   std::vector<int> span_start, span_end;     //!< per value with crease ends: first and last corner of its faces
-  std::vector<std::uint8_t> edge_tag;        //!< per edge: seam / linear bits
-  std::vector<double> values;                //!< dim per value
+  LevelArray<std::uint8_t> edge_tag;         //!< per edge: seam / linear bits
+  LevelArray<double> values;                 //!< dim per value
   //! Level-0 vertices' values (their indices are the same at every level): the span's interior
   //! edges at this level (for semi-sharp creases), CSR over those values.
   std::vector<int> interior_offset, interior_edges;
+  //! Face corners whose leading edge is a seam or linear boundary, and face corners at vertices
+  //! with more than one value (both sparse: where the channel is not simply per vertex).
+  std::vector<int> special, multi_corners;
 
   int n_values() const { return value_offset.empty() ? 0 : value_offset.back(); }
   //! \brief The value index of face corner k (k indexes Level::face_verts).
@@ -57,15 +84,17 @@ struct FVarLevel {
 //! \pre every corners[k] indexes a value; the level is manifold.
 FVarLevel fvar_base_level(const Level& level, BoundaryInterpolation boundary, FVarInterpolation mode,
                           const std::vector<int>& corners, const std::vector<double>& values, int dim);
+//! \brief fvar_base_level into `out`, reusing its memory.
+void fvar_base_level(const Level& level, BoundaryInterpolation boundary, FVarInterpolation mode,
+                     const std::vector<int>& corners, const std::vector<double>& values, int dim, FVarLevel& out);
 
 //! Working memory of refine_fvar (reused between calls).
 struct FVarScratch {
-  std::vector<int> first_corner;        // per parent edge: its first face corner
-  std::vector<double> acc;              // per parent vertex: face and edge sums (dim each)
+  std::vector<std::uint8_t> multi;      // per parent vertex: more than one value
+  std::vector<double> acc, edge_acc;    // per parent vertex / edge: face (and edge) sums, dim each
   std::vector<double> sharp_acc;        // per parent vertex: sharp-edge end sums (2 * dim each)
   std::vector<int> sharp_count;         // per parent vertex: parent-sharp, child-sharp, transitions
   std::vector<float> transition_sum;    // per parent vertex
-  std::vector<std::uint8_t> vflags;     // semi-sharp bookkeeping per vertex (parent, child)
   std::vector<std::uint8_t> edge_triangles;
 };
 

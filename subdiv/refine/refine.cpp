@@ -113,7 +113,8 @@ void UniformRefiner::refine(const Level& base, const std::vector<Vec3>& points, 
                             int levels, RefineData& data, ProgressCounter* progress) {
   last_ = &base;
   last_points_ = &points;
-  std::vector<FVarLevel> next(data.channels.size());
+  std::vector<FVarLevel>& next = fvar_next_;  // kept between calls: warm buffers
+  next.resize(data.channels.size());
   std::vector<double> next_vertex;
   for (int k = 0; k < levels; ++k) {
     Level& child = levels_[k & 1];
@@ -174,7 +175,7 @@ void attach_refined_data(const Level& L, const RefineData& d, const Mesh& mesh, 
     ch.name = mesh.data.fvar[c].name;
     ch.dim = F.dim;
     ch.single_precision = mesh.data.fvar[c].single_precision;
-    ch.values = F.values;
+    ch.values.assign(F.values.begin(), F.values.end());
     ch.corners.reserve(out.face_vertices.size());
     for (int f = 0; f < L.n_faces(); ++f) {
       if (L.is_hole(f)) continue;

@@ -124,6 +124,7 @@ class UniformRefiner {
   const std::vector<Vec3>* last_points_ = nullptr;
   RefineScratch scratch_;
   FVarScratch fvar_scratch_;
+  std::vector<FVarLevel> fvar_next_;
 };
 
 //! \brief The level-0 RefineData of `mesh`: its face-varying channels (mode: opts.fvar_interpolation,
