@@ -21,6 +21,11 @@ void check_same(const Polygons& a, const Polygons& b) {
   fuzz::check(a.boundary == b.boundary && a.crease_method == b.crease_method &&
                   a.triangle_subdivision == b.triangle_subdivision,
               "options changed in the round trip");
+  // Texture coordinates and normals (vt, vn) come back with the same values and indices.
+  fuzz::check(a.data.fvar.size() == b.data.fvar.size(), "face-varying channels changed in the round trip");
+  for (size_t i = 0; i < a.data.fvar.size() && i < b.data.fvar.size(); ++i)
+    fuzz::check(a.data.fvar[i].values == b.data.fvar[i].values && a.data.fvar[i].corners == b.data.fvar[i].corners,
+                "face-varying values or indices changed in the round trip");
 }
 
 }  // namespace

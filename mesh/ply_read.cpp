@@ -344,6 +344,9 @@ Polygons read_ply_polygons(std::istream& in, const std::string& name, const Read
       *slot = static_cast<int>(i);
       vslot[i] = slot == &ix ? 0 : slot == &iy ? 1 : 2;
     } else if (!pr.list) {
+      // Kept by name and written back: a header word of printable ASCII.
+      if (!std::all_of(pr.name.begin(), pr.name.end(), [](unsigned char ch) { return ch > ' ' && ch < 127; }))
+        fail(name, vertex->header_line, "vertex property name is not printable ASCII");
       vslot[i] = 3 + static_cast<int>(p.data.vertex_attributes.size());
       p.data.vertex_attributes.push_back({pr.name, {}, static_cast<PlyType>(pr.type)});
     }

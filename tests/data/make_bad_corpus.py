@@ -79,6 +79,32 @@ add("crease_index_out_of_range.obj", CUBE_V + CUBE_F + "t crease 2/1/0 0 8 1.0\n
 add("crease_missing_sharpness.obj", CUBE_V + CUBE_F + "t crease 2/1/0 0 1\n", 15, "declares 3 arguments")
 add("hole_out_of_range.obj", CUBE_V + "t hole 1/0/0 6\n" + CUBE_F, 9, "hole face 6 (0-based) is out of range")
 add("bad_interpolateboundary.obj", CUBE_V + CUBE_F + "t interpolateboundary 1/0/0 3\n", 15, "interpolateboundary")
+# Texture coordinates, normals and PLY properties (issue 25).
+QUAD_VT = QUAD_V + "vt 0 0\nvt 1 0\nvt 0 1\nvt 1 1\nvn 0 0 1\n"
+add("vt_mixed_corners.obj", QUAD_VT + "f 1/1 2/2 3/3\nf 2/2 4 3/3\n", 11, "face mixes corners with and without texture")
+add("vn_mixed_corners.obj", QUAD_VT + "f 1/1/1 2/2/1 3/3/1\nf 2/2/1 4/4 3/3/1\n", 11, "face mixes corners with and without normals")
+add("vt_index_out_of_range.obj", QUAD_VT + "f 1/1 2/2 3/3\nf 2/2 4/7 3/3\n", 11,
+    "texture coordinate index 7 is out of range")
+add("vt_negative_out_of_range.obj", QUAD_VT + "f 1/-1 2/-2 3/-5\n", 10, "refers before the first texture coordinate")
+add("vn_index_out_of_range.obj", QUAD_VT + "f 1//1 2//1 3//2\n", 10, "normal index 2 is out of range")
+add("vt_nan.obj", QUAD_V + "vt 0 nan\nf 1/1 2/1 3/1\n", 5, "is not finite")
+add("vn_inf.obj", QUAD_V + "vn 0 inf 1\nf 1//1 2//1 3//1\n", 5, "is not finite")
+add("vn_two_values.obj", QUAD_V + "vn 0 1\nf 1//1 2//1 3//1\n", 5, "normal needs 3 values")
+add("vt_empty_index.obj", QUAD_VT + "f 1/ 2/2 3/3\n", 10, "empty texture coordinate index")
+add("bad_fvar_interpolation.obj", QUAD_VT + "f 1/1 2/2 3/3\nt facevaryinginterpolateboundary 1/0/0 7\n", 11,
+    "facevaryinginterpolateboundary")
+PLY_TEX = PLY_HEAD.replace("vertex_indices\n", "vertex_indices\nproperty list uchar float texcoord\n")
+add("ply_texcoord_count.ply", PLY_TEX + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2 4 0 0 1 0\n", 14,
+    "face texcoord list has 4 values for 3 corners")
+add("ply_texcoord_nan.ply", PLY_TEX + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2 6 0 0 1 nan 0 1\n", 14, "texcoord value is not finite")
+add("ply_texcoord_int.ply", PLY_TEX.replace("uchar float texcoord", "uchar int texcoord") +
+    "0 0 0\n1 0 0\n0 1 0\n3 0 1 2 6 0 0 1 0 0 1\n", 7, "texcoord values are not floating point")
+add("ply_property_twice.ply", PLY_HEAD.replace("property float z\n", "property float z\nproperty uchar red\nproperty uchar red\n") +
+    "0 0 0 1 1\n1 0 0 1 1\n0 1 0 1 1\n3 0 1 2\n", 3, "vertex property 'red' is declared twice")
+add("ply_property_short.ply", PLY_HEAD.replace("property float z\n", "property float z\nproperty float u\nproperty float v\n") +
+    "0 0 0 0 0\n1 0 0 1\n0 1 0 0 1\n3 0 1 2\n", 13, "fewer values than the header's properties")
+add("ply_property_not_number.ply", PLY_HEAD.replace("property float z\n", "property float z\nproperty uchar red\n") +
+    "0 0 0 255\n1 0 0 red\n0 1 0 0\n3 0 1 2\n", 12, "is not a number")
 # Numbers a user can trust (docs/ROBUSTNESS.md): no surface, or one whose measures overflow.
 add("coincident_points.obj", "v 2 2 2\nv 2 2 2\nv 2 2 2\nv 2 2 2\nf 1 2 3 4\n", 0, "at one point")
 add("huge_coordinate.obj", QUAD_V.replace("v 1 1 0", "v 1 1e300 0") + "f 1 2 4 3\n", 4, "larger than 1e100")
