@@ -554,10 +554,20 @@ void refine_fvar_edges_vertices(const Level& p, const FVarLevel& pf, const Schem
     }
     for (int d = 0; d < D; ++d) q[d] = vw * (vx[d] + vy[d]) + fw * FS[d];
   };
-  for (int e = 0; e < nE; ++e) {
-    const int x = ev[2 * e], y = ev[2 * e + 1];
-    if (pf.edge_tag[e] || multi[x] || multi[y]) continue;
-    continuous_edge(e, x, src + size_t(poff[x]) * D, y, src + size_t(poff[y]) * D);
+  if (m.linear) {  // the common case, inline: midpoints of the ends' only values
+    for (int e = 0; e < nE; ++e) {
+      const int x = ev[2 * e], y = ev[2 * e + 1];
+      if (pf.edge_tag[e] || multi[x] || multi[y]) continue;
+      const double *a = src + size_t(poff[x]) * D, *b = src + size_t(poff[y]) * D;
+      double* q = dst + size_t(coff[VE + e]) * D;
+      for (int d = 0; d < D; ++d) q[d] = 0.5 * (a[d] + b[d]);
+    }
+  } else {
+    for (int e = 0; e < nE; ++e) {
+      const int x = ev[2 * e], y = ev[2 * e + 1];
+      if (pf.edge_tag[e] || multi[x] || multi[y]) continue;
+      continuous_edge(e, x, src + size_t(poff[x]) * D, y, src + size_t(poff[y]) * D);
+    }
   }
   // Continuous edges at vertices with several values, from the corners there: corner j's
   // leading edge, seen from the face on side 0 (or the only face), once.
@@ -666,14 +676,27 @@ void refine_fvar(const Level& p, const FVarLevel& pf, const SchemeOptions& optio
   cf.values.resize(size_t(cf.n_values()) * D);
   double* dst = cf.values.data();
   // Face values: the average of the corners'.
-  for (int f = 0; f < nF; ++f) {
-    const int b = p.face_begin(f), n = p.face_size(f);
-    double* q = dst + size_t(coff[nV + f]) * D;
-    const double w = 1.0 / n;
-    for (int d = 0; d < D; ++d) q[d] = 0.0;
-    for (int i = 0; i < n; ++i) {
-      const double* a = src + size_t(poff[fv[b + i]] + pf.corner_sibling[b + i]) * D;
-      for (int d = 0; d < D; ++d) q[d] += w * a[d];
+  const std::uint8_t* sib = pf.corner_sibling.data();
+  if (p.all_quads()) {
+    for (int f = 0; f < nF; ++f) {
+      const int b = 4 * f;
+      const double* a0 = src + size_t(poff[fv[b]] + sib[b]) * D;
+      const double* a1 = src + size_t(poff[fv[b + 1]] + sib[b + 1]) * D;
+      const double* a2 = src + size_t(poff[fv[b + 2]] + sib[b + 2]) * D;
+      const double* a3 = src + size_t(poff[fv[b + 3]] + sib[b + 3]) * D;
+      double* q = dst + size_t(coff[nV + f]) * D;
+      for (int d = 0; d < D; ++d) q[d] = 0.25 * (a0[d] + a1[d] + a2[d] + a3[d]);
+    }
+  } else {
+    for (int f = 0; f < nF; ++f) {
+      const int b = p.face_begin(f), n = p.face_size(f);
+      double* q = dst + size_t(coff[nV + f]) * D;
+      const double w = 1.0 / n;
+      for (int d = 0; d < D; ++d) q[d] = 0.0;
+      for (int i = 0; i < n; ++i) {
+        const double* a = src + size_t(poff[fv[b + i]] + sib[b + i]) * D;
+        for (int d = 0; d < D; ++d) q[d] += w * a[d];
+      }
     }
   }
   refine_fvar_edges_vertices(p, pf, options, c, cf, nav, m, S);
