@@ -25,7 +25,8 @@ const std::string& ply_file(bool binary) {
   std::string& p = paths[binary];
   if (p.empty()) {
     const subdiv::Mesh spot = subdiv::read_mesh(std::string(SUBDIV_SHARED_DIR) + "/models/meshes/spot_control_mesh.obj");
-    const subdiv::Polygons level = subdiv::refine_uniform(spot, 5);
+    subdiv::Polygons level = subdiv::refine_uniform(spot, 5);
+    level.data = {};  // positions and faces only (Spot's refined texture coordinates would add texcoord lists)
     p = (std::filesystem::temp_directory_path() / (binary ? "subdiv_bench_spot5_bin.ply" : "subdiv_bench_spot5.ply"))
             .string();
     subdiv::WriteOptions w;
