@@ -227,11 +227,36 @@ Polygons level_polygons(const Level& L, const std::vector<Vec3>& points, const M
   return out;
 }
 
+std::int64_t refine_data_bytes_estimate(const Level& base, int levels, const MeshData& data) {
+  const LevelCounts last = level_counts(base, levels), prev = level_counts(base, levels > 0 ? levels - 1 : 0);
+  std::int64_t b = 0;
+  for (const auto& c : data.fvar) {
+    // Two levels of a channel (values ~ vertices, sibling bytes per corner, offsets, tags) and
+    // the output's values and corner indices.
+    for (const LevelCounts* L : {&last, &prev}) {
+      const std::int64_t nvals = sat_add(L->vertices, L->vertices / 4);  // seams add some
+      b = sat_add(b, sat_add(sat_mul(nvals, 8 * c.dim + 1 + 4 + 8), sat_add(L->face_vertices, L->edges)));
+    }
+    b = sat_add(b, sat_add(sat_mul(last.vertices, 8 * c.dim), sat_mul(last.face_vertices, 4)));
+  }
+  if (!data.vertex_attributes.empty())
+    b = sat_add(b, sat_mul(sat_add(last.vertices, prev.vertices), 8 * std::int64_t(data.vertex_attributes.size()) * 2));
+  return b;
+}
+
 Polygons refine_uniform(const Mesh& mesh, int levels, const RefineOptions& opts) {
   if (levels < 0) throw std::runtime_error("refine: the level must be >= 0");
   SchemeOptions options;
   const Level base = level_from_mesh(mesh, &options);
   check_refine_memory(base, levels);
+  if (!mesh.data.empty()) {  // the texture coordinates and attributes too
+    const std::int64_t need = sat_add(refine_bytes_estimate(base, levels), refine_data_bytes_estimate(base, levels, mesh.data));
+    const std::int64_t avail = memory_budget();
+    if (avail >= 0 && need > avail)
+      throw std::runtime_error("refine: level " + std::to_string(levels) + " with its texture coordinates and vertex "
+                               "attributes needs " + about_bytes(need) + " but only " + format_bytes(avail) +
+                               " is available (" + memory_budget_source() + ")");
+  }
   const std::vector<Vec3> points = mesh_points(mesh);
   size_t total = 0;  // faces over the levels (the last one dominates: 3/4 of the work)
   for (int k = 1; k <= levels; ++k) total += size_t(level_counts(base, k).faces);

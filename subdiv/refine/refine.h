@@ -71,6 +71,9 @@ LevelCounts level_counts(const Level& base, int levels);
 //! points, the output Polygons and the limit pass (an estimate made before allocating;
 //! saturates at kSizeCap).
 std::int64_t refine_bytes_estimate(const Level& base, int levels);
+//! \brief Bytes the refinement of `data` (face-varying channels, vertex attributes) adds to
+//! refine_bytes_estimate (saturates at kSizeCap).
+std::int64_t refine_data_bytes_estimate(const Level& base, int levels, const MeshData& data);
 //! \brief Refuse a refinement that cannot be done, before anything is allocated.
 //!
 //! The counts saturate, so any level, however large, is refused cleanly.

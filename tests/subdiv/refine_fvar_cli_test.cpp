@@ -112,3 +112,26 @@ TEST(RefineFVarCli, PlyAttributesRefinedByName) {
 
 }  // namespace
 }  // namespace subdiv::test
+
+namespace subdiv::test {
+namespace {
+
+TEST(RefineFVarCli, MemoryCheckCountsTheTextureCoordinates) {
+  SUBDIV_REQUIRE_SHARED();
+  const Mesh mesh = read_mesh(shared_dir() + "/models/opensubdiv/catmark_fvar_bound1.obj", quiet_read(false));
+  const Level base = level_from_mesh(mesh);
+  const std::int64_t positions = refine_bytes_estimate(base, 5);
+  EXPECT_GT(refine_data_bytes_estimate(base, 5, mesh.data), positions / 4);
+  set_memory_budget(positions + 1);  // enough for the positions, not for the UVs as well
+  try {
+    refine_uniform(mesh, 5);
+    ADD_FAILURE() << "refine_uniform accepted a budget without room for the texture coordinates";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("with its texture coordinates"), std::string::npos) << e.what();
+  }
+  set_memory_budget(0);
+  EXPECT_EQ(refine_uniform(mesh, 2).data.fvar.size(), 1u);
+}
+
+}  // namespace
+}  // namespace subdiv::test
