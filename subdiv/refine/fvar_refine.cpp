@@ -308,19 +308,17 @@ void fvar_base_level(const Level& L, BoundaryInterpolation boundary, FVarInterpo
 
 namespace {
 
-// Sdc::Crease::ComputeFractionalWeightAtVertex with the child sharpness given.
-float fractional_weight(Sharpness pv, Sharpness cv, const int* pe, const int* ce, int n, const Level& P,
-                        const Level& C) {
+// Sdc::Crease::ComputeFractionalWeightAtVertex over the interior edges of a value's span
+// (FVarRefinement::getFractionalWeight): parent edges pe, their child halves ce.
+float span_fractional_weight(Sharpness pv, Sharpness cv, const int* pe, const int* ce, int n, const Level& P,
+                             const Level& C) {
   int count = 0;
   float sum = 0.0f;
-  if (pv > 0.0f && cv <= 0.0f) count = 1, sum = pv;
   for (int i = 0; i < n; ++i) {
     const Sharpness a = P.edge_sharp(pe[i]), b = C.edge_sharp(ce[i]);
     if (a > 0.0f && b <= 0.0f) ++count, sum += a;
   }
-  if (!count) return 0.0f;
-  const float w = sum / static_cast<float>(count);
-  return w > 1.0f ? 1.0f : w;
+  return fractional_weight(count, sum, pv, cv);
 }
 
 // Which side of edge fe[k] face corner k is on: 0 when its face runs along the edge from the
@@ -624,12 +622,7 @@ void refine_fvar_edges_vertices(const Level& p, const FVarLevel& pf, const Schem
       if (cr == VertexRule::Smooth || cr == VertexRule::Dart) smooth(cp);
       else
         for (int d = 0; d < D; ++d) cp[d] = cr == VertexRule::Crease ? 0.75 * P[d] + 0.125 * ps[D + d] : P[d];
-      int count = cnt[2];
-      float sum = S.transition_sum[v];
-      if (vs > 0.0f && c.vertex_sharp(v) <= 0.0f) ++count, sum += vs;
-      float wf = count ? sum / static_cast<float>(count) : 0.0f;
-      if (wf > 1.0f) wf = 1.0f;
-      const double pw = wf, cw = 1.0 - pw;
+      const double pw = fractional_weight(cnt[2], S.transition_sum[v], vs, c.vertex_sharp(v)), cw = 1.0 - pw;
       for (int d = 0; d < D; ++d) Q[d] = pw * pp[d] + cw * cp[d];
       continue;
     }
@@ -649,8 +642,8 @@ void refine_fvar_edges_vertices(const Level& p, const FVarLevel& pf, const Schem
       if (pf.value_tag[pv] & kSemiSharp) {
         const int w = (pf.value_tag[pv] & kDepSharp) ? poff[v] + (1 - s) : pv;
         const int b = pf.interior_offset[w], len = pf.interior_offset[w + 1] - b;
-        const double corner = fractional_weight(p.vertex_sharp(v), c.vertex_sharp(v), pf.interior_edges.data() + b,
-                                                cf.interior_edges.data() + b, len, p, c);
+        const double corner = span_fractional_weight(p.vertex_sharp(v), c.vertex_sharp(v),
+                                                     pf.interior_edges.data() + b, cf.interior_edges.data() + b, len, p, c);
         const double crease = 1.0 - corner;
         vw = crease * 0.75 + corner;
         ew = crease * 0.125;

@@ -299,17 +299,7 @@ void refine_points(const Level& p, const SchemeOptions& options, const Vec3* P, 
     const Vec3 cp = (cr == VertexRule::Smooth || cr == VertexRule::Dart) ? smooth()
                     : cr == VertexRule::Crease                           ? 0.75 * P[v] + 0.125 * I.child_sum
                                                                          : P[v];
-    int count = 0;
-    float sum = 0.0f;
-    if (vs > 0.0f && cvs[v] <= 0.0f) {
-      count = 1;
-      sum = vs;
-    }
-    count += I.transitions;
-    sum += I.transition_sum;
-    float wf = count ? sum / static_cast<float>(count) : 0.0f;
-    if (wf > 1.0f) wf = 1.0f;
-    const double pw = wf, cw = 1.0 - pw;
+    const double pw = fractional_weight(I.transitions, I.transition_sum, vs, cvs[v]), cw = 1.0 - pw;
     QV[v] = pw * pp + cw * cp;
   }
 }

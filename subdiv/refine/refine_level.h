@@ -96,6 +96,17 @@ inline VertexRule vertex_rule(Sharpness vertex_sharpness, int sharp_edges) {
                             : VertexRule::Corner;
 }
 
+//! \brief Sdc::Crease::ComputeFractionalWeightAtVertex from its tallies: `transitions` sharp edges
+//! that become smooth, with sharpness summing to `transition_sum`, plus the vertex itself when its
+//! sharpness `parent` decays to `child` <= 0; the weight of the parent rule when a vertex's rule
+//! changes between levels, in [0, 1] (float arithmetic as OpenSubdiv's).
+inline float fractional_weight(int transitions, float transition_sum, Sharpness parent, Sharpness child) {
+  if (parent > 0.0f && child <= 0.0f) ++transitions, transition_sum += parent;
+  if (!transitions) return 0.0f;
+  const float w = transition_sum / static_cast<float>(transitions);
+  return w > 1.0f ? 1.0f : w;
+}
+
 //! \brief Sharpness after one level, uniform decrement (Sdc::Crease::decrementSharpness):
 //! infinite stays infinite, s > 1 becomes s - 1, anything else 0.
 inline Sharpness decrement_sharpness(Sharpness s) {
