@@ -9,6 +9,8 @@
 
 #include <algorithm>
 #include <cstring>
+#include <stdexcept>
+#include <string>
 
 namespace subdiv {
 namespace {
@@ -199,6 +201,8 @@ FVarLevel fvar_base_level(const Level& L, BoundaryInterpolation boundary, FVarIn
 
 void fvar_base_level(const Level& L, BoundaryInterpolation boundary, FVarInterpolation mode,
                      const std::vector<int>& corners, const std::vector<double>& values, int dim, FVarLevel& F) {
+  if (dim < 1 || dim > 4) throw std::runtime_error("refine: face-varying data of dimension " + std::to_string(dim) +
+                                                    " (1 to 4 supported)");
   const ModeFlags m(mode, boundary);
   BaseBuilder B(L);
   const int nV = L.n_vertices;
@@ -245,6 +249,9 @@ void fvar_base_level(const Level& L, BoundaryInterpolation boundary, FVarInterpo
       if (it == uniq[v].end()) uniq[v].push_back(val);
     }
     count[v] = static_cast<int>(uniq[v].size());
+    if (count[v] > 255)
+      throw std::runtime_error("refine: vertex " + std::to_string(v) + " has " + std::to_string(count[v]) +
+                               " different face-varying values around it (at most 255 are supported)");
   }
   F.value_offset.assign(nV + 1, 0);
   for (int v = 0; v < nV; ++v) F.value_offset[v + 1] = F.value_offset[v] + count[v];

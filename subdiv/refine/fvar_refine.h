@@ -82,6 +82,7 @@ struct FVarLevel {
 //! \param corners   value index per face corner (parallel to level.face_verts).
 //! \param values    dim numbers per value; \param dim components (1..4).
 //! \pre every corners[k] indexes a value; the level is manifold.
+//! \throw std::runtime_error when dim is not 1..4 or a vertex has more than 255 distinct values around it.
 FVarLevel fvar_base_level(const Level& level, BoundaryInterpolation boundary, FVarInterpolation mode,
                           const std::vector<int>& corners, const std::vector<double>& values, int dim);
 //! \brief fvar_base_level into `out`, reusing its memory.
