@@ -486,13 +486,18 @@ void refine_fvar_edges_vertices(const Level& p, const FVarLevel& pf, const Schem
   const bool sharp = p.has_sharpness();
   const bool tri_rule = options.triangle_subdivision == TriangleSubdivision::Smooth && !p.all_quads();
 
+  // Smooth modes gather in place, as refine_points does: the sums of a vertex's faces and edge ends
+  // in its (first) child value, the sums of an edge's faces in its (first) child value; every slot
+  // that is not a matched vertex or a continuous edge is overwritten afterwards.
+  auto vslot = [&](int v) { return dst + size_t(coff[v]) * D; };
+  auto eslot = [&](int e) { return dst + size_t(coff[VE + e]) * D; };
   if (!m.linear) {
-    S.acc.assign(size_t(nV) * D, 0.0);
-    S.edge_acc.assign(size_t(nE) * D, 0.0);
+    std::fill(dst, dst + size_t(coff[nV]) * D, 0.0);
+    std::fill(dst + size_t(coff[VE]) * D, dst + size_t(cf.n_values()) * D, 0.0);
     for (int k = 0; k < nFV; ++k) {
       const double* F = face_value(k);
-      double* ea = S.edge_acc.data() + size_t(fe[k]) * D;
-      double* va = S.acc.data() + size_t(fv[k]) * D;
+      double* ea = eslot(fe[k]);
+      double* va = vslot(fv[k]);
       for (int d = 0; d < D; ++d) ea[d] += F[d], va[d] += F[d];
     }
     if (sharp) {
@@ -515,11 +520,12 @@ void refine_fvar_edges_vertices(const Level& p, const FVarLevel& pf, const Schem
       for (int d = 0; d < D; ++d) q[d] = 0.5 * (vx[d] + vy[d]);
       return;
     }
-    double* ax = S.acc.data() + size_t(x) * D;
-    double* ay = S.acc.data() + size_t(y) * D;
+    double* ax = vslot(x);
+    double* ay = vslot(y);
     for (int d = 0; d < D; ++d) ax[d] += vy[d], ay[d] += vx[d];
     const Sharpness s = sharp ? p.edge_sharp(e) : 0.0f;
-    const double* FS = S.edge_acc.data() + size_t(e) * D;
+    double FS[4];
+    std::copy_n(q, D, FS);  // the face sums gathered in place
     const int nf = p.edge_n_faces[e];
     if (s > 0.0f) {
       for (int end = 0; end < 2; ++end) {
@@ -603,7 +609,7 @@ void refine_fvar_edges_vertices(const Level& p, const FVarLevel& pf, const Schem
         continue;
       }
       const double n = p.vertex_n_edges[v];
-      const double* A = S.acc.data() + size_t(v) * D;
+      const double* A = Q;  // gathered in place
       auto smooth = [&](double* out) {
         for (int d = 0; d < D; ++d) out[d] = ((n - 2.0) / n) * P[d] + (1.0 / (n * n)) * A[d];
       };

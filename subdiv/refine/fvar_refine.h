@@ -92,7 +92,6 @@ void fvar_base_level(const Level& level, BoundaryInterpolation boundary, FVarInt
 //! Working memory of refine_fvar (reused between calls).
 struct FVarScratch {
   std::vector<std::uint8_t> multi;      // per parent vertex: more than one value
-  std::vector<double> acc, edge_acc;    // per parent vertex / edge: face (and edge) sums, dim each
   std::vector<double> sharp_acc;        // per parent vertex: sharp-edge end sums (2 * dim each)
   std::vector<int> sharp_count;         // per parent vertex: parent-sharp, child-sharp, transitions
   std::vector<float> transition_sum;    // per parent vertex
