@@ -18,7 +18,7 @@ set(SUBDIV_PUBLIC_HEADERS
   integrals/gauss_bonnet.h # crease, boundary and corner terms of Gauss-Bonnet (piecewise smooth)
 )
 set(SUBDIV_PRIVATE_HEADERS
-  refine/internal/local_level.h
+  refine/internal/local_level.h refine/internal/fvar_common.h
   eval/internal/bspline_patch.h
   eval/internal/limit_eval_impl.h
   eval/internal/face_neighborhood.h
@@ -32,7 +32,7 @@ set(SUBDIV_PRIVATE_HEADERS
 )
 set(SUBDIV_SOURCES
   refine/topology.cpp refine/refine_level.cpp refine/refine.cpp refine/limit_mask.cpp
-  refine/fvar_refine.cpp
+  refine/fvar_refine.cpp refine/fvar_base.cpp refine/vertex_data.cpp
   refine/internal/local_level.cpp
   eval/limit_eval.cpp eval/limit_eval_build.cpp eval/differential.cpp eval/limit_stencil.cpp
   eval/internal/bspline_patch.cpp eval/internal/face_neighborhood.cpp eval/internal/limit_iterate.cpp

@@ -1,318 +1,18 @@
 // Face-varying refinement as OpenSubdiv Far does it (see fvar_refine.h). The rules are Far's
-// (Vtr::FVarLevel::completeTopologyFromFaceValues, Vtr::FVarRefinement, PrimvarRefiner::
-// interpFVarFrom{Faces,Edges,Verts}); the implementation is ours, on the CSR Level: the value
-// topology is carried as per-corner sibling numbers and per-value crease spans given by corner
-// indices, so no vertex rings are needed after level 0.
+// (Vtr::FVarRefinement, PrimvarRefiner::interpFVarFrom{Faces,Edges,Verts}); the implementation is
+// ours, on the CSR Level: the value topology is carried as per-corner sibling numbers, per-value
+// crease spans given by corner indices, and sparse lists of the corners at seams and at vertices
+// with several values, so no vertex rings are needed after level 0 (fvar_base.cpp).
 #include "subdiv/refine/fvar_refine.h"
+#include "subdiv/refine/internal/fvar_common.h"
 
 #include "subdiv/refine/refine_level.h"
 
 #include <algorithm>
 #include <cstring>
-#include <stdexcept>
-#include <string>
 
 namespace subdiv {
-namespace {
-
-// Value tags (Vtr::FVarLevel::ValueTag): a mismatched value without kCrease is a corner.
-constexpr std::uint8_t kMismatch = 1, kCrease = 2, kSemiSharp = 4, kDepSharp = 8;
-// Edge tags (Vtr::FVarLevel::ETag).
-constexpr std::uint8_t kSeam = 1, kLinear = 2;
-
-bool is_corner_tag(std::uint8_t t) { return !(t & kCrease); }
-bool is_inf_sharp_tag(std::uint8_t t) { return !(t & (kCrease | kSemiSharp)); }
-
-struct ModeFlags {
-  bool linear, linear_boundaries, dependent, smooth_corners_sharp, corners_sharp, sharpen_both, sharpen_darts;
-  ModeFlags(FVarInterpolation m, BoundaryInterpolation b) {
-    linear = m == FVarInterpolation::All;
-    linear_boundaries = linear || m == FVarInterpolation::Boundaries;
-    dependent = m == FVarInterpolation::CornersPlus1 || m == FVarInterpolation::CornersPlus2;
-    corners_sharp = m != FVarInterpolation::None;
-    smooth_corners_sharp = b != BoundaryInterpolation::EdgeAndCorner && corners_sharp;
-    sharpen_both = m == FVarInterpolation::CornersPlus2;
-    sharpen_darts = sharpen_both || linear_boundaries;
-  }
-};
-
-// Corner navigation within faces (level 0 may hold any polygons; refined levels hold quads).
-struct CornerNav {
-  const Level& L;
-  std::vector<int> face_of;
-  explicit CornerNav(const Level& level) : L(level) {
-    if (L.all_quads()) return;
-    face_of.resize(L.face_verts.size());
-    for (int f = 0; f < L.n_faces(); ++f)
-      for (int i = L.face_begin(f), e = i + L.face_size(f); i < e; ++i) face_of[i] = f;
-  }
-  int face(int k) const { return face_of.empty() ? k >> 2 : face_of[k]; }
-  int next(int k) const {
-    if (face_of.empty()) return (k & ~3) | ((k + 1) & 3);
-    const int f = face_of[k];
-    return k + 1 < L.face_begin(f) + L.face_size(f) ? k + 1 : L.face_begin(f);
-  }
-  int prev(int k) const {
-    if (face_of.empty()) return (k & ~3) | ((k + 3) & 3);
-    const int f = face_of[k];
-    return k > L.face_begin(f) ? k - 1 : L.face_begin(f) + L.face_size(f) - 1;
-  }
-  bool quad(int k) const { return L.face_size(face(k)) == 4; }
-  int local(int k) const { return k - L.face_begin(face(k)); }
-};
-
-// Far's Level::VTag bits we need, per vertex of a level: boundary, inf-sharp, semi-sharp
-// (the vertex), semi-sharp edges.
-constexpr std::uint8_t kVBoundary = 1, kVInfSharp = 2, kVSemiSharp = 4, kVSemiEdges = 8;
-void vertex_flags(const Level& L, std::vector<std::uint8_t>& out) {
-  out.assign(L.n_vertices, 0);
-  for (int v = 0; v < L.n_vertices; ++v) {
-    const Sharpness s = L.vertex_sharp(v);
-    out[v] = static_cast<std::uint8_t>((L.vertex_n_faces[v] < L.vertex_n_edges[v] ? kVBoundary : 0) |
-                                       (is_infinite(s) ? kVInfSharp : 0) | (is_semi_sharp(s) ? kVSemiSharp : 0));
-  }
-  if (!L.edge_sharpness.empty())
-    for (int e = 0; e < L.n_edges(); ++e)
-      if (is_semi_sharp(L.edge_sharpness[e])) out[L.edge_verts[2 * e]] |= kVSemiEdges, out[L.edge_verts[2 * e + 1]] |= kVSemiEdges;
-}
-
-// A vertex's faces in Far's rotation: face i+1 lies across face i's trailing edge; ring edge i
-// is face i's leading edge (from the vertex to the next corner), plus, at a boundary, the last
-// face's trailing edge. A boundary ring starts at the face whose leading edge is the boundary,
-// an interior one at the vertex's first corner (in face order, as Far's vertex-face lists).
-struct Ring {
-  std::vector<int> corners, edges;
-  bool boundary = false;
-};
-
-struct BaseBuilder {
-  const Level& L;
-  CornerNav nav;
-  std::vector<int> edge_corners;  // 2 per edge (-1 when absent)
-  std::vector<int> first_corner;  // per vertex: its first corner in face order
-  std::vector<int> boundary_corner;  // per vertex: the corner whose leading edge is a boundary, or -1
-
-  explicit BaseBuilder(const Level& level) : L(level), nav(level) {
-    edge_corners.assign(2 * size_t(L.n_edges()), -1);
-    first_corner.assign(L.n_vertices, -1);
-    boundary_corner.assign(L.n_vertices, -1);
-    for (int k = 0; k < static_cast<int>(L.face_verts.size()); ++k) {
-      const int e = L.face_edges[k];
-      edge_corners[2 * e + (edge_corners[2 * e] >= 0)] = k;
-      if (first_corner[L.face_verts[k]] < 0) first_corner[L.face_verts[k]] = k;
-    }
-    for (int k = 0; k < static_cast<int>(L.face_verts.size()); ++k)
-      if (L.edge_n_faces[L.face_edges[k]] == 1) boundary_corner[L.face_verts[k]] = k;
-  }
-  // The corner at the same vertex across corner k's trailing edge, or -1 at a boundary.
-  int across_trailing(int k) const {
-    const int p = nav.prev(k), e = L.face_edges[p];
-    const int a = edge_corners[2 * e], b = edge_corners[2 * e + 1];
-    return a == p ? b : a;
-  }
-  void ring(int v, Ring& r) const {
-    r.corners.clear(), r.edges.clear();
-    r.boundary = boundary_corner[v] >= 0;
-    const int start = r.boundary ? boundary_corner[v] : first_corner[v];
-    if (start < 0) return;
-    int k = start;
-    do {
-      r.corners.push_back(k);
-      r.edges.push_back(L.face_edges[k]);
-      const int n = across_trailing(k);
-      if (n < 0) {
-        r.edges.push_back(L.face_edges[nav.prev(k)]);
-        break;
-      }
-      k = n;
-    } while (k != start && r.corners.size() <= L.face_verts.size());
-  }
-};
-
-// Far's ValueSpan: the faces (ring positions) of one value and what interrupts them.
-struct Span {
-  int size = 0, start = 0, disjoint = 0, semi = 0;
-};
-
-void gather_spans(const Level& L, const Ring& r, const std::vector<int>& sib, int n_values,
-                  const LevelArray<std::uint8_t>& edge_tag, std::vector<Span>& spans) {
-  spans.assign(n_values, Span{});
-  const int nf = static_cast<int>(r.corners.size());
-  auto inf = [&](int e) { return is_infinite(L.edge_sharp(e)); };
-  auto semi = [&](int e) { return is_semi_sharp(L.edge_sharp(e)); };
-  if (n_values == 1) {
-    for (size_t i = 0; i < r.edges.size(); ++i) {
-      const int e = r.edges[i];
-      if (edge_tag[e] & kSeam) {
-        if (spans[0].size) {
-          spans[0].disjoint = 1;
-          break;
-        }
-        spans[0].size = nf, spans[0].start = static_cast<int>(i);
-      } else if (inf(e)) {
-        spans[0].disjoint = 1;
-        break;
-      } else if (semi(e)) {
-        ++spans[0].semi;
-      }
-    }
-    return;
-  }
-  spans[0].size = 1, spans[0].start = 0;
-  const bool wraps = !r.boundary && sib[nf - 1] == 0;
-  if (wraps) {
-    const int e = r.edges[0];
-    if (edge_tag[e] & kSeam) spans[0].disjoint = 1;
-    else if (inf(e)) spans[0].disjoint = 1;
-    else if (semi(e)) ++spans[0].semi;
-  }
-  for (int i = 1; i < nf; ++i) {
-    Span& s = spans[sib[i]];
-    const int e = r.edges[i];
-    if (sib[i] == sib[i - 1]) {
-      if (edge_tag[e] & kSeam) ++s.disjoint;
-      else if (inf(e)) s.disjoint = 1;  // Far assigns (not adds) here
-      else if (semi(e)) ++s.semi;
-    } else {
-      if (s.size > 0) ++s.disjoint;
-      s.start = i;
-    }
-    ++s.size;
-  }
-  if (wraps) --spans[0].disjoint;
-}
-
-// Pass 1 of Far's completeTopologyFromFaceValues: seams, mismatched vertices and the vertices'
-// distinct values (in ring order), the vertices taken in index order as Far does (a boundary
-// edge's linear tag depends on it).
-struct BaseTopology {
-  std::vector<char> mismatch;
-  std::vector<std::vector<int>> uniq;  // per vertex: distinct user values in ring order
-};
-
-}  // namespace
-
-FVarLevel fvar_base_level(const Level& L, BoundaryInterpolation boundary, FVarInterpolation mode,
-                          const std::vector<int>& corners, const std::vector<double>& values, int dim) {
-  FVarLevel F;
-  fvar_base_level(L, boundary, mode, corners, values, dim, F);
-  return F;
-}
-
-void fvar_base_level(const Level& L, BoundaryInterpolation boundary, FVarInterpolation mode,
-                     const std::vector<int>& corners, const std::vector<double>& values, int dim, FVarLevel& F) {
-  if (dim < 1 || dim > 4) throw std::runtime_error("refine: face-varying data of dimension " + std::to_string(dim) +
-                                                    " (1 to 4 supported)");
-  const ModeFlags m(mode, boundary);
-  BaseBuilder B(L);
-  const int nV = L.n_vertices;
-  F.special.clear();
-  F.multi_corners.clear();
-  F.interior_edges.clear();
-  F.mode = mode;
-  F.dim = dim;
-  F.edge_tag.assign(L.n_edges(), 0);
-  F.corner_sibling.assign(L.face_verts.size(), 0);
-  std::vector<char> mismatch(nV, 0);
-  std::vector<int> count(nV, 1);
-  Ring r;
-  // Pass 1.
-  std::vector<std::vector<int>> uniq(nV);
-  for (int v = 0; v < nV; ++v) {
-    B.ring(v, r);
-    const int nf = static_cast<int>(r.corners.size());
-    if (nf == 0) {
-      uniq[v].push_back(-1);
-      continue;
-    }
-    for (int i = r.boundary ? 1 : 0; i < nf; ++i) {
-      const int prev = i ? i - 1 : nf - 1;
-      if (corners[r.corners[i]] != corners[r.corners[prev]]) {
-        const int e = r.edges[i];
-        mismatch[L.edge_verts[2 * e]] = mismatch[L.edge_verts[2 * e + 1]] = 1;
-        F.edge_tag[e] = static_cast<std::uint8_t>(kSeam | (m.linear_boundaries ? kLinear : 0));
-      }
-    }
-    if (r.boundary && !mismatch[v]) {
-      if (m.linear_boundaries) {
-        mismatch[v] = 1;
-        F.edge_tag[r.edges.front()] |= kLinear;
-        F.edge_tag[r.edges.back()] |= kLinear;
-      } else if (nf == 1 && m.smooth_corners_sharp) {
-        mismatch[v] = 1;
-      }
-    }
-    for (int i = 0; i < nf; ++i) {
-      const int val = corners[r.corners[i]];
-      auto it = std::find(uniq[v].begin(), uniq[v].end(), val);
-      F.corner_sibling[r.corners[i]] = static_cast<std::uint8_t>(it - uniq[v].begin());
-      if (it == uniq[v].end()) uniq[v].push_back(val);
-    }
-    count[v] = static_cast<int>(uniq[v].size());
-    if (count[v] > 255)
-      throw std::runtime_error("refine: vertex " + std::to_string(v) + " has " + std::to_string(count[v]) +
-                               " different face-varying values around it (at most 255 are supported)");
-  }
-  F.value_offset.assign(nV + 1, 0);
-  for (int v = 0; v < nV; ++v) F.value_offset[v + 1] = F.value_offset[v] + count[v];
-  const int nvals = F.value_offset[nV];
-  F.values.assign(size_t(nvals) * dim, 0.0);
-  for (int v = 0; v < nV; ++v)
-    for (int s = 0; s < count[v]; ++s)
-      if (uniq[v][s] >= 0)
-        std::copy_n(values.begin() + size_t(uniq[v][s]) * dim, dim, F.values.begin() + size_t(F.value_offset[v] + s) * dim);
-  F.value_tag.assign(nvals, 0);
-  F.span_start.assign(nvals, -1);
-  F.span_end.assign(nvals, -1);
-  F.interior_offset.assign(nvals + 1, 0);
-  std::vector<std::vector<int>> interior(nvals);
-
-  // Pass 2: tags of the mismatched vertices' values.
-  std::vector<std::uint8_t> vf;
-  vertex_flags(L, vf);
-  std::vector<Span> spans;
-  std::vector<int> sib;
-  for (int v = 0; v < nV; ++v) {
-    if (!mismatch[v]) continue;
-    const int off = F.value_offset[v], nval = count[v];
-    for (int s = 0; s < nval; ++s) F.value_tag[off + s] = kMismatch;
-    const bool all_sharp = m.linear_boundaries || (vf[v] & kVInfSharp) || (m.dependent && nval > 2) ||
-                           (m.sharpen_darts && nval == 1 && !(vf[v] & kVBoundary));
-    if (all_sharp) continue;
-    B.ring(v, r);
-    const int nf = static_cast<int>(r.corners.size());
-    sib.resize(nf);
-    for (int i = 0; i < nf; ++i) sib[i] = F.corner_sibling[r.corners[i]];
-    gather_spans(L, r, sib, nval, F.edge_tag, spans);
-    bool sharp = false, dep = false;
-    if (m.dependent && nval == 2) {
-      sharp = spans[0].disjoint || spans[1].disjoint;
-      if (m.sharpen_both) sharp = sharp || spans[0].size == 1 || spans[1].size == 1;
-      dep = spans[0].semi != spans[1].semi;
-    }
-    if (sharp) continue;
-    for (int s = 0; s < nval; ++s) {
-      const Span& sp = spans[s];
-      if (sp.disjoint || (sp.size == 1 && m.corners_sharp)) continue;
-      std::uint8_t t = kMismatch;
-      if (sp.semi > 0 || (vf[v] & kVSemiSharp)) t |= kSemiSharp;
-      else if (dep) t |= kSemiSharp | kDepSharp;
-      else t |= kCrease;
-      F.value_tag[off + s] = t;
-      F.span_start[off + s] = r.corners[sp.start % nf];
-      F.span_end[off + s] = r.corners[(sp.start + sp.size - 1) % nf];
-      for (int i = 1; i < sp.size; ++i) interior[off + s].push_back(r.edges[(sp.start + i) % nf]);
-    }
-  }
-  for (int k = 0; k < static_cast<int>(L.face_verts.size()); ++k) {
-    if (F.edge_tag[L.face_edges[k]]) F.special.push_back(k);
-    if (count[L.face_verts[k]] > 1) F.multi_corners.push_back(k);
-  }
-  for (int i = 0; i < nvals; ++i) F.interior_offset[i + 1] = F.interior_offset[i] + static_cast<int>(interior[i].size());
-  F.interior_edges.reserve(F.interior_offset[nvals]);
-  for (const auto& e : interior) F.interior_edges.insert(F.interior_edges.end(), e.begin(), e.end());
-}
-
+using namespace internal;
 namespace {
 
 // Sdc::Crease::ComputeFractionalWeightAtVertex over the interior edges of a value's span
@@ -461,12 +161,12 @@ void refine_fvar_topology(const Level& p, const FVarLevel& pf, const Level& c, F
   }
 }
 
-// Child values of the parent's edges and vertices (PrimvarRefiner::interpFVarFromEdges and
-// interpFVarFromVerts); the face values (dst) must be done. Matching vertices and edges take the
+// Child values of the parent's edges (PrimvarRefiner::interpFVarFromEdges) and, in the smooth
+// modes, the sums the vertex rules need (refine_fvar_vertices); the face values (dst) must be done. Matching vertices and edges take the
 // position masks; their neighbours' values are gathered by scattering faces and edges into
 // per-vertex and per-edge sums, as refine_points does. An edge's end values are its vertices'
 // only value where they have one; at vertices with several, they are read from a face corner.
-void refine_fvar_edges_vertices(const Level& p, const FVarLevel& pf, const SchemeOptions& options, const Level& c,
+void refine_fvar_edges(const Level& p, const FVarLevel& pf, const SchemeOptions& options, const Level& c,
                                 FVarLevel& cf, const CornerNav& nav, const ModeFlags& m, FVarScratch& S) {
   const int D = pf.dim;
   const int nV = p.n_vertices, nF = p.n_faces(), nE = p.n_edges();
@@ -482,7 +182,6 @@ void refine_fvar_edges_vertices(const Level& p, const FVarLevel& pf, const Schem
   const std::uint8_t* multi = S.multi.data();
   auto pval = [&](int k) { return src + size_t(poff[fv[k]] + pf.corner_sibling[k]) * D; };
   auto face_value = [&](int k) { return dst + size_t(coff[VF + nav.face(k)]) * D; };
-  auto matched = [&](int v) { return (pf.value_tag[poff[v]] & kMismatch) == 0; };
   const bool sharp = p.has_sharpness();
   const bool tri_rule = options.triangle_subdivision == TriangleSubdivision::Smooth && !p.all_quads();
 
@@ -600,6 +299,23 @@ void refine_fvar_edges_vertices(const Level& p, const FVarLevel& pf, const Schem
     for (int d = 0; d < D; ++d) q[d] = 0.5 * (a[d] + b[d]);
   }
 
+}
+
+// Child values of the parent's vertices (PrimvarRefiner::interpFVarFromVerts): matched vertices
+// by the position rules on the sums gathered in place (refine_fvar_edges), mismatched ones value
+// by value (corner kept; crease 3/4 + 1/8 + 1/8 along its span; semi-sharp blended).
+void refine_fvar_vertices(const Level& p, const FVarLevel& pf, const Level& c, FVarLevel& cf, const CornerNav& nav,
+                          const ModeFlags& m, const FVarScratch& S) {
+  const int D = pf.dim;
+  const int nV = p.n_vertices;
+  const int* fv = p.face_verts.data();
+  const int* poff = pf.value_offset.data();
+  const int* coff = cf.value_offset.data();
+  const double* src = pf.values.data();
+  double* dst = cf.values.data();
+  const bool sharp = p.has_sharpness();
+  auto pval = [&](int k) { return src + size_t(poff[fv[k]] + pf.corner_sibling[k]) * D; };
+  auto matched = [&](int v) { return (pf.value_tag[poff[v]] & kMismatch) == 0; };
   for (int v = 0; v < nV; ++v) {
     const double* P = src + size_t(poff[v]) * D;
     double* Q = dst + size_t(coff[v]) * D;
@@ -705,48 +421,8 @@ void refine_fvar(const Level& p, const FVarLevel& pf, const SchemeOptions& optio
       }
     }
   }
-  refine_fvar_edges_vertices(p, pf, options, c, cf, nav, m, S);
-}
-
-}  // namespace subdiv
-
-namespace subdiv {
-
-void refine_vertex_data(const Level& p, const SchemeOptions& options, const double* P, int dim, bool smooth,
-                        const Level& c, double* Q, RefineScratch& scratch) {
-  const int nV = p.n_vertices, nF = p.n_faces(), nE = p.n_edges();
-  const size_t D = size_t(dim);
-  if (smooth) {
-    // Three components at a time through the position kernel (the same masks, bit for bit).
-    std::vector<Vec3> a(nV), b(c.n_vertices);
-    for (size_t g = 0; g < D; g += 3) {
-      const size_t w = std::min<size_t>(3, D - g);
-      for (int v = 0; v < nV; ++v) {
-        Vec3 x(0, 0, 0);
-        for (size_t i = 0; i < w; ++i) x[int(i)] = P[size_t(v) * D + g + i];
-        a[v] = x;
-      }
-      refine_points(p, options, a.data(), c, b.data(), scratch);
-      for (int v = 0; v < c.n_vertices; ++v)
-        for (size_t i = 0; i < w; ++i) Q[size_t(v) * D + g + i] = b[v][int(i)];
-    }
-    return;
-  }
-  // Varying (Far::PrimvarRefiner::InterpolateVarying): linear on faces and edges.
-  std::copy_n(P, size_t(nV) * D, Q);
-  for (int f = 0; f < nF; ++f) {
-    const int bgn = p.face_begin(f), n = p.face_size(f);
-    double* q = Q + size_t(nV + f) * D;
-    std::fill_n(q, D, 0.0);
-    const double w = 1.0 / n;
-    for (int i = 0; i < n; ++i)
-      for (size_t d = 0; d < D; ++d) q[d] += w * P[size_t(p.face_verts[bgn + i]) * D + d];
-  }
-  for (int e = 0; e < nE; ++e) {
-    double* q = Q + size_t(nV + nF + e) * D;
-    const double *x = P + size_t(p.edge_verts[2 * e]) * D, *y = P + size_t(p.edge_verts[2 * e + 1]) * D;
-    for (size_t d = 0; d < D; ++d) q[d] = 0.5 * (x[d] + y[d]);
-  }
+  refine_fvar_edges(p, pf, options, c, cf, nav, m, S);
+  refine_fvar_vertices(p, pf, c, cf, nav, m, S);
 }
 
 }  // namespace subdiv
