@@ -187,10 +187,11 @@ struct ObjExtras {
                ((c.vt >= 0) != has_vt ? "texture coordinates" : "normals"));
     (has_vt ? vt_line : no_vt_line) = r.line();
     (has_vn ? vn_line : no_vn_line) = r.line();
-    for (const Corner& c : face) {
-      vt_corner.push_back(c.vt);
-      vn_corner.push_back(c.vn);
-    }
+    // Indices are kept only while every face so far has them (else the channel is dropped).
+    if (has_vt && !no_vt_line)
+      for (const Corner& c : face) vt_corner.push_back(c.vt);
+    if (has_vn && !no_vn_line)
+      for (const Corner& c : face) vn_corner.push_back(c.vn);
   }
   // Whether the channel is kept (every face has it); warns when some faces do and some do not.
   static bool keep(int with, int without, const char* what, const std::string& name,

@@ -44,7 +44,8 @@ int run_refine(const RefineArgs& a) {
   if (a.level < 0) throw CliError("-l/--level must be >= 0, got " + std::to_string(a.level));
   check_binary_applies(a.binary, a.output);
   RefineOptions opts;
-  if (!a.fvar_interp.empty()) opts.fvar_interpolation = parse_fvar_interp(a.fvar_interp);
+  DataOptions data;
+  if (!a.fvar_interp.empty()) data.fvar_interpolation = parse_fvar_interp(a.fvar_interp);
   std::vector<std::string> repairs;
   ReadOptions ro;
   ro.split_nonmanifold = a.split;
@@ -58,11 +59,11 @@ int run_refine(const RefineArgs& a) {
     if (!mesh.data.attribute(name))
       throw CliError("--varying: '" + name + "' is not a vertex attribute of " + a.input +
                      (mesh.data.vertex_attributes.empty() ? std::string(" (it has none)") : std::string()));
-  opts.varying = a.varying;
+  data.varying = a.varying;
   opts.limit = a.limit;
   ProgressBar bar = ProgressBar::for_terminal("refine", "faces", a.quiet);
   opts.progress = bar.callback();
-  const Polygons out = refine_uniform(mesh, a.level, opts);
+  const Polygons out = refine_uniform(mesh, a.level, opts, data);
   bar.finish();
   std::vector<char> used(out.points.size(), 0);
   for (int v : out.face_vertices) used[v] = 1;

@@ -138,7 +138,7 @@ void UniformRefiner::refine(const Level& base, const std::vector<Vec3>& points, 
   }
 }
 
-RefineData refine_data(const Mesh& mesh, const Level& base, const RefineOptions& opts) {
+RefineData refine_data(const Mesh& mesh, const Level& base, const DataOptions& opts) {
   RefineData d;
   const FVarInterpolation mode = opts.fvar_interpolation ? *opts.fvar_interpolation : mesh.fvar_interpolation;
   for (const auto& c : mesh.data.fvar)
@@ -244,7 +244,7 @@ std::int64_t refine_data_bytes_estimate(const Level& base, int levels, const Mes
   return b;
 }
 
-Polygons refine_uniform(const Mesh& mesh, int levels, const RefineOptions& opts) {
+Polygons refine_uniform(const Mesh& mesh, int levels, const RefineOptions& opts, const DataOptions& dopts) {
   if (levels < 0) throw std::runtime_error("refine: the level must be >= 0");
   SchemeOptions options;
   const Level base = level_from_mesh(mesh, &options);
@@ -262,7 +262,7 @@ Polygons refine_uniform(const Mesh& mesh, int levels, const RefineOptions& opts)
   for (int k = 1; k <= levels; ++k) total += size_t(level_counts(base, k).faces);
   ProgressCounter progress(opts.progress, total);
   UniformRefiner refiner;
-  RefineData data = refine_data(mesh, base, opts);
+  RefineData data = refine_data(mesh, base, dopts);
   if (data.empty())
     refiner.refine(base, points, options, levels, false, &progress);
   else
@@ -277,8 +277,8 @@ Polygons refine_uniform(const Mesh& mesh, int levels, const RefineOptions& opts)
     out = level_polygons(refiner.level(), limit, mesh);
   }
   attach_refined_data(refiner.level(), data, mesh, out);
-  out.fvar_interpolation = opts.fvar_interpolation ? *opts.fvar_interpolation : mesh.fvar_interpolation;
-  out.fvar_interpolation_given = mesh.fvar_interpolation_given || opts.fvar_interpolation.has_value();
+  out.fvar_interpolation = dopts.fvar_interpolation ? *dopts.fvar_interpolation : mesh.fvar_interpolation;
+  out.fvar_interpolation_given = mesh.fvar_interpolation_given || dopts.fvar_interpolation.has_value();
   return out;
 }
 

@@ -36,6 +36,11 @@ struct RefineOptions {
   bool limit = false;  //!< move the last level's vertices to their exact limit positions (limit_mask.h)
   //! Reports the faces produced, summed over the levels (level k counts its faces when done).
   ProgressFn progress{};
+};
+
+//! How refine_uniform refines the mesh's own data (Mesh::data: texture coordinates, vertex
+//! attributes); apart from RefineOptions so that its aggregate initialisations stay valid.
+struct DataOptions {
   //! Face-varying interpolation of the mesh's channels (texture coordinates); unset: the mesh's
   //! `t facevaryinginterpolateboundary` tag where it has one, else OpenSubdiv's default (ALL).
   std::optional<FVarInterpolation> fvar_interpolation;
@@ -55,9 +60,10 @@ struct RefineOptions {
 //! \return the last level as Polygons: hole faces omitted (all vertices kept, so indices match
 //!         Far's), the remaining explicit sharpness of creases/corners carried as tags, the
 //!         mesh's boundary, crease-method and triangle tags copied.
+//! \param data    how the mesh's texture coordinates and vertex attributes are refined.
 //! \throw std::runtime_error (one line) when levels < 0, when the result would not fit in the
 //!        memory budget or exceed 32-bit indices (check_refine_memory), or from level_from_mesh.
-Polygons refine_uniform(const Mesh& mesh, int levels, const RefineOptions& opts = {});
+Polygons refine_uniform(const Mesh& mesh, int levels, const RefineOptions& opts = {}, const DataOptions& data = {});
 
 //! Element counts of a uniform refinement, computed without refining. Saturate at kSizeCap
 //! (mesh/resource.h) instead of overflowing.
@@ -133,7 +139,7 @@ class UniformRefiner {
 //! \brief The level-0 RefineData of `mesh`: its face-varying channels (mode: opts.fvar_interpolation,
 //! else the mesh's tag, else ALL) and its vertex attributes (varying where opts.varying names them).
 //! \throw std::runtime_error when opts.varying names an attribute the mesh does not have.
-RefineData refine_data(const Mesh& mesh, const Level& base, const RefineOptions& opts);
+RefineData refine_data(const Mesh& mesh, const Level& base, const DataOptions& opts);
 //! \brief Put refined data on `out` (level_polygons of `level`): channels with the corners of the
 //! non-hole faces, vertex attributes by name, as the mesh holds them.
 void attach_refined_data(const Level& level, const RefineData& data, const Mesh& mesh, Polygons& out);

@@ -234,9 +234,9 @@ TEST(FVarRefineOsd, VertexAndVaryingAttributes) {
           pr.Interpolate(k, a.data(), dst);
         std::swap(a, b);
       }
-      RefineOptions ro;
+      DataOptions ro;
       if (varying) ro.varying = {"a0", "a1", "a2"};
-      const Polygons out = refine_uniform(mesh, K, ro);
+      const Polygons out = refine_uniform(mesh, K, {}, ro);
       ASSERT_EQ(out.data.vertex_attributes.size(), 3u);
       ASSERT_EQ(out.points.size(), a.size());
       double err = 0;

@@ -46,9 +46,9 @@ TEST(RefineFVarCli, WritesRefinedTextureCoordinatesForEachMode) {
     ASSERT_EQ(r.status, 0) << r.err;
     EXPECT_NE(r.out.find("face-varying 'uv'"), std::string::npos) << r.out;
     const Polygons written = read_polygons(out, quiet_read(false));
-    RefineOptions ro;
+    DataOptions ro;
     ro.fvar_interpolation = static_cast<FVarInterpolation>(m);
-    const Polygons lib = refine_uniform(mesh, 2, ro);
+    const Polygons lib = refine_uniform(mesh, 2, {}, ro);
     EXPECT_EQ(written.face_vertices, lib.face_vertices);
     EXPECT_EQ(max_diff(corner_uvs(written), corner_uvs(lib)), 0.0) << modes[m];  // shortest round-trip text
     per_mode.push_back(corner_uvs(written));
@@ -102,9 +102,9 @@ TEST(RefineFVarCli, PlyAttributesRefinedByName) {
   ASSERT_NE(written.data.attribute("quality"), nullptr);
   EXPECT_EQ(written.data.attribute("red")->type, PlyType::Float32);
   const Mesh back = read_mesh(in, quiet_read(false));
-  RefineOptions ro;
+  DataOptions ro;
   ro.varying = {"red"};
-  const Polygons lib = refine_uniform(back, 2, ro);
+  const Polygons lib = refine_uniform(back, 2, {}, ro);
   EXPECT_EQ(written.data.attribute("quality")->values, lib.data.attribute("quality")->values);
   for (size_t v = 0; v < lib.points.size(); ++v)
     EXPECT_EQ(written.data.attribute("red")->values[v], double(float(lib.data.attribute("red")->values[v])));
