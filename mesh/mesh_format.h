@@ -18,6 +18,9 @@ void check_writable(const Polygons& p, const std::string& name);
 // attributes (one finite value per vertex, names unique) against the polygons.
 void check_mesh_data(const Polygons& p, const std::string& name);
 
+// The channel a PLY file can hold as texcoord lists: "uv" with 2 components, or 3 with every third 0.
+bool ply_holds_uv(const FaceVarying& c);
+
 // Shortest text that reads back to the same double.
 void write_number(std::ostream& out, double x);
 

@@ -155,6 +155,30 @@ void write_polygons(const Polygons& p, const std::string& path, const WriteOptio
   file.commit();
 }
 
+bool ply_holds_uv(const FaceVarying& c) {
+  if (c.name != "uv" || (c.dim != 2 && c.dim != 3)) return false;
+  if (c.dim == 3)
+    for (size_t i = 2; i < c.values.size(); i += 3)
+      if (c.values[i] != 0.0) return false;
+  return true;
+}
+
+std::string data_not_written(const MeshData& data, const std::string& path) {
+  const std::string ext = lower_ext(path);
+  std::vector<std::string> parts;
+  for (const auto& c : data.fvar) {
+    const bool kept = (ext == ".obj" && ((c.name == "uv" && c.dim <= 3) || (c.name == "normal" && c.dim == 3))) ||
+                      (ext == ".ply" && ply_holds_uv(c));
+    if (!kept) parts.push_back("face-varying '" + c.name + "' (" + std::to_string(c.dim) + " components)");
+  }
+  if (ext != ".ply" && !data.vertex_attributes.empty())
+    parts.push_back(std::to_string(data.vertex_attributes.size()) + " vertex attributes");
+  if (parts.empty()) return "";
+  std::string list;
+  for (size_t i = 0; i < parts.size(); ++i) list += (i ? ", " : "") + parts[i];
+  return path + ": " + ext + " cannot hold " + list + ": not written";
+}
+
 void write_mesh(const Mesh& mesh, const std::string& path, const WriteOptions& opts) {
   write_polygons(to_polygons(mesh), path, opts);
 }

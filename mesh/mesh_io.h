@@ -69,6 +69,11 @@ struct WriteOptions {
 // or colours whose count is not the vertex count. Numbers are written in the shortest
 // form that reads back to the same double. OBJ writes the tags, OFF and PLY cannot.
 void write_polygons(const Polygons& polys, const std::string& path, const WriteOptions& opts = {});
+//! \brief What of `data` the format of `path` cannot hold, for a warning ("" when nothing): OBJ holds
+//! the "uv" (vt, 1-3 components) and "normal" (vn) channels but no vertex attributes; PLY the vertex
+//! attributes and a "uv" channel of 2 components (or 3 with every third one 0) as texcoord lists;
+//! OFF none of it.
+std::string data_not_written(const MeshData& data, const std::string& path);
 void write_mesh(const Mesh& mesh, const std::string& path, const WriteOptions& opts = {});
 
 }  // namespace subdiv

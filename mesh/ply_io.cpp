@@ -137,7 +137,7 @@ void write_ply(const Polygons& p, std::ostream& out, const WriteOptions& opts, c
                       "' is empty, is not printable ASCII without spaces, or is used twice");
   }
   const FaceVarying* uv = p.data.channel("uv");
-  if (uv && uv->dim != 2) uv = nullptr;
+  if (uv && !ply_holds_uv(*uv)) uv = nullptr;
   const PlyType uv_type = uv && uv->single_precision ? PlyType::Float32 : PlyType::Float64;
   std::vector<char> skip(p.n_faces(), 0);
   if (opts.skip_holes)
@@ -190,7 +190,7 @@ void write_ply(const Polygons& p, std::ostream& out, const WriteOptions& opts, c
       for (int k = p.face_offsets[f]; k < p.face_offsets[f + 1]; ++k)
         for (int d = 0; d < 2; ++d) {
           if (!binary) out << ' ';
-          put_value(out, uv_type, uv->values[2 * size_t(uv->corners[k]) + d], binary);
+          put_value(out, uv_type, uv->values[size_t(uv->dim) * size_t(uv->corners[k]) + d], binary);
         }
     if (!binary) out << '\n';
   }

@@ -37,25 +37,6 @@ std::string tags_lost(const Mesh& mesh, const std::string& output) {
          " not written; write .obj to keep them";
 }
 
-// What OUT's format cannot hold of the mesh's own data (issue 25): OBJ holds the "uv" (vt) and
-// "normal" (vn) channels but no vertex attributes, PLY the vertex attributes and a 2-component
-// "uv" channel (texcoord lists), OFF none of it. "" when nothing is lost.
-std::string data_lost(const Mesh& mesh, const std::string& output) {
-  const std::string ext = lower_extension(output);
-  std::vector<std::string> parts;
-  for (const auto& c : mesh.data.fvar) {
-    const bool kept = (ext == ".obj" && ((c.name == "uv" && c.dim <= 3) || (c.name == "normal" && c.dim == 3))) ||
-                      (ext == ".ply" && c.name == "uv" && c.dim == 2);
-    if (!kept) parts.push_back("face-varying '" + c.name + "'");
-  }
-  if (ext != ".ply" && !mesh.data.vertex_attributes.empty())
-    parts.push_back(std::to_string(mesh.data.vertex_attributes.size()) + " vertex attributes");
-  if (parts.empty()) return "";
-  std::string list;
-  for (size_t i = 0; i < parts.size(); ++i) list += (i ? ", " : "") + parts[i];
-  return output + ": " + ext + " cannot hold " + list + ": not written";
-}
-
 struct ConvertArgs {
   std::string input, output;
   bool binary = false, split = false;
@@ -78,7 +59,7 @@ SUBDIV_REGISTER_COMMAND(convert, "convert", "Validate a mesh and write it as .ob
     write_mesh(mesh, a->output, wo);
     const std::string lost = tags_lost(mesh, a->output);
     if (!lost.empty()) std::cerr << "subdiv: convert: warning: " << lost << "\n";
-    const std::string data = data_lost(mesh, a->output);
+    const std::string data = data_not_written(mesh.data, a->output);
     if (!data.empty()) std::cerr << "subdiv: convert: warning: " << data << "\n";
     std::cout << "wrote " << a->output << ": " << mesh.n_vertices() << " vertices, " << mesh.n_faces() << " faces\n";
     return 0;

@@ -73,6 +73,8 @@ int run_refine(const RefineArgs& a) {
   wo.binary = a.binary;
   ensure_parent_dir(a.output);
   write_polygons(out, a.output, wo);
+  const std::string lost = data_not_written(out.data, a.output);
+  if (!lost.empty()) std::cerr << "subdiv: refine: warning: " << lost << "\n";
   std::cout << "wrote " << a.output << ": level " << a.level << (a.limit ? " limit positions" : "") << ", "
             << out.points.size() << " vertices, " << out.n_faces() << " faces";
   if (!out.creases.empty() || !out.corners.empty())

@@ -228,5 +228,25 @@ TEST(MeshDataIo, BuildMeshKeepsCornersInTheMeshFaceOrder) {
       }
 }
 
+TEST(MeshDataIo, WhatEachFormatCannotHoldIsNamed) {
+  MeshData d;
+  FaceVarying uv;
+  uv.dim = 3;
+  uv.values = {0, 0, 0, 1, 0, 0};
+  uv.corners = {0, 1, 0};
+  FaceVarying n = uv;
+  n.name = "normal";
+  d.fvar = {uv, n};
+  d.vertex_attributes.push_back({"red", {1, 2, 3}, PlyType::UInt8});
+  EXPECT_EQ(data_not_written(d, "a.obj"), "a.obj: .obj cannot hold 1 vertex attributes: not written");
+  EXPECT_EQ(data_not_written(d, "a.ply"), "a.ply: .ply cannot hold face-varying 'normal' (3 components): not written");
+  d.fvar[0].values[2] = 0.5;  // a texture w PLY cannot hold
+  EXPECT_NE(data_not_written(d, "a.ply").find("face-varying 'uv' (3 components)"), std::string::npos);
+  EXPECT_NE(data_not_written(d, "a.off").find("face-varying 'uv' (3 components), face-varying 'normal' (3 components), "
+                                              "1 vertex attributes"),
+            std::string::npos);
+  EXPECT_EQ(data_not_written(MeshData{}, "a.off"), "");
+}
+
 }  // namespace
 }  // namespace subdiv

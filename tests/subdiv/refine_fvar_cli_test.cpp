@@ -135,3 +135,27 @@ TEST(RefineFVarCli, MemoryCheckCountsTheTextureCoordinates) {
 
 }  // namespace
 }  // namespace subdiv::test
+
+namespace subdiv::test {
+namespace {
+
+// PLY in (per-corner texcoord lists), PLY out: the refined texture coordinates come out as texcoord
+// lists, equal to the library's (the same seams: PLY welds equal pairs at a vertex on both ends).
+TEST(RefineFVarCli, PlyTexcoordInAndOut) {
+  SUBDIV_REQUIRE_SHARED();
+  const Mesh obj = read_mesh(shared_dir() + "/models/opensubdiv/catmark_fvar_bound2.obj", quiet_read(false));
+  const std::string in = out_path("bound2.ply"), out = out_path("bound2_l2.ply");
+  write_mesh(obj, in);
+  CliRun r = run_subdiv("refine " + in + " -l 2 -q --fvar-interp corners-plus1 -o " + out, Stderr::Capture);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Polygons written = read_polygons(out, quiet_read(false));
+  ASSERT_NE(written.data.channel("uv"), nullptr);
+  DataOptions ro;
+  ro.fvar_interpolation = FVarInterpolation::CornersPlus1;
+  const Polygons lib = refine_uniform(read_mesh(in, quiet_read(false)), 2, {}, ro);
+  EXPECT_EQ(max_diff(corner_uvs(written), corner_uvs(lib)), 0.0);
+  EXPECT_EQ(corner_uvs(written).size(), 2 * written.face_vertices.size());
+}
+
+}  // namespace
+}  // namespace subdiv::test
