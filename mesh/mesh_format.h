@@ -14,6 +14,13 @@ void check_tag_indices(const Polygons& p, const std::string& name);
 // Face indices in range, finite points: what every writer needs.
 void check_writable(const Polygons& p, const std::string& name);
 
+// Face-varying channels (corner counts, value indices, finite values, dim 1..4) and vertex
+// attributes (one finite value per vertex, names unique) against the polygons.
+void check_mesh_data(const Polygons& p, const std::string& name);
+
+// The channel a PLY file can hold as texcoord lists: "uv" with 2 components, or 3 with every third 0.
+bool ply_holds_uv(const FaceVarying& c);
+
 // Shortest text that reads back to the same double.
 void write_number(std::ostream& out, double x);
 

@@ -1,6 +1,8 @@
 // `subdiv convert IN -o OUT [--binary] [--split-nonmanifold]`: read a mesh (validating it
 // like every command does) and write it in the format OUT's extension names (.obj keeps
-// the tags; .off, .ply cannot: convert says which it drops, and leaves hole faces out).
+// the tags; .off, .ply cannot: convert says which it drops, and leaves hole faces out). Texture
+// coordinates, normals and vertex attributes are kept where OUT's format holds them (a warning
+// names what it cannot).
 #include "apps/cli/commands.h"
 #include "mesh/mesh_io.h"
 
@@ -60,12 +62,15 @@ SUBDIV_REGISTER_COMMAND(convert, "convert", "Validate a mesh and write it as .ob
     write_mesh(mesh, a->output, wo);
     const std::string lost = tags_lost(mesh, a->output);
     if (!lost.empty()) std::cerr << "subdiv: convert: warning: " << lost << "\n";
+    const std::string data = data_not_written(mesh.data, a->output);
+    if (!data.empty()) std::cerr << "subdiv: convert: warning: " << data << "\n";
     if (a->json) {
       nlohmann::json j;
       j["output"] = a->output;
       j["vertices"] = mesh.n_vertices();
       j["faces"] = mesh.n_faces();
       j["tags_dropped"] = lost;
+      j["data_dropped"] = data;
       std::cout << j.dump(2) << "\n";
       return 0;
     }
