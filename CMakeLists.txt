@@ -1,9 +1,22 @@
 cmake_minimum_required(VERSION 3.20)
 project(subdiv LANGUAGES CXX C VERSION 0.1.0)
 
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
-  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+# Usable as a sub-project (add_subdirectory / FetchContent, docs/API.md): paths are relative to this
+# project's own folders (PROJECT_SOURCE_DIR, never CMAKE_SOURCE_DIR), no cache variable is forced,
+# and the tests, benchmarks, fuzzers, CLI and viewer are built by default only at the top level.
+if(NOT DEFINED PROJECT_IS_TOP_LEVEL)  # CMake < 3.21
+  if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+    set(PROJECT_IS_TOP_LEVEL ON)
+  else()
+    set(PROJECT_IS_TOP_LEVEL OFF)
+  endif()
 endif()
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type")
+endif()
+# The libraries can go into a shared object (the Python module, a user's plug-in).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+include(GNUInstallDirs)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
@@ -18,9 +31,12 @@ if(SUBDIV_STRICT)
   add_compile_options(-Wshadow -pedantic -Werror -Wno-error=maybe-uninitialized)
 endif()
 
-option(SUBDIV_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(SUBDIV_BUILD_BENCH "Build the benchmarks" ON)
-option(SUBDIV_BUILD_RENDER "Build the OpenGL renderer, render CLI and viewer" ON)
+option(SUBDIV_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
+option(SUBDIV_BUILD_BENCH "Build the benchmarks" ${PROJECT_IS_TOP_LEVEL})
+option(SUBDIV_BUILD_APPS "Build the `subdiv` CLI" ${PROJECT_IS_TOP_LEVEL})
+option(SUBDIV_BUILD_RENDER "Build the OpenGL renderer and its CLI commands (off when its dependencies are absent)" ON)
+option(SUBDIV_BUILD_VIEWER "Build the viewer subdiv-view (needs the renderer)" ${PROJECT_IS_TOP_LEVEL})
+option(SUBDIV_INSTALL "Generate the install rules (headers, libraries, CMake package)" ON)
 # Hardening builds (docs/ROBUSTNESS.md): each in a build folder of its own.
 option(SUBDIV_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(SUBDIV_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (clang; implies the sanitizers)" OFF)
@@ -41,19 +57,22 @@ endif()
 # runs the sanitizer test suite (scripts/asan_build.sh), at ASan speed rather than 2-3x below it.
 
 # --- third-party (Debian packages; see scripts/deps.txt) ---
+# The libraries need Eigen (header-only, not in their public headers), OpenMesh (mesh/mesh.h), TBB
+# and Ceres (optimize, linked PRIVATE). OpenSubdiv is the oracle of the tests and the rival of the
+# benchmarks only: looked for only when they are built.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMesh REQUIRED)
 find_package(Threads REQUIRED)
 find_package(TBB REQUIRED)
-find_package(nlohmann_json 3 REQUIRED)
-find_package(CLI11 QUIET CONFIG)
 find_package(Ceres REQUIRED)
-# OpenSubdiv's CMake config is broken in Debian (names a static lib that is not shipped).
-find_library(OSD_CPU_LIBRARY osdCPU REQUIRED)
-find_path(OSD_INCLUDE_DIR opensubdiv/far/topologyRefiner.h REQUIRED)
-add_library(opensubdiv_cpu INTERFACE)
-target_link_libraries(opensubdiv_cpu INTERFACE ${OSD_CPU_LIBRARY})
-target_include_directories(opensubdiv_cpu SYSTEM INTERFACE ${OSD_INCLUDE_DIR})
+if(SUBDIV_BUILD_TESTS OR SUBDIV_BUILD_BENCH)
+  # OpenSubdiv's CMake config is broken in Debian (names a static lib that is not shipped).
+  find_library(OSD_CPU_LIBRARY osdCPU REQUIRED)
+  find_path(OSD_INCLUDE_DIR opensubdiv/far/topologyRefiner.h REQUIRED)
+  add_library(opensubdiv_cpu INTERFACE)
+  target_link_libraries(opensubdiv_cpu INTERFACE ${OSD_CPU_LIBRARY})
+  target_include_directories(opensubdiv_cpu SYSTEM INTERFACE ${OSD_INCLUDE_DIR})
+endif()
 
 # OpenMesh's imported targets differ across versions; wrap them.
 add_library(openmesh_core INTERFACE)
@@ -65,7 +84,7 @@ else()
 endif()
 target_compile_definitions(openmesh_core INTERFACE _USE_MATH_DEFINES)
 
-set(SUBDIV_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "Shared read-only models and env maps")
+set(SUBDIV_SHARED_DIR "${PROJECT_SOURCE_DIR}/../shared" CACHE PATH "Shared read-only models and env maps")
 
 # --- libraries, one per folder, one-way deps: mesh <- subdiv <- optimize; render uses mesh+subdiv ---
 # One precompiled header for each library (OpenMesh through mesh/mesh.h, Eigen's core, the
@@ -81,8 +100,54 @@ endfunction()
 add_subdirectory(mesh)
 add_subdirectory(subdiv)
 add_subdirectory(optimize)
-add_subdirectory(render)  # render_core always; the GL library `render` with SUBDIV_BUILD_RENDER
-add_subdirectory(apps)
+# render_core and render_prt (no GL) whenever the CLI, the tests or the renderer need them; the GL
+# library `render` with SUBDIV_BUILD_RENDER when its dependencies are present (cmake/render_deps.cmake).
+include(${PROJECT_SOURCE_DIR}/cmake/render_deps.cmake)
+if(SUBDIV_BUILD_APPS OR SUBDIV_BUILD_TESTS OR SUBDIV_BUILD_BENCH OR SUBDIV_BUILD_FUZZ OR SUBDIV_HAVE_RENDER)
+  add_subdirectory(render)
+endif()
+# The Python module (python/): ON by default at the top level when pybind11 and Python are found.
+# The sanitizer build turns it off (scripts/asan_build.sh: an ASan runtime cannot be preloaded
+# into the interpreter in CI).
+set(_subdiv_python_default OFF)
+if(PROJECT_IS_TOP_LEVEL AND NOT SUBDIV_SANITIZE AND NOT SUBDIV_BUILD_FUZZ)
+  find_package(Python3 QUIET COMPONENTS Interpreter Development.Module)
+  if(Python3_FOUND)
+    set(PYBIND11_FINDPYTHON ON)
+    find_package(pybind11 CONFIG QUIET)
+    if(pybind11_FOUND)
+      set(_subdiv_python_default ON)
+    endif()
+  endif()
+endif()
+option(SUBDIV_BUILD_PYTHON "Build the Python module subdiv (pybind11, numpy)" ${_subdiv_python_default})
+if(SUBDIV_BUILD_PYTHON)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 CONFIG REQUIRED)
+endif()
+if(SUBDIV_BUILD_APPS OR SUBDIV_BUILD_TESTS OR SUBDIV_BUILD_FUZZ OR SUBDIV_BUILD_PYTHON)
+  find_package(nlohmann_json 3 REQUIRED)
+  find_package(CLI11 QUIET CONFIG)
+  add_subdirectory(apps)
+endif()
+if(SUBDIV_BUILD_TESTS)
+  enable_testing()
+endif()
+if(SUBDIV_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+# The umbrella target subdiv::subdiv (everything built) and the install rules (cmake/subdiv_install.cmake).
+add_library(subdiv_all INTERFACE)
+set_target_properties(subdiv_all PROPERTIES EXPORT_NAME subdiv)
+target_link_libraries(subdiv_all INTERFACE mesh subdiv optimize)
+if(TARGET render)
+  target_link_libraries(subdiv_all INTERFACE render)
+endif()
+add_library(subdiv::subdiv ALIAS subdiv_all)
+if(SUBDIV_INSTALL)
+  include(${PROJECT_SOURCE_DIR}/cmake/subdiv_install.cmake)
+endif()
 
 if(SUBDIV_BUILD_FUZZ)
   add_subdirectory(fuzz)

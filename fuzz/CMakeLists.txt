@@ -16,10 +16,10 @@ endforeach()
 
 function(subdiv_add_fuzzer name)
   add_executable(${name} ${ARGN})
-  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer-no-link)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
-  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz)
 endfunction()
 
 subdiv_add_fuzzer(fuzz_obj fuzz_obj.cpp)
@@ -32,10 +32,10 @@ subdiv_add_fuzzer(fuzz_ply_read fuzz_ply_read.cpp)
 target_link_libraries(fuzz_ply_read PRIVATE mesh)
 
 # The loader's own file, not the whole renderer (no OpenGL needed).
-subdiv_add_fuzzer(fuzz_hdr fuzz_hdr.cpp ${CMAKE_SOURCE_DIR}/render/core/env_map.cpp)
+subdiv_add_fuzzer(fuzz_hdr fuzz_hdr.cpp ${PROJECT_SOURCE_DIR}/render/core/env_map.cpp)
 target_link_libraries(fuzz_hdr PRIVATE Eigen3::Eigen TBB::tbb)
 
-subdiv_add_fuzzer(fuzz_samples fuzz_samples.cpp ${CMAKE_SOURCE_DIR}/apps/cli/sample_csv.cpp)
+subdiv_add_fuzzer(fuzz_samples fuzz_samples.cpp ${PROJECT_SOURCE_DIR}/apps/cli/sample_csv.cpp)
 target_link_libraries(fuzz_samples PRIVATE mesh subdiv)
 if(TARGET CLI11::CLI11)
   target_link_libraries(fuzz_samples PRIVATE CLI11::CLI11)
@@ -43,8 +43,8 @@ endif()
 
 # Every command's option setup (the commands' object library, apps/CMakeLists.txt), with
 # main() renamed so that the fuzzer's main is the entry point.
-subdiv_add_fuzzer(fuzz_cli fuzz_cli.cpp ${CMAKE_SOURCE_DIR}/apps/cli/main.cpp)
-set_source_files_properties(${CMAKE_SOURCE_DIR}/apps/cli/main.cpp TARGET_DIRECTORY fuzz_cli
+subdiv_add_fuzzer(fuzz_cli fuzz_cli.cpp ${PROJECT_SOURCE_DIR}/apps/cli/main.cpp)
+set_source_files_properties(${PROJECT_SOURCE_DIR}/apps/cli/main.cpp TARGET_DIRECTORY fuzz_cli
                             PROPERTIES COMPILE_DEFINITIONS "main=subdiv_cli_main")
 target_compile_definitions(fuzz_cli PRIVATE SUBDIV_VERSION="${PROJECT_VERSION}")
 target_link_libraries(fuzz_cli PRIVATE subdiv_commands)

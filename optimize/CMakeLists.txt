@@ -15,6 +15,8 @@ add_library(optimize STATIC
   fairing_quadrature.cpp
   fairing_spec.cpp
   ${OPTIMIZE_PUBLIC_HEADERS} ${OPTIMIZE_PRIVATE_HEADERS})
-target_include_directories(optimize PUBLIC ${CMAKE_SOURCE_DIR})
+add_library(subdiv::optimize ALIAS optimize)
+target_include_directories(optimize PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/subdiv>)
 target_link_libraries(optimize PUBLIC subdiv PRIVATE Ceres::ceres)
 subdiv_library_pch(optimize)

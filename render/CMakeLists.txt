@@ -11,8 +11,7 @@
 #   render       (gl/)   OpenGL 4.5 core through libepoxy: the headless EGL context, the GLFW
 #                        window, shader programs, GPU buffers, shadow maps, environment
 #                        lighting, the shading modules and the Renderer. Only with
-#                        SUBDIV_BUILD_RENDER (a GL stack present).
-find_package(PkgConfig REQUIRED)
+#                        SUBDIV_HAVE_RENDER (SUBDIV_BUILD_RENDER and a GL stack present, cmake/render_deps.cmake).
 find_package(embree 3 REQUIRED)
 find_package(glm QUIET CONFIG)
 find_library(STB_LIBRARY stb REQUIRED)
@@ -29,9 +28,11 @@ set(RENDER_CORE_SOURCES
   core/primitive_shapes.cpp core/ray_scene.cpp core/scene_geometry.cpp core/shadow_reference.cpp core/surface_mesh.cpp
   core/cage_tags.cpp core/field_histogram.cpp core/surface_pick.cpp)
 add_library(render_core STATIC ${RENDER_CORE_SOURCES} ${RENDER_CORE_HEADERS})
-target_include_directories(render_core PUBLIC ${CMAKE_SOURCE_DIR})
+add_library(subdiv::render_core ALIAS render_core)
+target_include_directories(render_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/subdiv>)
 target_include_directories(render_core SYSTEM PUBLIC ${STB_INCLUDE_DIR})
-target_link_libraries(render_core PUBLIC mesh subdiv embree TBB::tbb ${STB_LIBRARY})
+target_link_libraries(render_core PUBLIC mesh subdiv Eigen3::Eigen embree TBB::tbb ${STB_LIBRARY})  # Eigen, glm: in its public headers
 if(TARGET glm::glm)
   target_link_libraries(render_core PUBLIC glm::glm)
 endif()
@@ -48,13 +49,11 @@ set(RENDER_PRT_SOURCES
   prt/haar_cube.cpp prt/prt_directions.cpp prt/prt_settings.cpp prt/relight.cpp prt/sh_basis.cpp
   prt/sparse_transfer.cpp prt/sparse_transfer_io.cpp prt/transfer.cpp prt/transfer_file.cpp prt/internal/cpu_features.cpp)
 add_library(render_prt STATIC ${RENDER_PRT_SOURCES} ${RENDER_PRT_HEADERS} ${RENDER_PRT_PRIVATE_HEADERS})
+add_library(subdiv::render_prt ALIAS render_prt)
 target_link_libraries(render_prt PUBLIC render_core)
 
-if(SUBDIV_BUILD_RENDER)
-  pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
-  pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
-  pkg_check_modules(GLFW3 REQUIRED IMPORTED_TARGET glfw3)
-  pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+if(SUBDIV_HAVE_RENDER)
+  # PkgConfig::EPOXY, EGL, GLFW3, IMGUI: found by cmake/render_deps.cmake.
   set(RENDER_GL_HEADERS
     gl/blinn_phong.h gl/curvature_shading.h gl/env_lighting.h gl/env_shading.h
     gl/gl_context.h gl/gl_window.h gl/gpu_mesh.h gl/ground_bake.h gl/overlay.h gl/prt_shading.h gl/renderer.h
@@ -65,11 +64,12 @@ if(SUBDIV_BUILD_RENDER)
     gl/gl_context.cpp gl/gl_window.cpp gl/gpu_mesh.cpp gl/ground_bake.cpp gl/overlay.cpp gl/prt_shading.cpp gl/renderer.cpp
     gl/shader_program.cpp gl/shading_choice.cpp gl/shadow_map.cpp gl/surface_shader.cpp gl/tone_map.cpp)
   add_library(render STATIC ${RENDER_GL_SOURCES} ${RENDER_GL_HEADERS})
+  add_library(subdiv::render ALIAS render)
   target_link_libraries(render PUBLIC render_core render_prt PkgConfig::EPOXY PkgConfig::EGL PkgConfig::GLFW3
                         PkgConfig::IMGUI)
 endif()
 subdiv_library_pch(render_core)
 subdiv_library_pch(render_prt)
-if(SUBDIV_BUILD_RENDER)
+if(SUBDIV_HAVE_RENDER)
   subdiv_library_pch(render)
 endif()

@@ -7,6 +7,7 @@ bash "$root/scripts/build.sh" -DSUBDIV_STRICT=ON -DSUBDIV_BUILD_BENCH=OFF
 cd "$root/build"
 # Labels (docs/ARCHITECTURE.md): unit and gl run here; `ctest -L long` runs the long suites.
 ctest --output-on-failure -j "${JOBS:-$(nproc)}" --timeout 600 -LE long
+bash "$root/scripts/test_package.sh" "$root/build"  # installed package + add_subdirectory: examples/ vs the CLI
 # Hardening (docs/ROBUSTNESS.md): the suite again under ASan + UBSan (clang, build-asan/), then
 # every fuzz target for FUZZ_SECONDS each, all at once, from the same build. Set
 # SUBDIV_SKIP_HARDENING=1 to leave them out.

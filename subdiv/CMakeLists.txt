@@ -42,6 +42,12 @@ set(SUBDIV_SOURCES
   integrals/integrate.cpp integrals/gauss_bonnet.cpp integrals/internal/series_tail.cpp
 )
 add_library(subdiv STATIC ${SUBDIV_SOURCES} ${SUBDIV_PUBLIC_HEADERS} ${SUBDIV_PRIVATE_HEADERS})
-target_include_directories(subdiv PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(subdiv PUBLIC mesh Eigen3::Eigen TBB::tbb Threads::Threads)
+# Exported as subdiv::core (refinement, evaluation, integrals, tessellation).
+add_library(subdiv::core ALIAS subdiv)
+set_target_properties(subdiv PROPERTIES EXPORT_NAME core)
+target_include_directories(subdiv PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/subdiv>)
+# Eigen and TBB are implementation detail (not in the public headers); a static library still
+# needs TBB at link time, so it stays in the link interface (LINK_ONLY when installed).
+target_link_libraries(subdiv PUBLIC mesh $<BUILD_INTERFACE:Eigen3::Eigen> PRIVATE TBB::tbb Threads::Threads)
 subdiv_library_pch(subdiv)

@@ -1,6 +1,7 @@
 // `subdiv info IN [--json] [--split-nonmanifold]`: counts, histograms and topological
 // invariants of a control mesh (see mesh/topology_stats.h).
 #include "apps/cli/commands.h"
+#include "apps/cli/report_json.h"
 #include "mesh/mesh_io.h"
 #include "mesh/topology_stats.h"
 
@@ -19,12 +20,6 @@ struct InfoArgs {
   bool split = false;
 };
 
-nlohmann::json histogram_json(const std::map<int, int>& h) {
-  nlohmann::json j = nlohmann::json::object();
-  for (auto [k, n] : h) j[std::to_string(k)] = n;
-  return j;
-}
-
 std::string histogram_text(const std::map<int, int>& h) {
   std::ostringstream out;
   for (auto [k, n] : h) out << (out.tellp() > 0 ? ", " : "") << k << ":" << n;
@@ -39,36 +34,7 @@ int run_info(const InfoArgs& a) {
   Mesh mesh = read_mesh(a.input, opts);
   TopologyStats s = topology_stats(mesh);
   if (a.json) {
-    nlohmann::json j;
-    j["file"] = a.input;
-    j["vertices"] = s.vertices;
-    j["edges"] = s.edges;
-    j["faces"] = s.faces;
-    j["isolated_vertices"] = s.isolated_vertices;
-    j["face_degrees"] = histogram_json(s.face_degrees);
-    j["vertex_valences"] = histogram_json(s.vertex_valences);
-    j["extraordinary_vertices"] = {{"interior", s.extraordinary_interior},
-                                   {"boundary", s.extraordinary_boundary},
-                                   {"total", s.extraordinary_interior + s.extraordinary_boundary}};
-    j["boundary_edges"] = s.boundary_edges;
-    j["boundary_loops"] = s.boundary_loops;
-    j["euler_characteristic"] = s.euler();
-    j["components"] = nlohmann::json::array();
-    for (const auto& c : s.components)
-      j["components"].push_back({{"vertices", c.vertices},
-                                 {"edges", c.edges},
-                                 {"faces", c.faces},
-                                 {"boundary_loops", c.boundary_loops},
-                                 {"euler_characteristic", c.euler()},
-                                 {"genus", c.genus()},
-                                 {"closed", c.closed()}});
-    j["creases"] = {{"edges", s.crease_edges}, {"infinitely_sharp", s.infinitely_sharp_edges}};
-    j["corners"] = s.corners;
-    j["holes"] = s.holes;
-    j["manifold"] = true;  // build_mesh guarantees it (or made it so, see "repairs")
-    j["messages"] = repairs;
-    j["split_nonmanifold"] = a.split;
-    j["bbox"] = {{"min", s.bbox_min}, {"max", s.bbox_max}};
+    const nlohmann::json j = info_json(a.input, s, repairs, a.split);
     std::cout << j.dump(2) << "\n";
     return 0;
   }

@@ -10,6 +10,7 @@
 // names the faces (patches) and edges and why.
 #include "apps/cli/commands.h"
 #include "apps/cli/progress_bar.h"
+#include "apps/cli/report_json.h"
 #include "mesh/mesh_io.h"
 #include "subdiv/integrals/integrate.h"
 
@@ -32,97 +33,6 @@ struct IntegrateArgs {
   double tol = 1e-8;
   bool json = false, allow_unconverged = false, quiet = false;
 };
-
-// The faces whose patches carry most of integrand i's error: "faces 12 (3e-7), 40 (1e-7)".
-std::string worst_faces(const LimitIntegrals& r, int i) {
-  const SurfaceIntegrals& s = r.integrals;
-  std::vector<int> order(s.patch_error.size());
-  for (size_t p = 0; p < order.size(); ++p) order[p] = static_cast<int>(p);
-  auto err = [&](int p) { return std::isfinite(s.patch_error[p][i]) ? s.patch_error[p][i] : HUGE_VAL; };
-  const size_t k = std::min<size_t>(3, order.size());
-  std::partial_sort(order.begin(), order.begin() + k, order.end(), [&](int a, int b) { return err(a) > err(b); });
-  std::string out = "largest at face";
-  for (size_t j = 0; j < k; ++j) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%s %d (%.2g)", j ? "," : "", r.patch_face[order[j]], s.patch_error[order[j]][i]);
-    out += buf;
-  }
-  return out;
-}
-
-// "faces 3, 7, 9 (and 4 more): <why>" for the patches that did not converge.
-std::string unconverged_faces(const LimitIntegrals& r) {
-  const SurfaceIntegrals& s = r.integrals;
-  std::vector<int> faces;
-  unsigned char issues = 0;
-  for (size_t p = 0; p < s.patch_issue.size(); ++p) {
-    if (!s.patch_issue[p]) continue;
-    issues |= s.patch_issue[p];
-    if (faces.empty() || faces.back() != r.patch_face[p]) faces.push_back(r.patch_face[p]);
-  }
-  if (faces.empty()) return "";
-  std::string out = faces.size() == 1 ? "face" : "faces";
-  for (size_t j = 0; j < std::min<size_t>(faces.size(), 8); ++j) out += (j ? ", " : " ") + std::to_string(faces[j]);
-  if (faces.size() > 8) out += " (and " + std::to_string(faces.size() - 8) + " more)";
-  return out + ": " + patch_issue_text(issues) + " (EV rings to depth " + std::to_string(s.deepest_ring) + ")";
-}
-
-// Why the result cannot be trusted as it stands ("" when it can).
-std::string unconverged_reason(const LimitIntegrals& r, double tol, bool sharp) {
-  const SurfaceIntegrals& s = r.integrals;
-  std::string why;
-  auto add = [&](const std::string& w) { why += (why.empty() ? "" : "; ") + w; };
-  for (int i = 0; i < kIntegrandCount; ++i) {
-    const double v = s.value[i], e = s.error[i];
-    if (!std::isfinite(v)) {
-      add(std::string(integrand_name(Integrand(i))) + " is not finite (" + worst_faces(r, i) + ")");
-    } else if (!(e <= 10 * tol * std::max(1.0, std::abs(v)))) {  // also catches a nan estimate
-      char buf[160];
-      std::snprintf(buf, sizeof buf, "%s has error estimate %.2g for the value %.6g, above --tol (",
-                    integrand_name(Integrand(i)), e, v);
-      add(buf + worst_faces(r, i) + ")");
-    }
-  }
-  if (!s.converged) add(unconverged_faces(r));
-  for (const std::string& w : r.gauss_bonnet.unconverged) add("gauss-bonnet " + w);
-  if (!why.empty() && sharp)
-    why += " (curvature is unbounded at infinitely sharp corners and crease ends: H^2 and k1^2+k2^2 may diverge there)";
-  return why;
-}
-
-nlohmann::json gauss_bonnet_json(const LimitIntegrals& r) {
-  const GaussBonnetTerms& gb = r.gauss_bonnet;
-  nlohmann::json j;
-  j["applicable"] = gb.applicable;
-  if (!gb.applicable) {
-    j["not_applicable"] = gb.not_applicable;
-    return j;
-  }
-  j["int_K_dA"] = r.integrals[Integrand::K];
-  j["int_kg_ds_creases"] = gb.kg_creases;
-  j["int_kg_ds_boundary"] = gb.kg_boundary;
-  j["corner_angles"] = gb.corner_angles;
-  j["total"] = r.gauss_bonnet_total;
-  j["two_pi_chi"] = 2 * M_PI * gb.chi_pieces;
-  j["chi_surface"] = gb.chi_surface;
-  j["chi_crease_graph"] = gb.chi_crease_graph;
-  j["chi_pieces"] = gb.chi_pieces;
-  j["residual"] = r.gauss_bonnet_residual;
-  j["relative_residual"] = r.gauss_bonnet_residual / (2 * M_PI * std::max(1, std::abs(gb.chi_pieces)));
-  j["error_estimates"] = {{"int_K_dA", r.integrals.error[static_cast<int>(Integrand::K)]},
-                          {"int_kg_ds_creases", gb.kg_creases_error},
-                          {"int_kg_ds_boundary", gb.kg_boundary_error},
-                          {"corner_angles", gb.corner_error}};
-  j["crease_edges"] = gb.crease_edges;
-  j["boundary_edges"] = gb.boundary_edges;
-  j["corner_vertices"] = gb.corner_vertices;
-  j["dart_vertices"] = gb.dart_vertices;
-  j["cone_vertices"] = gb.cone_vertices;
-  j["sector_wedges"] = gb.sector_wedges;
-  j["converged"] = gb.converged;
-  j["unconverged"] = gb.unconverged;
-  return j;
-}
 
 void print_gauss_bonnet(const LimitIntegrals& r) {
   const GaussBonnetTerms& gb = r.gauss_bonnet;
@@ -165,30 +75,9 @@ int run_integrate(const IntegrateArgs& a) {
                            Integrand::H,    Integrand::H2,     Integrand::ThinPlate};
   const bool sharp = has_infinitely_sharp_features(mesh);
   const std::string why = unconverged_reason(r, a.tol, sharp);
-  const GaussBonnetTerms& gb = r.gauss_bonnet;
   const int status = why.empty() || a.allow_unconverged ? 0 : kExitUnconverged;
   if (a.json) {
-    nlohmann::json j;
-    j["file"] = a.input;
-    j["tolerance"] = a.tol;
-    for (Integrand i : all) {
-      if (i == Integrand::Volume && !r.closed) continue;
-      j["integrals"][integrand_name(i)] = {{"value", value(i)}, {"error_estimate", error(i)}};
-    }
-    j["euler_characteristic"] = r.euler_characteristic;
-    j["closed"] = r.closed;
-    if (gb.applicable)
-      j["gauss_bonnet_residual"] = r.gauss_bonnet_residual;
-    else
-      j["gauss_bonnet_residual"] = nullptr;  // not applicable: non-manifold
-    j["gauss_bonnet"] = gauss_bonnet_json(r);
-    if (!why.empty()) j["unconverged_reason"] = why;
-    j["exact_evaluation"] = r.exact;
-    j["converged"] = why.empty();             // every integral finite and within --tol
-    j["quadrature_converged"] = s.converged;  // the integrator's own verdict on its patches
-    j["evaluation_points"] = s.evaluations;
-    j["deepest_ring"] = s.deepest_ring;
-    j["seconds"] = seconds;
+    const nlohmann::json j = integrate_json(a.input, a.tol, r, why, seconds);
     std::cout << j.dump(2) << "\n";
     if (status)
       std::cerr << "subdiv: integrate: " << a.input << ": not converged: " << why << " (exit " << status

@@ -9,6 +9,6 @@ add_library(subdiv_test_support STATIC test_paths.cpp far_refiner.cpp
 target_include_directories(subdiv_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(subdiv_test_support PUBLIC mesh opensubdiv_cpu)
 target_compile_definitions(subdiv_test_support PRIVATE
-  SUBDIV_DEFAULT_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  SUBDIV_DEFAULT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SUBDIV_DEFAULT_SHARED_DIR="${SUBDIV_SHARED_DIR}"
-  SUBDIV_DEFAULT_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+  SUBDIV_DEFAULT_BIN_DIR="${PROJECT_BINARY_DIR}/bin")
