@@ -19,6 +19,12 @@ rng = np.random.default_rng(42)
 n = 1_000_000
 face = np.sort(rng.integers(0, m.n_faces, n))
 u, v = rng.random(n), rng.random(n)
+sizes = np.array([len(f) for f in m.faces])[face]
+ngon = sizes != 4  # (u, v) in a random quad sub-face of Bfr's layout, as the C++ benchmark does
+udim = np.where(sizes < 10, 2 + (sizes > 4), 1 + np.sqrt(sizes - 1).astype(int))
+k = (rng.random(n) * sizes).astype(int)
+u = np.where(ngon, k % udim + 0.5 * u, u)
+v = np.where(ngon, k // udim + 0.5 * v, v)
 ev.evaluate(face[:1000], u[:1000], v[:1000])  # warm up
 times = []
 for _ in range(5):

@@ -242,6 +242,12 @@ struct PyEvaluator {
     eval = std::make_unique<LimitEvaluator>(*mesh);
   }
 
+  bool sample_ok(std::int64_t f, double u, double v) const {
+    return f >= 0 && f < eval->n_faces() && std::isfinite(u) && std::isfinite(v) &&
+           eval->face_method(static_cast<int>(f)) != FaceMethod::Hole &&
+           eval->face_domain_contains(static_cast<int>(f), u, v);
+  }
+
   // Checks as the CLI's sample reader (apps/cli/sample_csv.cpp), with "sample i: " for "PATH:ROW: ".
   void check_sample(py::ssize_t i, std::int64_t f, double u, double v) const {
     const std::string where = "sample " + std::to_string(i) + ": ";
@@ -272,7 +278,24 @@ struct PyEvaluator {
     const std::int64_t* F = fa.data();
     const double* U = ua.data();
     const double* V = va.data();
-    for (py::ssize_t i = 0; i < n; ++i) check_sample(i, F[i], U[i], V[i]);
+    {  // validate in parallel; the first bad sample (lowest index) raises with its message
+      std::atomic<py::ssize_t> first_bad{n};
+      py::gil_scoped_release release;
+      tbb::parallel_for(tbb::blocked_range<py::ssize_t>(0, n, 4096), [&](const tbb::blocked_range<py::ssize_t>& b) {
+        for (py::ssize_t i = b.begin(); i < b.end(); ++i)
+          if (!sample_ok(F[i], U[i], V[i])) {
+            py::ssize_t cur = first_bad.load();
+            while (i < cur && !first_bad.compare_exchange_weak(cur, i)) {
+            }
+            return;
+          }
+      });
+      if (first_bad.load() < n) {
+        py::gil_scoped_acquire gil;
+        const py::ssize_t i = first_bad.load();
+        check_sample(i, F[i], U[i], V[i]);
+      }
+    }
     EvalResult r;
     auto vec3 = [n]() { return py::array_t<double>({n, py::ssize_t(3)}); };
     r.P = vec3(), r.Du = vec3(), r.Dv = vec3(), r.Duu = vec3(), r.Duv = vec3(), r.Dvv = vec3(), r.N = vec3();
