@@ -25,7 +25,7 @@ udim = np.where(sizes < 10, 2 + (sizes > 4), 1 + np.sqrt(sizes - 1).astype(int))
 k = (rng.random(n) * sizes).astype(int)
 u = np.where(ngon, k % udim + 0.5 * u, u)
 v = np.where(ngon, k // udim + 0.5 * v, v)
-ev.evaluate(face[:1000], u[:1000], v[:1000])  # warm up
+ev.evaluate(face, u, v)  # warm up: the evaluator builds some patches on first use
 times = []
 for _ in range(5):
     t = time.perf_counter()

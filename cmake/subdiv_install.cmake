@@ -35,3 +35,11 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/cmake/subdivConfigVersion
   VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/cmake/subdivConfig.cmake ${PROJECT_BINARY_DIR}/cmake/subdivConfigVersion.cmake
         DESTINATION ${SUBDIV_INSTALL_CMAKEDIR} COMPONENT subdiv_dev)
+
+# The CLI and the viewer (the Python module's subdiv.render runs the CLI).
+if(TARGET subdiv_cli)
+  install(TARGETS subdiv_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT apps)
+endif()
+if(TARGET subdiv_view)
+  install(TARGETS subdiv_view RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT apps)
+endif()

@@ -10,6 +10,14 @@ set_target_properties(subdiv_python PROPERTIES OUTPUT_NAME _subdiv
 target_link_libraries(subdiv_python PRIVATE mesh subdiv optimize subdiv_report_json TBB::tbb)
 # pybind11 wants the module's symbols hidden; our own code keeps the project's warnings.
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/subdiv/__init__.py ${PROJECT_BINARY_DIR}/python/subdiv/__init__.py COPYONLY)
+# subdiv.render runs the CLI's `render` command: where to find it (build tree, install prefix).
+if(SUBDIV_HAVE_RENDER)
+  set(SUBDIV_PY_HAVE_RENDER True)
+else()
+  set(SUBDIV_PY_HAVE_RENDER False)
+endif()
+set(SUBDIV_PY_INSTALLED_CLI "${CMAKE_INSTALL_FULL_BINDIR}/subdiv")
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/subdiv/_paths.py.in ${PROJECT_BINARY_DIR}/python/subdiv/_paths.py @ONLY)
 
 if(NOT DEFINED SUBDIV_PYTHON_INSTALL_DIR)
   execute_process(COMMAND ${Python3_EXECUTABLE} -c
@@ -18,7 +26,8 @@ if(NOT DEFINED SUBDIV_PYTHON_INSTALL_DIR)
   set(SUBDIV_PYTHON_INSTALL_DIR "${_site}" CACHE STRING "Where `cmake --install` puts the package subdiv (relative to the prefix)")
 endif()
 install(TARGETS subdiv_python LIBRARY DESTINATION ${SUBDIV_PYTHON_INSTALL_DIR}/subdiv COMPONENT python)
-install(FILES subdiv/__init__.py DESTINATION ${SUBDIV_PYTHON_INSTALL_DIR}/subdiv COMPONENT python)
+install(FILES subdiv/__init__.py ${PROJECT_BINARY_DIR}/python/subdiv/_paths.py
+        DESTINATION ${SUBDIV_PYTHON_INSTALL_DIR}/subdiv COMPONENT python)
 
 # The pytest suite (tests/python), label `python`: run by `ctest -LE long` (scripts/test.sh).
 if(SUBDIV_BUILD_TESTS)

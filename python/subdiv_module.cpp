@@ -365,6 +365,19 @@ py::tuple tessellate_py(const PyMesh& m, const py::object& level, const py::obje
     if (!ok) bad("unknown field '" + f + "' (known: N, K, H, k1, k2, dir1, dir2, face, u, v, flags)");
   }
   opts.fields = !fields.empty();
+  if (opts.mode == TessMode::Uniform) {  // the memory guard of `tessellate --grid N` (apps/cli/guards.cpp)
+    std::int64_t patches = 0;
+    for (size_t f = 0; f < m.mesh->n_faces(); ++f) {
+      if (f < m.mesh->face_hole.size() && m.mesh->face_hole[f]) continue;
+      const int n = static_cast<int>(m.mesh->poly.valence(m.mesh->poly.face_handle(static_cast<int>(f))));
+      patches += n == 4 ? 1 : n;
+    }
+    const std::int64_t side = std::int64_t(opts.grid) + 1;
+    // Per vertex: its point, evaluation data and fields (~200 bytes); 2 triangles per cell.
+    check_memory(sat_add(sat_mul(sat_mul(patches, sat_mul(side, side)), 200),
+                         sat_mul(sat_mul(patches, sat_mul(opts.grid, opts.grid)), 2 * 3 * 8)),
+                 "tessellate level " + std::to_string(opts.grid));
+  }
   Tessellation t;
   {
     py::gil_scoped_release release;

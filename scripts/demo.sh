@@ -6,7 +6,9 @@
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 bash "$root/scripts/install_deps.sh"
-bash "$root/scripts/build.sh"
+# The flags of scripts/test.sh (SUBDIV_STRICT), so that the README's two commands share build/:
+# test.sh then only drops the benchmarks' targets instead of recompiling everything.
+bash "$root/scripts/build.sh" -DSUBDIV_STRICT=ON
 model="${1:-$root/models/creased_cube.obj}"
 name="$(basename "${model%.*}")"
 out="$root/out"

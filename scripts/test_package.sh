@@ -33,6 +33,16 @@ quiet "$tmp/install.log" cmake --install "$build" --prefix "$tmp/prefix"
 [[ -f "$tmp/prefix/include/subdiv/subdiv/subdiv.h" ]] || fail "umbrella header subdiv/subdiv.h not installed"
 if find "$tmp/prefix/include" -path '*/internal/*' | grep -q .; then fail "internal headers installed"; fi
 
+# The Python module, where it was built: installed into site-packages under the prefix.
+if grep -q "SUBDIV_BUILD_PYTHON:BOOL=ON" "$build/CMakeCache.txt" 2>/dev/null; then
+  py="$(sed -n 's/^_\?Python3_EXECUTABLE:[A-Z]*=//p' "$build/CMakeCache.txt" | head -n 1)"
+  site="$(find "$tmp/prefix" -name __init__.py -path '*/subdiv/__init__.py' -printf '%h\n' | head -n 1)"
+  [[ -n "$site" ]] || fail "Python package subdiv not installed under $tmp/prefix"
+  (cd "$tmp" && PYTHONPATH="$(dirname "$site")" "${py:-/usr/bin/python3}" -c \
+    "import subdiv, sys; m = subdiv.read_mesh(sys.argv[1]); assert subdiv.__file__.startswith(sys.argv[2]); print('test_package: installed module ok:', m)" \
+    "$root/models/cube.obj" "$tmp/prefix") || fail "the installed Python module does not import"
+fi
+
 echo "test_package: examples against the installed package"
 quiet "$tmp/ex-installed.log" cmake -S "$root/examples" -B "$tmp/ex-installed" -DCMAKE_BUILD_TYPE=Release \
   -DCMAKE_PREFIX_PATH="$tmp/prefix" "${launcher[@]}"

@@ -10,7 +10,7 @@ import json as _json
 from . import _subdiv
 from ._subdiv import EvalResult, Evaluator, read_mesh, refine, tessellate, write_mesh
 
-__all__ = ["Mesh", "read_mesh", "write_mesh", "refine", "Evaluator", "EvalResult", "integrate", "tessellate",
+__all__ = ["Mesh", "read_mesh", "write_mesh", "refine", "Evaluator", "EvalResult", "integrate", "tessellate", "render",
            "optimize", "limit_stencils"]
 
 Mesh = _subdiv.Mesh
@@ -61,3 +61,52 @@ def limit_stencils(mesh, face, u, v):
     except ImportError:
         return indptr, indices, data, shape
     return scipy.sparse.csr_matrix((data, indices, indptr), shape=shape)
+
+
+def _cli():
+    """The `subdiv` CLI next to this module (build tree or install prefix), or $SUBDIV_CLI."""
+    import os
+    import shutil
+    from . import _paths
+    for exe in (os.environ.get("SUBDIV_CLI"), *_paths.CLI_CANDIDATES, shutil.which("subdiv")):
+        if exe and os.path.isfile(exe) and os.access(exe, os.X_OK):
+            return exe
+    raise RuntimeError("subdiv.render: the `subdiv` CLI was not found (set SUBDIV_CLI to its path)")
+
+
+def render(mesh, path, **options):
+    """Render `mesh` to the PNG `path` with the `subdiv render` command's options as keywords
+    (`size="640x480"`, `shading="mean"`, `level=3`, `cage=True`, `camera=(35, 20, 1)`, ...; an
+    underscore stands for a dash: `no_ground=True` is --no-ground). Runs the CLI on the mesh written
+    to a temporary OBJ (tags kept), so the image and the messages are the command's: a bad option
+    raises ValueError, any other failure RuntimeError. Only when the renderer was built."""
+    import os
+    import subprocess
+    import tempfile
+    from . import _paths
+    if not _paths.HAVE_RENDER:
+        raise RuntimeError("subdiv.render: this build has no renderer (configured without SUBDIV_BUILD_RENDER or its GL stack)")
+    exe = _cli()
+    with tempfile.TemporaryDirectory(prefix="subdiv-render-") as tmp:
+        src = os.path.join(tmp, "mesh.obj")
+        write_mesh(src, mesh)
+        args = [exe, "render", src, "-o", os.fspath(path), "--quiet"]
+        for key, value in options.items():
+            flag = "--" + key.replace("_", "-")
+            if value is True:
+                args.append(flag)
+            elif value is False or value is None:
+                continue
+            elif isinstance(value, (list, tuple)):
+                args += [flag, ",".join(str(x) for x in value)]
+            else:
+                args += [flag, str(value)]
+        r = subprocess.run(args, capture_output=True, text=True)
+    if r.returncode != 0:
+        lines = [l for l in r.stderr.strip().splitlines() if l.strip()]
+        message = (lines[-1] if lines else f"subdiv render exited with {r.returncode}").replace(src, "<mesh>")
+        # CLI11's option errors (exit 105-115 for parse errors, and the command's own option checks
+        # exit 1 naming --option) are bad arguments; the rest is RuntimeError.
+        bad_option = r.returncode >= 100 or "--" in message
+        raise (ValueError if bad_option else RuntimeError)(message)
+    return os.fspath(path)

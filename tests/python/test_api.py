@@ -153,3 +153,17 @@ def test_limit_stencils_reproduce_evaluate():
     scale = np.abs(m.V).max()
     for j, name in enumerate(subdiv.PARTS):
         assert np.allclose(X[j::6], getattr(r, name), rtol=0, atol=1e-12 * scale), name
+
+
+def test_render_is_the_render_command(cli, tmp_path):
+    from subdiv import _paths
+    if not _paths.HAVE_RENDER:
+        pytest.skip("built without the renderer")
+    path = shared_model(CUBE_CREASES)
+    cli("render", path, "-o", tmp_path / "cli.png", "--size", "96x64", "--shading", "curvature:mean", "--cage", "-q")
+    out = subdiv.render(subdiv.read_mesh(path), tmp_path / "py.png", size="96x64", shading="curvature:mean", cage=True)
+    assert out == str(tmp_path / "py.png")
+    assert (tmp_path / "py.png").read_bytes() == (tmp_path / "cli.png").read_bytes()
+    with pytest.raises(ValueError, match="unknown shading 'bogus'"):
+        subdiv.render(subdiv.read_mesh(path), tmp_path / "x.png", shading="bogus")
+    assert not (tmp_path / "x.png").exists()

@@ -83,3 +83,9 @@ def test_refine_memory_guard():
     m = subdiv.read_mesh(shared_model("meshes/spot_control_mesh.obj"))
     with pytest.raises(RuntimeError, match="memory|fit|32-bit"):
         subdiv.refine(m, 14)
+
+
+def test_tessellate_memory_guard():
+    m = subdiv.read_mesh(shared_model("meshes/spot_control_mesh.obj"))
+    with pytest.raises(RuntimeError, match="memory|MemAvailable|budget"):
+        subdiv.tessellate(m, level=100000)
