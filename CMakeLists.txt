@@ -14,8 +14,19 @@ endif()
 if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type")
 endif()
-# The libraries can go into a shared object (the Python module, a user's plug-in).
-set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+# The libraries can go into a shared object (the Python module, a user's plug-in): PIC unless the
+# user or a parent project chose otherwise.
+if(NOT DEFINED CMAKE_POSITION_INDEPENDENT_CODE)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+# -fPIC alone makes GCC assume that every global function may be interposed at run time, which
+# stops inlining across them: the code, and the rounding of some sums, then differ from a non-PIC
+# build (measured: GaussBonnetTerms.CornerSectorShapesClose's K error estimate on
+# catmark_inf_crease1 became inf, its residual 5.01e-10 instead of 5.16e-10). Our libraries are
+# static and never interposed; with this flag the PIC build computes what the non-PIC one did.
+if(CMAKE_POSITION_INDEPENDENT_CODE AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  add_compile_options(-fno-semantic-interposition)
+endif()
 include(GNUInstallDirs)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
