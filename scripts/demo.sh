@@ -9,6 +9,9 @@ bash "$root/scripts/install_deps.sh"
 # The flags of scripts/test.sh (SUBDIV_STRICT), so that the README's two commands share build/:
 # test.sh then only drops the benchmarks' targets instead of recompiling everything.
 bash "$root/scripts/build.sh" -DSUBDIV_STRICT=ON
+# Paths relative to where the demo runs, so that what it prints ("wrote out/...") is short.
+rel() { realpath --relative-to="$PWD" "$1"; }
+root="$(rel "$root")"
 model="${1:-$root/models/creased_cube.obj}"
 name="$(basename "${model%.*}")"
 out="$root/out"
