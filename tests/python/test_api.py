@@ -122,7 +122,7 @@ def test_tessellate_points_lie_on_the_limit_surface():
 def test_optimize_equals_cli_and_callback(cli, tmp_path):
     path = shared_model("opensubdiv/catmark_cube.obj")
     rep = tmp_path / "rep.json"
-    cli("optimize", path, "--energy", "willmore=1", "--max-iter", 15, "-o", tmp_path / "o.obj", "--report", rep, "-q",
+    cli("optimize", path, "--energy", "willmore=1", "--force", "--max-iter", 15, "-o", tmp_path / "o.obj", "--report", rep, "-q",
         "--allow-unconverged")
     import json
     ref = json.loads(rep.read_text())
