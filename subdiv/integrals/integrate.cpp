@@ -578,7 +578,11 @@ LimitPoint in_subface_parameter(LimitPoint lp) {
 
 bool semi_sharp_must_split(const LimitPatch& p, double u0, double v0, double sz) {
   const int level = -std::ilogb(sz);  // squares are dyadic: side 2^-level
-  const double near = sz * (1 + 1e-9);
+  // Only squares touching the tagged side or corner: a sub-face one row further out has the
+  // tagged points in its stencil, but they enter its later levels through smooth rules only
+  // (face points, edge points of untagged edges, vertex points of untagged vertices), which are
+  // the B-spline's: its limit is the B-spline of its own stencil.
+  const double near = sz * 0.5;
   const double lo[2] = {u0, v0}, hi[2] = {1 - (u0 + sz), 1 - (v0 + sz)};  // distances to the sides
   // side i: 0 v = 0, 1 u = 1, 2 v = 1, 3 u = 0
   const double side_dist[4] = {lo[1], hi[0], hi[1], lo[0]};
