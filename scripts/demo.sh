@@ -6,9 +6,10 @@
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 bash "$root/scripts/install_deps.sh"
-# The flags of scripts/test.sh (SUBDIV_STRICT), so that the README's two commands share build/:
-# test.sh then only drops the benchmarks' targets instead of recompiling everything.
-bash "$root/scripts/build.sh" -DSUBDIV_STRICT=ON
+# Exactly the flags of scripts/test.sh (SUBDIV_STRICT, no benchmarks), so that the README's two
+# commands share build/: test.sh then recompiles nothing (`scripts/build.sh` alone builds the
+# benchmarks too).
+bash "$root/scripts/build.sh" -DSUBDIV_STRICT=ON -DSUBDIV_BUILD_BENCH=OFF
 # Paths relative to where the demo runs, so that what it prints ("wrote out/...") is short.
 rel() { realpath --relative-to="$PWD" "$1"; }
 root="$(rel "$root")"
