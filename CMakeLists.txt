@@ -33,13 +33,19 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 add_compile_options(-Wall -Wextra)
+# GCC 12 reports -Wmaybe-uninitialized inside OpenMesh's PropertyT<T>::push_back (a value-initialised
+# T() inlined into std::vector) from every file that adds mesh elements: a known false positive of
+# that compiler, about 400 lines of noise in a fresh build, and no pragma can reach it (the location
+# is in <bits/new_allocator.h>, included before any of our headers). Off for GCC; clang's
+# -Wuninitialized / -Wsometimes-uninitialized still check our code in the sanitizer build.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-Wno-maybe-uninitialized)
+endif()
 # CI builds with SUBDIV_STRICT: every warning below is an error in our code (third-party headers
 # are included as system headers and stay quiet).
 option(SUBDIV_STRICT "Warnings as errors: -Wall -Wextra -Wshadow -pedantic -Werror" OFF)
 if(SUBDIV_STRICT)
-  # maybe-uninitialized stays a warning: GCC 12 reports it inside OpenMesh's PropertyT<T>::push_back
-  # (a value-initialised T() inlined into std::vector), a known false positive of that compiler.
-  add_compile_options(-Wshadow -pedantic -Werror -Wno-error=maybe-uninitialized)
+  add_compile_options(-Wshadow -pedantic -Werror)
 endif()
 
 option(SUBDIV_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})

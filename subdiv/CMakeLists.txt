@@ -40,7 +40,7 @@ set(SUBDIV_SOURCES
   eval/internal/stam_patch.cpp
   tessellate/tessellate.cpp tessellate/tess_uniform.cpp tessellate/tess_adaptive.cpp
   tessellate/tess_strips.cpp tessellate/tess_common.cpp tessellate/curvature_field.cpp
-  integrals/integrate.cpp integrals/gauss_bonnet.cpp integrals/internal/series_tail.cpp
+  integrals/integrate.cpp integrals/limit_patches.cpp integrals/gauss_bonnet.cpp integrals/internal/series_tail.cpp
 )
 add_library(subdiv STATIC ${SUBDIV_SOURCES} ${SUBDIV_PUBLIC_HEADERS} ${SUBDIV_PRIVATE_HEADERS})
 # Exported as subdiv::core (refinement, evaluation, integrals, tessellation).
