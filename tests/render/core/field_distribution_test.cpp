@@ -152,6 +152,10 @@ TEST(FieldDistribution, SideSharpnessOfAPatch) {
 
 // The range's ends against the brute force, and the share of the surface outside the range.
 TEST(FieldDistribution, RangeOnCreasedModelsIsSetByTheBody) {
+  // The brute force needs 384 samples a patch edge to resolve the crease bands (96 put its
+  // quantiles 15% off on catmark_cube_creases1); the distribution's code runs instrumented in the
+  // other tests of this file.
+  SUBDIV_SKIP_UNDER_SANITIZERS("a 384 x 384 brute force per patch on iterated faces");
   const Case cases[] = {{"models/opensubdiv/catmark_cube_creases1.obj", true},
                         {"models/opensubdiv/catmark_cubes_semisharp.obj", true},
                         {"models/opensubdiv/catmark_pyramid_creases0.obj", true},
