@@ -80,7 +80,7 @@ printf 'face,u,v\n0,0.25,0.75\n3,0.5,0.5\n17,0.125,0.9\n100,1,0\n' > "$tmp/at.cs
 # x,y,z (4-6), nx,ny,nz (22-24), K,H (25-26) of the eval CSV, as the example prints them.
 cut -d, -f1-3,4-6,22-26 "$tmp/cli_eval.csv" | sed '1s/.*/face,u,v,x,y,z,nx,ny,nz,K,H/' > "$tmp/cli_eval_cols.csv"
 fair_in="$shared/models/opensubdiv/catmark_cube.obj"
-"$cli" optimize "$fair_in" --energy willmore=1 --max-iter 20 -o "$tmp/cli_fair.obj" -q > "$tmp/cli_fair.txt"
+"$cli" optimize "$fair_in" --energy willmore=1 --force --max-iter 20 -o "$tmp/cli_fair.obj" -q > "$tmp/cli_fair.txt"
 grep -E '^(before|after):' "$tmp/cli_fair.txt" > "$tmp/cli_fair_energies.txt"
 
 for d in "${dirs[@]}"; do
