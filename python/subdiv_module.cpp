@@ -233,9 +233,41 @@ struct EvalResult {
   py::array_t<std::int32_t> flags;
 };
 
+// Whether every array of r is held by r alone (no Python object refers to it any more).
+bool unshared(const EvalResult& r) {
+  const py::handle all[] = {r.P, r.Du, r.Dv, r.Duu, r.Duv, r.Dvv, r.N, r.K, r.H, r.k1, r.k2, r.flags};
+  for (const py::handle& a : all)
+    if (a.ref_count() != 1) return false;
+  return true;
+}
+
 struct PyEvaluator {
   std::shared_ptr<const Mesh> mesh;
   std::unique_ptr<LimitEvaluator> eval;
+  // The last two results' arrays. A call of the same size reuses one that no Python object holds
+  // any more, instead of 200 MB of fresh pages a million points (their first touch, at under
+  // 1 GB/s here, was a third of a call: `r = ev.evaluate(...)` in a loop). Arrays the caller still
+  // holds are never written; the pool's memory goes with the Evaluator.
+  mutable std::vector<EvalResult> pool;
+
+  EvalResult result_arrays(py::ssize_t n) const {
+    for (const EvalResult& r : pool)
+      if (r.K.shape(0) == n && unshared(r)) return r;
+    EvalResult r;
+    auto vec3 = [n]() { return py::array_t<double>({n, py::ssize_t(3)}); };
+    r.P = vec3(), r.Du = vec3(), r.Dv = vec3(), r.Duu = vec3(), r.Duv = vec3(), r.Dvv = vec3(), r.N = vec3();
+    r.K = py::array_t<double>(n), r.H = py::array_t<double>(n), r.k1 = py::array_t<double>(n);
+    r.k2 = py::array_t<double>(n);
+    r.flags = py::array_t<std::int32_t>(n);
+    // keep it in place of a result nobody holds (or of the older one)
+    size_t slot = pool.size() < 2 ? pool.size() : (unshared(pool[0]) || !unshared(pool[1]) ? 0 : 1);
+    if (slot == pool.size())
+      pool.push_back(r);
+    else
+      pool[slot] = r;
+    if (pool.size() == 2 && slot == 0) std::swap(pool[0], pool[1]);  // pool[1]: the newest
+    return r;
+  }
 
   explicit PyEvaluator(const PyMesh& m) : mesh(m.mesh) {
     py::gil_scoped_release release;
@@ -296,12 +328,7 @@ struct PyEvaluator {
         check_sample(i, F[i], U[i], V[i]);
       }
     }
-    EvalResult r;
-    auto vec3 = [n]() { return py::array_t<double>({n, py::ssize_t(3)}); };
-    r.P = vec3(), r.Du = vec3(), r.Dv = vec3(), r.Duu = vec3(), r.Duv = vec3(), r.Dvv = vec3(), r.N = vec3();
-    r.K = py::array_t<double>(n), r.H = py::array_t<double>(n), r.k1 = py::array_t<double>(n);
-    r.k2 = py::array_t<double>(n);
-    r.flags = py::array_t<std::int32_t>(n);
+    EvalResult r = result_arrays(n);
     double* out3[7] = {r.P.mutable_data(),   r.Du.mutable_data(),  r.Dv.mutable_data(), r.Duu.mutable_data(),
                        r.Duv.mutable_data(), r.Dvv.mutable_data(), r.N.mutable_data()};
     double* out1[4] = {r.K.mutable_data(), r.H.mutable_data(), r.k1.mutable_data(), r.k2.mutable_data()};

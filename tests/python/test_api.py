@@ -167,3 +167,26 @@ def test_render_is_the_render_command(cli, tmp_path):
     with pytest.raises(ValueError, match="unknown shading 'bogus'"):
         subdiv.render(subdiv.read_mesh(path), tmp_path / "x.png", shading="bogus")
     assert not (tmp_path / "x.png").exists()
+
+
+def test_evaluate_reuses_only_arrays_nobody_holds():
+    # evaluate() keeps its last two results' arrays and reuses one that no Python object holds;
+    # arrays a caller still holds (a whole result or one of its arrays) are never written.
+    m = subdiv.read_mesh(shared_model("opensubdiv/catmark_cube.obj"))
+    ev = subdiv.Evaluator(m)
+    rng = np.random.default_rng(7)
+    n = 1000
+    face = rng.integers(0, 6, n)
+    a, b = (rng.random(n), rng.random(n)), (rng.random(n), rng.random(n))
+    ref_a = ev.evaluate(face, *a).P.copy()
+    ref_b = ev.evaluate(face, *b).P.copy()
+    r1 = ev.evaluate(face, *a)
+    kept_K = ev.evaluate(face, *b).K  # one array of a result kept, the result itself dropped
+    K_b = kept_K.copy()
+    for _ in range(4):
+        r = ev.evaluate(face, *b)
+        assert np.array_equal(r.P, ref_b)
+        del r
+    assert np.array_equal(r1.P, ref_a)  # the held result was not overwritten
+    assert np.array_equal(kept_K, K_b, equal_nan=True)  # nor the held array
+    assert np.array_equal(ev.evaluate(face, *a).P, ref_a)
