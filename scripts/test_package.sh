@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
 # The library as a user sees it (docs/API.md, issue 23): install the build to a temporary prefix,
 # build examples/ out of tree against it with find_package(subdiv CONFIG REQUIRED), and once more
-# through add_subdirectory from a throwaway parent project; run the example programs on
+# through add_subdirectory and through FetchContent from throwaway parent projects; run the example programs on
 # ../shared models and check their output against the CLI's (`subdiv refine`, `eval`,
 # `optimize`): files byte-identical, numbers equal as printed (%.17g / %.12g).
 # Usage: scripts/test_package.sh [BUILD_DIR]   (default build/, already built: scripts/build.sh)
-# SUBDIV_PACKAGE_SUBPROJECT=0 leaves out the add_subdirectory build (it compiles the libraries
-# once more: mesh, subdiv, optimize; ccache is used when present).
+# SUBDIV_PACKAGE_SUBPROJECT=0 leaves out the add_subdirectory and FetchContent builds (each
+# compiles the libraries once more: mesh, subdiv, optimize; ccache is used when present).
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="$(cd "${1:-$root/build}" && pwd)"
@@ -67,6 +67,21 @@ CMAKE
     -DSUBDIV_BUILD_RENDER=OFF "${launcher[@]}"
   quiet "$tmp/parent.log" cmake --build "$tmp/parent-build" -j "$jobs" --target refine_file evaluate_points fair_cage
   dirs+=("$tmp/parent-build/examples")
+
+  echo "test_package: examples through FetchContent from a parent project"
+  mkdir -p "$tmp/fetch"
+  cat > "$tmp/fetch/CMakeLists.txt" <<CMAKE
+cmake_minimum_required(VERSION 3.20)
+project(fetch_parent LANGUAGES CXX C)
+include(FetchContent)
+FetchContent_Declare(subdiv SOURCE_DIR "$root")
+FetchContent_MakeAvailable(subdiv)
+add_subdirectory("$root/examples" examples)
+CMAKE
+  quiet "$tmp/fetch.log" cmake -S "$tmp/fetch" -B "$tmp/fetch-build" -DCMAKE_BUILD_TYPE=Release \
+    -DSUBDIV_BUILD_RENDER=OFF "${launcher[@]}"
+  quiet "$tmp/fetch.log" cmake --build "$tmp/fetch-build" -j "$jobs" --target refine_file evaluate_points fair_cage
+  dirs+=("$tmp/fetch-build/examples")
 fi
 
 cube="$shared/models/opensubdiv/catmark_cube_creases1.obj"
