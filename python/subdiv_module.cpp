@@ -259,13 +259,9 @@ struct PyEvaluator {
     r.K = py::array_t<double>(n), r.H = py::array_t<double>(n), r.k1 = py::array_t<double>(n);
     r.k2 = py::array_t<double>(n);
     r.flags = py::array_t<std::int32_t>(n);
-    // keep it in place of a result nobody holds (or of the older one)
-    size_t slot = pool.size() < 2 ? pool.size() : (unshared(pool[0]) || !unshared(pool[1]) ? 0 : 1);
-    if (slot == pool.size())
-      pool.push_back(r);
-    else
-      pool[slot] = r;
-    if (pool.size() == 2 && slot == 0) std::swap(pool[0], pool[1]);  // pool[1]: the newest
+    // newest last; when full, drop a result nobody holds, else the older one
+    if (pool.size() == 2) pool.erase(pool.begin() + (unshared(pool[0]) || !unshared(pool[1]) ? 0 : 1));
+    pool.push_back(r);
     return r;
   }
 

@@ -27,6 +27,7 @@ set(SUBDIV_PRIVATE_HEADERS
   eval/internal/sharp_patch.h
   eval/internal/stam_eigen.h
   eval/internal/stam_patch.h
+  eval/internal/pow2.h
   tessellate/internal/tess_internal.h
   integrals/internal/series_tail.h
 )

@@ -1,5 +1,7 @@
 #include "subdiv/eval/differential.h"
 
+#include "subdiv/eval/internal/pow2.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -12,14 +14,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 double max_abs(const Vec3& a) { return std::max({std::abs(a[0]), std::abs(a[1]), std::abs(a[2])}); }
 
-// a * 2^e, by one multiplication when 2^e is a normal double (bit-identical to std::ldexp).
-Vec3 ldexp3(const Vec3& a, int e) {
-  if (e >= -1022 && e <= 1023) {
-    const double f = std::ldexp(1.0, e);
-    return Vec3(a[0] * f, a[1] * f, a[2] * f);
-  }
-  return Vec3(std::ldexp(a[0], e), std::ldexp(a[1], e), std::ldexp(a[2], e));
-}
+using patch::ldexp3;
 
 // Binary exponent of the largest component, so that ldexp(v, -exponent) has components
 // of magnitude < 2 and at least one >= 1. Scaling by a power of two is exact.

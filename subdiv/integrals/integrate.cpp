@@ -131,12 +131,16 @@ struct Frame {
   int depth = 0;  // the patch's structure depth (PatchSurface::structure_depth)
 };
 
-// The lower-left patch coordinate of a square given in a frame's coordinates (offsets from a
-// corner are mirrored for corners 1-3), for PatchSurface::must_split.
-inline double frame_u0(const Frame& f, double x0, double s) {
-  return f.corner == 1 || f.corner == 2 ? 1 - x0 - s : x0;
+// Whether the square [x0, x0+s] x [y0, y0+s] in a frame's coordinates (offsets from a corner
+// are mirrored for corners 1-3: quad_corner_uv) is not yet one sub-patch (PatchSurface::must_split,
+// which takes the square's lower-left corner in patch coordinates).
+bool must_split(const PatchSurface& surface, int patch, const Frame& f, double x0, double y0, double s) {
+  if (!surface.must_split) return false;
+  double ua, va, ub, vb;
+  quad_corner_uv(f.corner, x0, y0, ua, va);
+  quad_corner_uv(f.corner, x0 + s, y0 + s, ub, vb);
+  return surface.must_split(patch, std::min(ua, ub), std::min(va, vb), s);
 }
-inline double frame_u0v(const Frame& f, double y0, double s) { return f.corner >= 2 ? 1 - y0 - s : y0; }
 
 class PatchIntegrator {
  public:
@@ -185,7 +189,7 @@ class PatchIntegrator {
       acc.issue |= kIssueBudget;
       return;
     }
-    if (surface_.must_split && split < 60 && surface_.must_split(patch, frame_u0(frame, u0, s), frame_u0v(frame, v0, s), s)) {
+    if (split < 60 && must_split(surface_, patch, frame, u0, v0, s)) {
       const double h = s / 2;
       const IntegralValues child = scaled(budget, 0.25);
       for (int q = 0; q < 4; ++q)

@@ -37,20 +37,25 @@ std::vector<LimitPatch> limit_patches(const Mesh& mesh, const LimitEvaluator& ev
     c.mu = e.mu;
     return c;
   };
-  // The largest semi-sharp tag within reach of vertex v's rings: v's own, and the edges of the
-  // faces around v (they move the points of its 2-ring, so ring integrals follow the vertex's
-  // eigenvalues only once these are spent too).
-  auto ring_sharpness = [&](int v) {
+  // The largest semi-sharp tag at vertex v: its own and that of the edges of the faces around v;
+  // `at_v`: only the edges at v (they set v's rules), else all of them (they move the points of
+  // its 2-ring, so ring integrals follow the vertex's eigenvalues only once these are spent too).
+  auto semi_sharpness_around = [&](int v, bool at_v) {
     double s = is_semi_sharp(level.vertex_sharp(v)) ? level.vertex_sharp(v) : 0.0;
     for (int j = vf.begin(v); j < vf.end(v); ++j) {
       const int g = vf.faces[j];
       for (int a = level.face_begin(g), b = a + level.face_size(g); a < b; ++a) {
-        const Sharpness es = level.edge_sharp(level.face_edges[a]);
-        if (is_semi_sharp(es)) s = std::max(s, double(es));
+        const int e = level.face_edges[a];
+        const Sharpness es = level.edge_sharp(e);
+        if (is_semi_sharp(es) && (!at_v || level.edge_verts[2 * e] == v || level.edge_verts[2 * e + 1] == v))
+          s = std::max(s, double(es));
       }
     }
     return s;
   };
+  // Levels a semi-sharp sharpness s shapes its neighbourhood: ceil(s) sharp levels (the fractional
+  // part blended at the last) and one level of margin.
+  auto depth_of = [](double s) { return s > 0 ? static_cast<int>(std::ceil(s)) + 1 : 0; };
   // Levels of semi-sharp refinement that reach into face f: the tags at its corners and at the
   // edges there decay by at least 1 a level (Chaikin averages never exceed the largest), and
   // once they are spent every sub-face away from the corners is a polynomial patch. One more
@@ -58,8 +63,8 @@ std::vector<LimitPatch> limit_patches(const Mesh& mesh, const LimitEvaluator& ev
   auto structure_depth = [&](int f) {
     double s = 0;
     for (int i = level.face_begin(f), e = i + level.face_size(f); i < e; ++i)
-      s = std::max(s, ring_sharpness(level.face_verts[i]));
-    return s > 0 ? static_cast<int>(std::ceil(s)) + 1 : 0;
+      s = std::max(s, semi_sharpness_around(level.face_verts[i], false));
+    return depth_of(s);
   };
   // Corner k of face f: Stam's eigenvalues at smooth interior vertices; elsewhere (faces
   // evaluated by iteration: boundaries, creases, darts, valence 2) the sector's own
@@ -75,34 +80,19 @@ std::vector<LimitPatch> limit_patches(const Mesh& mesh, const LimitEvaluator& ev
     const CornerKind kind = classify_corner_after_decay(level, vf, scheme, f, k, lambda, mu, decay);
     if (kind == CornerKind::Regular && decay == 0) return c;
     c.is_ev = true;
-    const double rs = ring_sharpness(v);
-    c.decay_rings = std::max(kind == CornerKind::Decaying ? 12 : decay, rs > 0 ? static_cast<int>(std::ceil(rs)) + 1 : 0);
+    c.decay_rings = std::max(kind == CornerKind::Decaying ? 12 : decay, depth_of(semi_sharpness_around(v, false)));
     if (kind == CornerKind::Irregular) {
       c.lambda = lambda;
       c.mu = mu;
     }
     return c;
   };
-  // Levels a semi-sharp sharpness s shapes its neighbourhood: ceil(s) sharp levels, one more
-  // for a fractional blend, one for the ring of sub-faces whose stencil still holds the tag.
-  auto depth_of = [](double s) { return s > 0 ? static_cast<int>(std::ceil(s)) + 1 : 0; };
   auto side_depth = [&](int f, int i) {
     const Sharpness es = level.edge_sharp(level.face_edges[level.face_begin(f) + i]);
     return is_semi_sharp(es) ? depth_of(es) : 0;
   };
   auto corner_depth = [&](int f, int i) {
-    const int v = level.face_verts[level.face_begin(f) + i];
-    double s = is_semi_sharp(level.vertex_sharp(v)) ? level.vertex_sharp(v) : 0.0;
-    for (int j = vf.begin(v); j < vf.end(v); ++j) {
-      const int g = vf.faces[j];
-      for (int a = level.face_begin(g), b = a + level.face_size(g); a < b; ++a) {
-        const int e = level.face_edges[a];
-        const Sharpness es = level.edge_sharp(e);
-        if (is_semi_sharp(es) && (level.edge_verts[2 * e] == v || level.edge_verts[2 * e + 1] == v))
-          s = std::max(s, double(es));
-      }
-    }
-    return depth_of(s);
+    return depth_of(semi_sharpness_around(level.face_verts[level.face_begin(f) + i], true));
   };
   std::vector<LimitPatch> patches;
   for (int f = 0; f < level.n_faces(); ++f) {

@@ -20,52 +20,12 @@ struct Uv {
   }
 };
 
-// A Far refiner of `mesh` (far_base_refiner's descriptor) with its "uv" channel as fvar channel 0.
+// A Far refiner of `mesh` with its "uv" channel as fvar channel 0, refined `levels` times.
 std::unique_ptr<osd::TopologyRefiner> far_fvar_refiner(const Mesh& mesh, FVarInterpolation mode, int levels) {
-  const PolyMesh& m = mesh.poly;
-  std::vector<int> counts, verts, crease_pairs, corner_verts, holes;
-  std::vector<float> crease_w, corner_w;
-  for (auto f : m.faces()) {
-    int n = 0;
-    for (auto v : m.fv_ccw_range(f)) verts.push_back(v.idx()), ++n;
-    counts.push_back(n);
-  }
-  for (auto e : m.edges()) {
-    const double s = mesh.edge_sharpness[e.idx()];
-    if (s <= 0) continue;
-    auto h = m.halfedge_handle(e, 0);
-    crease_pairs.push_back(m.from_vertex_handle(h).idx());
-    crease_pairs.push_back(m.to_vertex_handle(h).idx());
-    crease_w.push_back(static_cast<float>(s));
-  }
-  for (size_t v = 0; v < mesh.vertex_sharpness.size(); ++v)
-    if (mesh.vertex_sharpness[v] > 0) corner_verts.push_back(int(v)), corner_w.push_back(float(mesh.vertex_sharpness[v]));
-  for (size_t f = 0; f < mesh.face_hole.size(); ++f)
-    if (mesh.face_hole[f]) holes.push_back(int(f));
   const FaceVarying& uv = *mesh.data.channel("uv");
-  osd::TopologyDescriptor::FVarChannel ch;
-  ch.numValues = uv.n_values();
-  ch.valueIndices = uv.corners.data();
-  osd::TopologyDescriptor desc;
-  desc.numVertices = int(m.n_vertices());
-  desc.numFaces = int(counts.size());
-  desc.numVertsPerFace = counts.data();
-  desc.vertIndicesPerFace = verts.data();
-  desc.numCreases = int(crease_w.size());
-  desc.creaseVertexIndexPairs = crease_pairs.data();
-  desc.creaseWeights = crease_w.data();
-  desc.numCorners = int(corner_w.size());
-  desc.cornerVertexIndices = corner_verts.data();
-  desc.cornerWeights = corner_w.data();
-  desc.numHoles = int(holes.size());
-  desc.holeIndices = holes.data();
-  desc.numFVarChannels = 1;
-  desc.fvarChannels = &ch;
   sdc::Options o = osd_options(mesh);
   o.SetFVarLinearInterpolation(static_cast<sdc::Options::FVarLinearInterpolation>(static_cast<int>(mode)));
-  using Factory = osd::TopologyRefinerFactory<osd::TopologyDescriptor>;
-  std::unique_ptr<osd::TopologyRefiner> r(Factory::Create(desc, Factory::Options(sdc::SCHEME_CATMARK, o)));
-  if (!r) throw std::runtime_error("OpenSubdiv rejected the mesh");
+  std::unique_ptr<osd::TopologyRefiner> r = far_base_refiner(mesh, o, uv.n_values(), uv.corners.data());
   osd::TopologyRefiner::UniformOptions uo(levels);
   uo.fullTopologyInLastLevel = true;
   r->RefineUniform(uo);

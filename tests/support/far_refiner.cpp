@@ -32,6 +32,12 @@ OpenSubdiv::Sdc::Options osd_options(const Mesh& mesh) {
 
 // The unrefined Far refiner of `mesh`; throws if OpenSubdiv rejects it.
 std::unique_ptr<OpenSubdiv::Far::TopologyRefiner> far_base_refiner(const Mesh& mesh) {
+  return far_base_refiner(mesh, osd_options(mesh));
+}
+
+std::unique_ptr<OpenSubdiv::Far::TopologyRefiner> far_base_refiner(const Mesh& mesh,
+                                                                   const OpenSubdiv::Sdc::Options& options,
+                                                                   int fvar_values, const int* fvar_indices) {
   const PolyMesh& m = mesh.poly;
   std::vector<int> counts, verts, crease_pairs, corner_verts, holes;
   std::vector<float> crease_w, corner_w;
@@ -72,9 +78,16 @@ std::unique_ptr<OpenSubdiv::Far::TopologyRefiner> far_base_refiner(const Mesh& m
   desc.cornerWeights = corner_w.data();
   desc.numHoles = static_cast<int>(holes.size());
   desc.holeIndices = holes.data();
+  OpenSubdiv::Far::TopologyDescriptor::FVarChannel channel;
+  if (fvar_values > 0) {
+    channel.numValues = fvar_values;
+    channel.valueIndices = fvar_indices;
+    desc.numFVarChannels = 1;
+    desc.fvarChannels = &channel;
+  }
   using Factory = OpenSubdiv::Far::TopologyRefinerFactory<OpenSubdiv::Far::TopologyDescriptor>;
   std::unique_ptr<OpenSubdiv::Far::TopologyRefiner> r(
-      Factory::Create(desc, Factory::Options(OpenSubdiv::Sdc::SCHEME_CATMARK, osd_options(mesh))));
+      Factory::Create(desc, Factory::Options(OpenSubdiv::Sdc::SCHEME_CATMARK, options)));
   if (!r) throw std::runtime_error("OpenSubdiv rejected the mesh");
   return r;
 }

@@ -21,4 +21,11 @@ OpenSubdiv::Sdc::Options osd_options(const Mesh& mesh);
 //! creases by vertex pair, corners, holes. \throw std::runtime_error if OpenSubdiv rejects it.
 std::unique_ptr<OpenSubdiv::Far::TopologyRefiner> far_base_refiner(const Mesh& mesh);
 
+//! \brief The same with Sdc `options` given and, when `fvar_values` > 0, one face-varying channel
+//! (value indices `fvar_indices`, one per face corner in face order) as channel 0.
+std::unique_ptr<OpenSubdiv::Far::TopologyRefiner> far_base_refiner(const Mesh& mesh,
+                                                                   const OpenSubdiv::Sdc::Options& options,
+                                                                   int fvar_values = 0,
+                                                                   const int* fvar_indices = nullptr);
+
 }  // namespace subdiv::test

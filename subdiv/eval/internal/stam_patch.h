@@ -14,6 +14,7 @@
 
 #include "mesh/mesh.h"
 #include "subdiv/eval/internal/bspline_patch.h"
+#include "subdiv/eval/internal/pow2.h"
 #include "subdiv/eval/limit_point.h"
 #include "subdiv/eval/internal/stam_eigen.h"
 
@@ -101,23 +102,6 @@ inline Local from_patch(const PatchValue& pv) {
   return L;
 }
 
-// 2^e for |e| <= 1000, built directly (std::ldexp is a library call).
-inline double pow2(int e) {
-  const std::uint64_t bits = static_cast<std::uint64_t>(e + 1023) << 52;
-  double x;
-  std::memcpy(&x, &bits, sizeof x);
-  return x;
-}
-
-// v * 2^e: one multiplication by an exact power of two when 2^e is a normal double (correctly
-// rounded, so bit-identical to std::ldexp, which was a quarter of iterated evaluation's time).
-inline Vec3 ldexp3(const Vec3& v, int e) {
-  if (e >= -1022 && e <= 1023) {
-    const double f = pow2(e);
-    return Vec3(v[0] * f, v[1] * f, v[2] * f);
-  }
-  return Vec3(std::ldexp(v[0], e), std::ldexp(v[1], e), std::ldexp(v[2], e));
-}
 inline bool finite3(const Vec3& v) { return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]); }
 
 constexpr int kCachedLevels = 6;  // Stam levels 1..6 kept as B-spline control points
